@@ -1,0 +1,5 @@
+add_executable(lintel main.cpp)
+target_link_libraries(lintel PRIVATE lintel_nodes lintel_graph lintel_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(lintel PRIVATE LINTEL_VERSION="${PROJECT_VERSION}")
+# The binary lands at the top of the build folder: build/lintel
+set_target_properties(lintel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,3 @@
+add_executable(bench_graph bench_graph.cpp)
+target_link_libraries(bench_graph PRIVATE lintel_graph lintel_warnings benchmark::benchmark)
+set_target_properties(bench_graph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,82 @@
+// A pipeline as written: the YAML after `${var}` substitution, includes, robot profile
+// and `--set` overrides, with the location of every value. Nothing here is checked
+// against node specs yet; graph/validator.hpp does that.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/diagnostics.hpp"
+
+namespace lintel::graph {
+
+struct ParamDecl {
+  std::string name;
+  YAML::Node value;
+  Loc loc;      // the value
+  Loc key_loc;  // the name (same as loc for command-line overrides)
+};
+
+struct InputDecl {
+  std::string port;  // input port of the consuming node
+  std::string node;  // producing node id
+  std::string output;
+  Loc loc;
+};
+
+struct NodeDecl {
+  std::string id;
+  std::string type;
+  Loc loc;       // the node's entry
+  Loc type_loc;  // its `type:` value
+  std::vector<ParamDecl> params;
+  std::vector<InputDecl> inputs;
+  bool is_source = false;
+};
+
+enum class OnError { Skip, Abort };
+
+struct PipelineDoc {
+  std::string file;
+  std::string name;
+  std::string doc;
+  std::int64_t max_in_flight = 8;
+  OnError on_error = OnError::Skip;
+  std::vector<NodeDecl> nodes;  // the source first
+};
+
+// One `--set node.param=value`, or a value the application supplies (--input, --output).
+struct Override {
+  std::string node;
+  std::string param;
+  YAML::Node value;
+  Loc loc;
+};
+
+struct LoadOptions {
+  std::map<std::string, std::string> vars;  // --var name=value (highest priority)
+  std::vector<Override> overrides;          // applied after the robot profile
+  std::string robot_profile;                // path of pipelines/robots/NAME.yaml, or empty
+  // `outputs:` becomes a node of this type with id `outputs_node_id`, its inputs the
+  // listed fields (the application decides the sink, e.g. io.jsonl_sink).
+  std::string outputs_sink_type;
+  std::string outputs_node_id = "results";
+};
+
+// "voxel.leaf_m=0.02" -> Override; the value is parsed as YAML (so lists work).
+std::optional<Override> parse_set(const std::string& text, Diagnostics& diagnostics);
+
+// Loads, substitutes, includes and overrides. Problems go to `diagnostics`; the returned
+// document is meaningful only when no errors were added.
+PipelineDoc load_pipeline(const std::string& path, const LoadOptions& options,
+                          Diagnostics& diagnostics);
+
+// The pipeline named by a robot profile (its `pipeline:` key, resolved relative to the
+// profile), or empty when the profile does not name one.
+std::string profile_pipeline(const std::string& profile_path, Diagnostics& diagnostics);
+
+}  // namespace lintel::graph

@@ -1,0 +1,90 @@
+#include "nodes/io/pcd_load.hpp"
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+
+#include "nodes/common/types.hpp"
+
+namespace lintel::io {
+namespace {
+
+bool has_field(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  return std::any_of(blob.fields.begin(), blob.fields.end(),
+                     [&](const pcl::PCLPointField& field) { return field.name == name; });
+}
+
+std::string field_names(const pcl::PCLPointCloud2& blob) {
+  std::string names;
+  for (const auto& field : blob.fields) names += (names.empty() ? "" : " ") + field.name;
+  return names.empty() ? "none" : names;
+}
+
+template <class PointT>
+graph::Packet convert(const pcl::PCLPointCloud2& blob) {
+  auto cloud = std::make_shared<pcl::PointCloud<PointT>>();
+  pcl::fromPCLPointCloud2(blob, *cloud);
+  return graph::Packet{std::shared_ptr<const void>(std::move(cloud)),
+                       &graph::port_type<pcl::PointCloud<PointT>>()};
+}
+
+}  // namespace
+
+PointType parse_point_type(const std::string& name) {
+  if (name == "xyz") return PointType::XYZ;
+  if (name == "xyzi") return PointType::XYZI;
+  if (name == "xyzrgb") return PointType::XYZRGB;
+  throw graph::NodeError("point_type must be xyz, xyzi or xyzrgb, got '" + name + "'");
+}
+
+const graph::PortType& cloud_port_type(PointType type) {
+  switch (type) {
+    case PointType::XYZ: return graph::port_type<CloudXYZ>();
+    case PointType::XYZI: return graph::port_type<CloudXYZI>();
+    case PointType::XYZRGB: return graph::port_type<CloudXYZRGB>();
+  }
+  return graph::port_type<CloudXYZ>();
+}
+
+const graph::PortType* cloud_type_from_point_type_param(const graph::Params& params) {
+  return &cloud_port_type(parse_point_type(params.get_string("point_type")));
+}
+
+graph::Packet load_pcd(const std::filesystem::path& file, PointType type) {
+  pcl::PCLPointCloud2 blob;
+  pcl::PCDReader reader;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int pcd_version = 0;
+  // PCDReader checks the header against the file size, so a truncated file fails here
+  // rather than yielding garbage points.
+  if (reader.read(file.string(), blob, origin, orientation, pcd_version) < 0)
+    throw graph::NodeError(file.string() + ": cannot read PCD file (missing, corrupt or truncated)");
+  for (const char* axis : {"x", "y", "z"}) {
+    if (!has_field(blob, axis))
+      throw graph::NodeError(file.string() + ": PCD file has no '" + axis +
+                             "' field (fields: " + field_names(blob) + ")");
+  }
+  switch (type) {
+    case PointType::XYZ: return convert<pcl::PointXYZ>(blob);
+    case PointType::XYZI:
+      if (!has_field(blob, "intensity"))
+        throw graph::NodeError(file.string() +
+                               ": point_type xyzi needs an 'intensity' field, the file has: " +
+                               field_names(blob));
+      return convert<pcl::PointXYZI>(blob);
+    case PointType::XYZRGB:
+      if (!has_field(blob, "rgb") && !has_field(blob, "rgba"))
+        throw graph::NodeError(file.string() +
+                               ": point_type xyzrgb needs an 'rgb' or 'rgba' field, the file has: " +
+                               field_names(blob));
+      return convert<pcl::PointXYZRGB>(blob);
+  }
+  throw std::logic_error("unhandled point type");
+}
+
+}  // namespace lintel::io

@@ -1,0 +1,29 @@
+// Loading PCD files into the cloud type a pipeline asked for (shared by io.pcd_source and
+// io.dataset_source). No PCL here: the loaded cloud travels as a graph::Packet.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "graph/node.hpp"
+
+namespace lintel::io {
+
+enum class PointType { XYZ, XYZI, XYZRGB };
+
+inline const std::vector<std::string> kPointTypeChoices = {"xyz", "xyzi", "xyzrgb"};
+
+PointType parse_point_type(const std::string& name);
+// The port type of a cloud of `type` (CloudXYZ, CloudXYZI or CloudXYZRGB).
+const graph::PortType& cloud_port_type(PointType type);
+// For SpecBuilder::output(port, type_from_params): reads the `point_type` parameter.
+const graph::PortType* cloud_type_from_point_type_param(const graph::Params& params);
+
+// Reads `file` (via pcl::PCLPointCloud2, so the fields can be checked first) and converts
+// it to `type`. Organised clouds keep width x height and their NaN points. Throws
+// graph::NodeError naming the file for an unreadable or corrupt file, or when the file
+// lacks a field the type needs (listing the fields it has).
+graph::Packet load_pcd(const std::filesystem::path& file, PointType type);
+
+}  // namespace lintel::io

@@ -1,0 +1,87 @@
+// Reads point clouds from a .pcd file, a folder of .pcd files, or a dataset folder.
+// A folder is read in file-name order (other files are ignored); a dataset folder
+// (docs/formats.md) gives frame numbers, times and the sensor pose. Each frame's
+// FrameInfo.source is its file relative to the input given. Organised clouds keep
+// width x height and their NaN points.
+// Inputs:  none (source)
+// Outputs: cloud          Cloud   CloudXYZ | CloudXYZI | CloudXYZRGB, chosen by point_type
+//          T_base_sensor  Pose    sensor pose in the base frame (same every frame)
+// Params:  path "" (required at run time; the CLI fills it from --input), point_type xyz,
+//          sensor "" (dataset sensor, default cloud), sensor_pose [] (m, deg)
+// Example:
+//   source:
+//     id: scan
+//     type: io.pcd_source
+//     params: {path: examples/doorway_scan, point_type: xyzi}
+#include "graph/node.hpp"
+#include "nodes/common/types.hpp"
+#include "nodes/io/cloud_frames.hpp"
+#include "nodes/io/pcd_load.hpp"
+
+namespace lintel::io {
+namespace {
+
+constexpr graph::Output<AnyCloud> kCloud{"cloud", "the frame's points in the sensor frame"};
+constexpr graph::Output<Pose> kSensorPose{"T_base_sensor", "sensor pose in the base frame"};
+
+constexpr const char* kExample = R"(source:
+  id: scan
+  type: io.pcd_source
+  params: {path: examples/doorway_scan, point_type: xyzi}
+)";
+
+class PcdSource final : public graph::Source {
+ public:
+  explicit PcdSource(const graph::Params& params)
+      : point_type_(parse_point_type(params.get_string("point_type"))),
+        input_(resolve_cloud_input(params.get_string("path"), params.get_string("sensor"),
+                                   params.get_list("sensor_pose"), InputKind::AnyCloudInput)),
+        T_base_sensor_(std::make_shared<const Pose>(Pose{input_.T_base_sensor})) {}
+
+  std::optional<std::size_t> size() const override { return input_.frames.size(); }
+
+  bool next(graph::SourceContext& ctx) override {
+    if (next_index_ >= input_.frames.size()) return false;
+    // Advance first: if this frame's file is corrupt, only this frame fails and the
+    // next call moves on to the following file.
+    const CloudFrame& frame = input_.frames[next_index_++];
+    ctx.frame().frame = frame.frame;
+    ctx.frame().t = frame.t;
+    ctx.frame().source = frame.source;
+    if (frame.file.empty()) throw graph::NodeError(frame.missing_reason);
+    ctx.set_packet(kCloud.name, load_pcd(frame.file, point_type_));
+    ctx.set(kSensorPose, T_base_sensor_);
+    return true;
+  }
+
+ private:
+  PointType point_type_;
+  CloudInput input_;
+  std::shared_ptr<const Pose> T_base_sensor_;
+  std::size_t next_index_ = 0;
+};
+
+}  // namespace
+
+graph::NodeSpec pcd_source_spec() {
+  return graph::SpecBuilder("io.pcd_source",
+                            "Reads clouds from a .pcd file, a folder of .pcd files or a dataset "
+                            "folder.")
+      .output(kCloud, cloud_type_from_point_type_param)
+      .output(kSensorPose)
+      .param_string("path", "",
+                    "a .pcd file, a folder of .pcd files (read in file-name order) or a dataset "
+                    "folder with frames.csv; the CLI sets it from --input")
+      .param_enum("point_type", "xyz", kPointTypeChoices,
+                  "point type to load; xyzi needs an intensity field, xyzrgb an rgb/rgba field")
+      .param_string("sensor", "",
+                    "dataset sensor whose file column and pose are used (default: cloud); only "
+                    "valid for dataset folders")
+      .param_list("sensor_pose", std::vector<double>{}, 0, "m, deg",
+                  "T_base_sensor as [x, y, z, roll_deg, pitch_deg, yaw_deg] (R = Rz Ry Rx); "
+                  "overrides sensor.yaml; empty: from the dataset, else identity")
+      .example(kExample)
+      .make_source<PcdSource>();
+}
+
+}  // namespace lintel::io

@@ -1,0 +1,11 @@
+#include "nodes/register_all.hpp"
+
+namespace lintel {
+
+void register_all(graph::Registry& registry) {
+  graph::register_probe(registry);
+  register_io(registry);
+  register_cloud(registry);
+}
+
+}  // namespace lintel

@@ -1,0 +1,14 @@
+// The one place every node family is registered (explicit, so the linker keeps them all).
+#pragma once
+
+#include "graph/registry.hpp"
+
+namespace lintel {
+
+void register_io(graph::Registry& registry);     // nodes/io/register.cpp
+void register_cloud(graph::Registry& registry);  // nodes/cloud/register.cpp
+
+// Every family, plus the framework's probe nodes.
+void register_all(graph::Registry& registry);
+
+}  // namespace lintel
