@@ -49,6 +49,7 @@ struct Executor::Impl {
   std::vector<Timing> timings;
 
   std::atomic<bool> stop{false};
+  bool stopped_early = false;  // source thread only: stop was seen before the end
   std::atomic<bool> aborted{false};
   std::atomic<std::int64_t> in_flight{0};
   std::atomic<std::int64_t> peak_in_flight{0};
@@ -115,6 +116,7 @@ struct Executor::Impl {
 
   Msg produce_source_frame(tbb::flow_control& fc) {
     if (stop.load() || aborted.load()) {
+      stopped_early = stop.load();
       fc.stop();
       return {};
     }
@@ -339,9 +341,10 @@ RunReport Executor::Impl::run() {
 
   RunReport report;
   report.aborted = aborted.load();
+  report.interrupted = stopped_early;
   for (std::size_t i = 1; i < nodes.size(); ++i) {
     try {
-      nodes[i]->finish(!report.aborted);
+      nodes[i]->finish(report.complete());
     } catch (const std::exception& e) {
       report.finish_errors.push_back("node '" + plan.nodes[i].id + "': " + e.what());
     }

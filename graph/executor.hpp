@@ -56,12 +56,14 @@ struct RunReport {
   std::size_t failed_frames = 0;  // of those, frames with a failure (skipped or aborted)
   std::vector<FrameFailure> failures;  // one per failing node and frame, in the order seen
   std::vector<std::string> finish_errors;  // sinks that could not commit their output
-  bool aborted = false;
+  bool aborted = false;      // on_error: abort after a failure
+  bool interrupted = false;  // request_stop() before the source was exhausted
   std::size_t peak_in_flight = 0;
   double wall_s = 0;
   std::vector<NodeStats> profile;  // per node (empty unless RunOptions::profile)
 
-  bool ok() const { return failed_frames == 0 && finish_errors.empty() && !aborted; }
+  bool complete() const { return !aborted && !interrupted; }
+  bool ok() const { return failed_frames == 0 && finish_errors.empty() && complete(); }
 };
 
 class Executor {

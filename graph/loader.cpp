@@ -326,6 +326,7 @@ class Loader {
     for (auto it = outputs.begin(); it != outputs.end(); ++it)
       read_input(it->first.Scalar(), substitute(it->second, file, vars), loc_of(it->second, file),
                  sink.inputs);
+    sink.params = options_.outputs_params;
     doc_.nodes.push_back(std::move(sink));
   }
 
@@ -402,7 +403,7 @@ class Loader {
 
   void apply(const Override& o) {
     for (auto& node : doc_.nodes) {
-      if (node.id != o.node) continue;
+      if (o.node.empty() ? !node.is_source : node.id != o.node) continue;
       for (auto& p : node.params) {
         if (p.name == o.param) {
           p.value = o.value;

@@ -51,7 +51,7 @@ struct PipelineDoc {
 
 // One `--set node.param=value`, or a value the application supplies (--input, --output).
 struct Override {
-  std::string node;
+  std::string node;  // node id; empty means the source, whatever its id
   std::string param;
   YAML::Node value;
   Loc loc;
@@ -65,6 +65,7 @@ struct LoadOptions {
   // listed fields (the application decides the sink, e.g. io.jsonl_sink).
   std::string outputs_sink_type;
   std::string outputs_node_id = "results";
+  std::vector<ParamDecl> outputs_params;  // parameters of that node (e.g. path from --output)
 };
 
 // "voxel.leaf_m=0.02" -> Override; the value is parsed as YAML (so lists work).

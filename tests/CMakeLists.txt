@@ -3,9 +3,13 @@ add_executable(lintel_tests
   test_framework_helpers.cpp
   test_loader.cpp
   test_validator.cpp
-  test_executor.cpp)
-target_link_libraries(lintel_tests PRIVATE lintel_graph lintel_warnings GTest::gtest_main)
-target_compile_definitions(lintel_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  test_executor.cpp
+  test_cli.cpp)
+target_link_libraries(lintel_tests PRIVATE lintel_graph lintel_warnings nlohmann_json::nlohmann_json
+                                           GTest::gtest_main)
+target_compile_definitions(lintel_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                LINTEL_BINARY="$<TARGET_FILE:lintel>")
+add_dependencies(lintel_tests lintel)
 gtest_discover_tests(lintel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_subdirectory(nodes)

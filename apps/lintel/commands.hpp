@@ -1,0 +1,44 @@
+// The lintel subcommands. Exit codes: 0 ok, 1 processing errors (some frames failed or
+// the run was interrupted), 2 usage or configuration errors.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/registry.hpp"
+
+namespace lintel::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitProcessing = 1;
+constexpr int kExitConfig = 2;
+
+struct PipelineArgs {
+  std::string pipeline;  // may be empty when a robot profile names one
+  std::string robot;
+  std::vector<std::string> sets;  // node.param=value
+  std::vector<std::string> vars;  // name=value
+};
+
+struct RunArgs {
+  PipelineArgs pipeline;
+  std::string input;
+  std::string output;
+  std::string sensor_pose;  // "x,y,z,roll_deg,pitch_deg,yaw_deg"
+  bool profile = false;
+  bool quiet = false;
+  int threads = 0;
+  std::optional<std::int64_t> max_in_flight;
+  std::string on_error;
+};
+
+int run(const graph::Registry& registry, const RunArgs& args);
+int validate(const graph::Registry& registry, const PipelineArgs& args);
+int graph_dot(const graph::Registry& registry, const PipelineArgs& args, const std::string& output);
+int nodes(const graph::Registry& registry, bool markdown, const std::string& output);
+
+// The node reference (docs/nodes.md), generated from the node specs.
+std::string node_reference_markdown(const graph::Registry& registry);
+
+}  // namespace lintel::cli
