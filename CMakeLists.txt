@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
-project(lintel VERSION 0.1.0 LANGUAGES CXX)
+# C is enabled because Debian's VTK (pulled in by pcl_io) needs the MPI::MPI_C target.
+project(lintel VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,5 +1,6 @@
 # Reusable nodes. PCL stays private: headers under nodes/ only forward-declare PCL types,
 # so code that links lintel_nodes does not pay for PCL's compile time.
+
 add_library(lintel_nodes
   common/types.cpp
   register_all.cpp
@@ -21,4 +22,4 @@ target_include_directories(lintel_nodes SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(lintel_nodes PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(lintel_nodes
   PUBLIC lintel_graph Eigen3::Eigen
-  PRIVATE ${PCL_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp lintel_warnings)
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_FILTERS_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp lintel_warnings)

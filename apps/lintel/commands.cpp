@@ -216,8 +216,11 @@ int run(const graph::Registry& registry, const RunArgs& args) {
   }
   if (has_results && report.complete() && report.finish_errors.empty()) print_results_preview(args.output);
 
+  char timing[96];
+  std::snprintf(timing, sizeof timing, "%.3f s (%.1f frames/s)", report.wall_s,
+                report.wall_s > 0 ? static_cast<double>(report.frames) / report.wall_s : 0.0);
   std::cerr << "lintel: " << report.frames << " frames, " << report.failed_frames << " failed, "
-            << report.wall_s << " s";
+            << timing;
   if (report.aborted) std::cerr << "; aborted (on_error: abort)";
   if (report.interrupted) std::cerr << "; interrupted";
   if (has_results) {

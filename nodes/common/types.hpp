@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "graph/types.hpp"
 

@@ -36,14 +36,15 @@ CloudInput from_dataset(const fs::path& folder, const std::string& sensor_name) 
     const std::string& relative = row.file(sensor_name);
     if (relative.empty()) {
       frame.source = "frames.csv:" + std::to_string(row.csv_line);
-      frame.missing_reason = (folder / "frames.csv").string() + ":" +
-                             std::to_string(row.csv_line) + ": frame " +
-                             std::to_string(row.frame) + " has no " + sensor_name + " file";
+      frame.missing_reason = (folder / "frames.csv").string() + ":" + std::to_string(row.csv_line) +
+                             ": frame " + std::to_string(row.frame) + " has no " + sensor_name +
+                             " file";
     } else {
       if (!has_pcd_extension(relative))
         throw graph::NodeError((folder / "frames.csv").string() + ":" +
                                std::to_string(row.csv_line) + ": " + sensor_name + " file '" +
-                               relative + "' is not a .pcd file; only PCD clouds can be read "
+                               relative +
+                               "' is not a .pcd file; only PCD clouds can be read "
                                "(images need the OpenCV image nodes)");
       frame.file = folder / relative;
       frame.source = fs::path(relative).generic_string();
@@ -59,7 +60,8 @@ CloudInput from_folder(const fs::path& folder) {
     if (entry.is_regular_file() && has_pcd_extension(entry.path())) files.push_back(entry.path());
   }
   if (files.empty())
-    throw graph::NodeError(folder.string() + ": no .pcd files in this folder (and no frames.csv, "
+    throw graph::NodeError(folder.string() +
+                           ": no .pcd files in this folder (and no frames.csv, "
                            "so it is not a dataset folder)");
   std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
     return a.filename().string() < b.filename().string();
@@ -88,12 +90,16 @@ CloudInput resolve_cloud_input(const std::string& path, const std::string& senso
   if (is_dataset_folder(input_path)) {
     input = from_dataset(input_path, sensor.empty() ? "cloud" : sensor);
   } else if (kind == InputKind::DatasetOnly) {
-    throw graph::NodeError(path + ": not a dataset folder (no frames.csv); see docs/formats.md, "
+    throw graph::NodeError(path +
+                           ": not a dataset folder (no frames.csv); see docs/formats.md, "
                            "or read bare PCD files with io.pcd_source");
   } else {
     if (!sensor.empty())
-      throw graph::NodeError("sensor '" + sensor + "' names a sensor of a dataset's sensor.yaml, "
-                             "but " + path + " is not a dataset folder; give the sensor's pose "
+      throw graph::NodeError("sensor '" + sensor +
+                             "' names a sensor of a dataset's sensor.yaml, "
+                             "but " +
+                             path +
+                             " is not a dataset folder; give the sensor's pose "
                              "with sensor_pose instead");
     if (fs::is_directory(input_path, ec)) {
       input = from_folder(input_path);

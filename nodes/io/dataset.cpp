@@ -130,13 +130,14 @@ CameraIntrinsics read_intrinsics(const YamlChecker& check, const YAML::Node& nod
   k.cy = check.number(check.require(node, "cy", what), what + ".cy");
   k.width = check.integer(check.require(node, "width", what), what + ".width");
   k.height = check.integer(check.require(node, "height", what), what + ".height");
-  if (k.fx <= 0) check.fail(node["fx"], what + ".fx must be > 0 pixels, got " + node["fx"].Scalar());
-  if (k.fy <= 0) check.fail(node["fy"], what + ".fy must be > 0 pixels, got " + node["fy"].Scalar());
+  if (k.fx <= 0)
+    check.fail(node["fx"], what + ".fx must be > 0 pixels, got " + node["fx"].Scalar());
+  if (k.fy <= 0)
+    check.fail(node["fy"], what + ".fy must be > 0 pixels, got " + node["fy"].Scalar());
   if (k.width <= 0)
     check.fail(node["width"], what + ".width must be > 0 pixels, got " + node["width"].Scalar());
   if (k.height <= 0)
-    check.fail(node["height"],
-               what + ".height must be > 0 pixels, got " + node["height"].Scalar());
+    check.fail(node["height"], what + ".height must be > 0 pixels, got " + node["height"].Scalar());
   return k;
 }
 
@@ -174,9 +175,10 @@ SensorInfo read_sensor(const YamlChecker& check, const std::string& name, const 
     sensor.distortion = check.numbers(node["distortion"], what + ".distortion", std::nullopt);
     const std::size_t n = sensor.distortion.size();
     if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
-      check.fail(node["distortion"], what + ".distortion must have 4, 5, 8, 12 or 14 numbers "
-                                            "(OpenCV order k1 k2 p1 p2 [k3 ...]), got " +
-                                            std::to_string(n));
+      check.fail(node["distortion"], what +
+                                         ".distortion must have 4, 5, 8, 12 or 14 numbers "
+                                         "(OpenCV order k1 k2 p1 p2 [k3 ...]), got " +
+                                         std::to_string(n));
   }
   if (node["baseline_m"]) {
     const double baseline = check.number(node["baseline_m"], what + ".baseline_m");
@@ -188,8 +190,8 @@ SensorInfo read_sensor(const YamlChecker& check, const std::string& name, const 
 
 // --- frames.csv ------------------------------------------------------------------------------
 
-const std::vector<std::string> kFrameColumns = {"frame", "t",     "cloud", "depth",
-                                                "color", "left",  "right"};
+const std::vector<std::string> kFrameColumns = {"frame", "t",    "cloud", "depth",
+                                                "color", "left", "right"};
 const std::vector<std::string> kOdometryColumns = {"x", "y", "z", "qx", "qy", "qz", "qw"};
 
 std::string trim(std::string_view text) {
@@ -249,7 +251,8 @@ std::optional<Eigen::Isometry3d> read_odometry(const CsvLine& where,
                                                const std::vector<std::string>& cells,
                                                std::size_t first) {
   std::size_t given = 0;
-  for (std::size_t i = 0; i < kOdometryColumns.size(); ++i) given += cells[first + i].empty() ? 0 : 1;
+  for (std::size_t i = 0; i < kOdometryColumns.size(); ++i)
+    given += cells[first + i].empty() ? 0 : 1;
   if (given == 0) return std::nullopt;  // this frame has no odometry
   if (given != kOdometryColumns.size())
     where.fail("odometry columns x,y,z,qx,qy,qz,qw must be all given or all empty");
@@ -367,7 +370,8 @@ std::vector<DatasetFrame> read_frames_csv(const fs::path& file, const fs::path& 
     line_of_frame[frame.frame] = line_number;
     frame.t = where.number(cells[1], "t");
     if (!frames.empty() && frame.t < frames.back().t)
-      where.fail("t = " + cells[1] + " s is earlier than the previous frame's t; time must not "
+      where.fail("t = " + cells[1] +
+                 " s is earlier than the previous frame's t; time must not "
                  "go backwards");
     for (std::size_t i = 0; i < kDatasetSensors.size(); ++i) {
       const std::string& relative = cells[2 + i];

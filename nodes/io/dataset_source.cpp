@@ -22,8 +22,7 @@ namespace {
 
 constexpr graph::Output<AnyCloud> kCloud{"cloud", "the frame's points in the sensor frame"};
 constexpr graph::Output<Pose> kSensorPose{"T_base_sensor", "cloud sensor pose in the base frame"};
-constexpr graph::Output<Pose> kOdometry{"T_world_base",
-                                        "robot pose in the world frame (odometry)"};
+constexpr graph::Output<Pose> kOdometry{"T_world_base", "robot pose in the world frame (odometry)"};
 
 constexpr const char* kExample = R"(source:
   id: dataset
@@ -51,9 +50,8 @@ class DatasetSource final : public graph::Source {
     if (frame.file.empty()) throw graph::NodeError(frame.missing_reason);
     ctx.set_packet(kCloud.name, load_pcd(frame.file, point_type_));
     ctx.set(kSensorPose, T_base_sensor_);
-    ctx.set(kOdometry, frame.T_world_base
-                           ? std::make_shared<const Pose>(Pose{*frame.T_world_base})
-                           : identity_);
+    ctx.set(kOdometry, frame.T_world_base ? std::make_shared<const Pose>(Pose{*frame.T_world_base})
+                                          : identity_);
     return true;
   }
 

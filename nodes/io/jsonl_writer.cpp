@@ -67,8 +67,9 @@ ordered_json doorway_json(const Doorway& doorway, const std::string& field) {
 ordered_json box_json(const Box& box, const std::string& field) {
   ordered_json out;
   out["class"] = box.class_name;
-  out["xyxy"] = ordered_json::array({finite(box.x0, field + ".xyxy"), finite(box.y0, field + ".xyxy"),
-                                     finite(box.x1, field + ".xyxy"), finite(box.y1, field + ".xyxy")});
+  out["xyxy"] =
+      ordered_json::array({finite(box.x0, field + ".xyxy"), finite(box.y0, field + ".xyxy"),
+                           finite(box.x1, field + ".xyxy"), finite(box.y1, field + ".xyxy")});
   out["score"] = finite(box.score, field + ".score");
   return out;
 }
@@ -122,9 +123,8 @@ CloudSummary summarize_cloud(const graph::Packet& packet) {
   });
 }
 
-std::string result_line(const graph::FrameInfo& frame, const Doors* doors,
-                        const Doorways* doorways, const Handles* handles, const Boxes* boxes,
-                        const CloudSummary* cloud) {
+std::string result_line(const graph::FrameInfo& frame, const Doors* doors, const Doorways* doorways,
+                        const Handles* handles, const Boxes* boxes, const CloudSummary* cloud) {
   ordered_json line = frame_header(frame);
   line["doors"] = array_json(doors, "doors", door_json);
   line["doorways"] = array_json(doorways, "doorways", doorway_json);
@@ -155,8 +155,8 @@ JsonlWriter::JsonlWriter(fs::path path) : path_(std::move(path)) {
   std::error_code ec;
   if (path_.has_parent_path()) fs::create_directories(path_.parent_path(), ec);
   if (ec)
-    throw graph::NodeError(path_.parent_path().string() + ": cannot create folder: " +
-                           ec.message());
+    throw graph::NodeError(path_.parent_path().string() +
+                           ": cannot create folder: " + ec.message());
   out_.open(partial_path(), std::ios::out | std::ios::trunc);
   if (!out_) throw graph::NodeError(partial_path().string() + ": cannot open for writing");
 }

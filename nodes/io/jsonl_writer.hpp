@@ -30,9 +30,8 @@ CloudSummary summarize_cloud(const graph::Packet& cloud);
 
 // One results line (no trailing newline). Null pointers give empty arrays (and no `cloud`
 // field). Throws graph::NodeError naming the field when a number is not finite.
-std::string result_line(const graph::FrameInfo& frame, const Doors* doors,
-                        const Doorways* doorways, const Handles* handles, const Boxes* boxes,
-                        const CloudSummary* cloud);
+std::string result_line(const graph::FrameInfo& frame, const Doors* doors, const Doorways* doorways,
+                        const Handles* handles, const Boxes* boxes, const CloudSummary* cloud);
 
 // The line of a failed frame: {"frame", "t", "source", "error"} and no result arrays.
 std::string failed_frame_line(const graph::FrameInfo& frame, const std::string& error);

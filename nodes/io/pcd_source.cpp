@@ -7,7 +7,7 @@
 // Outputs: cloud          Cloud   CloudXYZ | CloudXYZI | CloudXYZRGB, chosen by point_type
 //          T_base_sensor  Pose    sensor pose in the base frame (same every frame)
 // Params:  path "" (required at run time; the CLI fills it from --input), point_type xyz,
-//          sensor "" (dataset sensor, default cloud), sensor_pose [] (m, deg)
+//          sensor "" (robot-profile sensor whose pose is used), sensor_pose [] (m, deg)
 // Example:
 //   source:
 //     id: scan
@@ -34,7 +34,9 @@ class PcdSource final : public graph::Source {
  public:
   explicit PcdSource(const graph::Params& params)
       : point_type_(parse_point_type(params.get_string("point_type"))),
-        input_(resolve_cloud_input(params.get_string("path"), params.get_string("sensor"),
+        // `sensor` only selects the robot profile's pose (the loader turns it into
+        // sensor_pose); a dataset always provides its clouds as the `cloud` sensor.
+        input_(resolve_cloud_input(params.get_string("path"), "",
                                    params.get_list("sensor_pose"), InputKind::AnyCloudInput)),
         T_base_sensor_(std::make_shared<const Pose>(Pose{input_.T_base_sensor})) {}
 
@@ -75,11 +77,11 @@ graph::NodeSpec pcd_source_spec() {
       .param_enum("point_type", "xyz", kPointTypeChoices,
                   "point type to load; xyzi needs an intensity field, xyzrgb an rgb/rgba field")
       .param_string("sensor", "",
-                    "dataset sensor whose file column and pose are used (default: cloud); only "
-                    "valid for dataset folders")
+                    "name of the robot-profile sensor (pipelines/robots/*.yaml) whose pose "
+                    "becomes sensor_pose; empty: the profile's only sensor")
       .param_list("sensor_pose", std::vector<double>{}, 0, "m, deg",
                   "T_base_sensor as [x, y, z, roll_deg, pitch_deg, yaw_deg] (R = Rz Ry Rx); "
-                  "overrides sensor.yaml; empty: from the dataset, else identity")
+                  "overrides sensor.yaml; empty: from the dataset, else identity (base frame)")
       .example(kExample)
       .make_source<PcdSource>();
 }

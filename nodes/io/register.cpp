@@ -1,0 +1,17 @@
+// Registers the io family. Each spec function lives beside its node.
+#include "nodes/register_all.hpp"
+
+namespace lintel {
+namespace io {
+graph::NodeSpec pcd_source_spec();      // pcd_source.cpp
+graph::NodeSpec dataset_source_spec();  // dataset_source.cpp
+graph::NodeSpec jsonl_sink_spec();      // jsonl_sink.cpp
+}  // namespace io
+
+void register_io(graph::Registry& registry) {
+  registry.add(io::pcd_source_spec());
+  registry.add(io::dataset_source_spec());
+  registry.add(io::jsonl_sink_spec());
+}
+
+}  // namespace lintel
