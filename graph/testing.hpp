@@ -16,12 +16,24 @@
 
 namespace lintel::graph {
 
+// The value of an output packet as T; throws std::logic_error naming the port otherwise.
+template <class T>
+std::shared_ptr<const T> packet_as(const Packet& packet, const std::string& port) {
+  if (packet.type != &port_type<T>()) {
+    throw std::logic_error("output '" + port + "' holds " +
+                           std::string(packet.type ? packet.type->name : "nothing") + ", not " +
+                           std::string(port_type<T>().name));
+  }
+  return std::static_pointer_cast<const T>(packet.data);
+}
+
 // Resolves YAML params ("{leaf_m: 0.05}") against a spec; throws ConfigError on a bad one.
 Params resolve_params(const NodeSpec& spec, const std::string& params_yaml);
 
 class NodeHarness {
  public:
-  NodeHarness(const Registry& registry, const std::string& type, const std::string& params_yaml = "{}");
+  NodeHarness(const Registry& registry, const std::string& type,
+              const std::string& params_yaml = "{}");
 
   template <class T>
   NodeHarness& feed(const std::string& port, std::shared_ptr<const T> value) {
@@ -36,9 +48,7 @@ class NodeHarness {
   const Packet& output_packet(const std::string& port) const;
   template <class T>
   std::shared_ptr<const T> output(const std::string& port) const {
-    const Packet& packet = output_packet(port);
-    if (packet.type != &port_type<T>()) throw std::logic_error("output '" + port + "' is " + std::string(packet.type ? packet.type->name : "unset"));
-    return std::static_pointer_cast<const T>(packet.data);
+    return packet_as<T>(output_packet(port), port);
   }
 
  private:
@@ -50,7 +60,8 @@ class NodeHarness {
 
 class SourceHarness {
  public:
-  SourceHarness(const Registry& registry, const std::string& type, const std::string& params_yaml = "{}");
+  SourceHarness(const Registry& registry, const std::string& type,
+                const std::string& params_yaml = "{}");
   // Fills the next frame; false at the end. Throws what the source throws.
   bool next();
   const FrameInfo& frame() const { return frame_; }
@@ -58,9 +69,7 @@ class SourceHarness {
   const Packet& output_packet(const std::string& port) const;
   template <class T>
   std::shared_ptr<const T> output(const std::string& port) const {
-    const Packet& packet = output_packet(port);
-    if (packet.type != &port_type<T>()) throw std::logic_error("output '" + port + "' is " + std::string(packet.type ? packet.type->name : "unset"));
-    return std::static_pointer_cast<const T>(packet.data);
+    return packet_as<T>(output_packet(port), port);
   }
 
  private:

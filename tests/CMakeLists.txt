@@ -1,12 +1,16 @@
 include(GoogleTest)
+
+# Temporary folders, probe pipelines and file helpers shared by every test program.
+add_library(lintel_test_support STATIC helpers.cpp)
+target_link_libraries(lintel_test_support PUBLIC lintel_graph PRIVATE lintel_warnings)
+
 add_executable(lintel_tests
-  test_framework_helpers.cpp
   test_loader.cpp
   test_validator.cpp
   test_executor.cpp
   test_cli.cpp)
-target_link_libraries(lintel_tests PRIVATE lintel_graph lintel_warnings nlohmann_json::nlohmann_json
-                                           GTest::gtest_main)
+target_link_libraries(lintel_tests PRIVATE lintel_test_support lintel_graph lintel_warnings
+                                           nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(lintel_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 LINTEL_BINARY="$<TARGET_FILE:lintel>")
 add_dependencies(lintel_tests lintel)

@@ -1,8 +1,10 @@
-// Shared helpers for the framework tests: temporary files and pipelines of probe nodes.
+// Shared test helpers (library lintel_test_support): temporary folders and pipelines of
+// probe nodes. Used by the framework tests and the node tests.
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "graph/executor.hpp"
 #include "graph/registry.hpp"
@@ -18,11 +20,14 @@ class TempDir {
   TempDir& operator=(const TempDir&) = delete;
   const std::filesystem::path& path() const { return path_; }
   // Writes `text` to path()/name (creating folders) and returns the full path.
-  std::string write(const std::string& name, const std::string& text) const;
+  std::filesystem::path write(const std::string& name, const std::string& text) const;
 
  private:
   std::filesystem::path path_;
 };
+
+std::string read_text(const std::filesystem::path& file);
+std::vector<std::string> read_lines(const std::filesystem::path& file);
 
 // A registry holding only the probe nodes.
 const graph::Registry& probe_registry();

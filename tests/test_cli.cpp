@@ -18,13 +18,6 @@ struct CliResult {
   std::string err;
 };
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 CliResult lintel(const TempDir& dir, const std::string& args) {
   const fs::path out = dir.path() / "stdout.txt";
   const fs::path err = dir.path() / "stderr.txt";
@@ -33,8 +26,8 @@ CliResult lintel(const TempDir& dir, const std::string& args) {
   const int status = std::system(command.c_str());
   CliResult result;
   result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = read_file(out);
-  result.err = read_file(err);
+  result.out = read_text(out);
+  result.err = read_text(err);
   return result;
 }
 
@@ -133,7 +126,7 @@ TEST(Cli, SameResultsWithOneAndTwoThreads) {
                                         output.string() + " --quiet --max-in-flight 3 --threads " +
                                         std::to_string(threads));
     ASSERT_EQ(result.code, 0) << result.err;
-    texts.push_back(read_file(output));
+    texts.push_back(read_text(output));
   }
   EXPECT_FALSE(texts[0].empty());
   EXPECT_EQ(texts[0], texts[1]);
@@ -257,7 +250,7 @@ TEST(Cli, NodeReferenceInDocsIsCurrent) {
   TempDir dir;
   const auto result = lintel(dir, "nodes --markdown");
   ASSERT_EQ(result.code, 0);
-  EXPECT_EQ(result.out, read_file(fs::path(LINTEL_SOURCE_DIR) / "docs" / "nodes.md"))
+  EXPECT_EQ(result.out, read_text(fs::path(LINTEL_SOURCE_DIR) / "docs" / "nodes.md"))
       << "docs/nodes.md is stale: run ./build/lintel nodes --markdown -o docs/nodes.md";
 }
 

@@ -116,4 +116,15 @@ CloudInput resolve_cloud_input(const std::string& path, const std::string& senso
   return input;
 }
 
+const CloudFrame* CloudFrameReader::next(graph::SourceContext& ctx, std::string_view cloud_port) {
+  if (next_index_ >= input_.frames.size()) return nullptr;
+  const CloudFrame& frame = input_.frames[next_index_++];
+  ctx.frame().frame = frame.frame;
+  ctx.frame().t = frame.t;
+  ctx.frame().source = frame.source;
+  if (frame.file.empty()) throw graph::NodeError(frame.missing_reason);
+  ctx.set_packet(cloud_port, load_pcd(frame.file, point_type_));
+  return &frame;
+}
+
 }  // namespace lintel::io

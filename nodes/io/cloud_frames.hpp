@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "graph/node.hpp"
+#include "nodes/io/pcd_load.hpp"
+
 namespace lintel::io {
 
 struct CloudFrame {
@@ -35,5 +38,24 @@ enum class InputKind { AnyCloudInput, DatasetOnly };
 // Throws std::runtime_error subclasses with messages naming the path.
 CloudInput resolve_cloud_input(const std::string& path, const std::string& sensor,
                                const std::vector<double>& sensor_pose, InputKind kind);
+
+// Steps a source through the frames of a CloudInput.
+class CloudFrameReader {
+ public:
+  CloudFrameReader(CloudInput input, PointType point_type)
+      : input_(std::move(input)), point_type_(point_type) {}
+  const CloudInput& input() const { return input_; }
+  std::size_t size() const { return input_.frames.size(); }
+
+  // Fills the frame's FrameInfo and sets `cloud_port`; nullptr at the end. It advances
+  // before loading, so a missing or corrupt file fails (throws for) only its own frame
+  // and the next call moves on.
+  const CloudFrame* next(graph::SourceContext& ctx, std::string_view cloud_port);
+
+ private:
+  CloudInput input_;
+  PointType point_type_;
+  std::size_t next_index_ = 0;
+};
 
 }  // namespace lintel::io

@@ -33,34 +33,28 @@ constexpr const char* kExample = R"(source:
 class DatasetSource final : public graph::Source {
  public:
   explicit DatasetSource(const graph::Params& params)
-      : point_type_(parse_point_type(params.get_string("point_type"))),
-        input_(resolve_cloud_input(params.get_string("path"), "cloud",
-                                   params.get_list("sensor_pose"), InputKind::DatasetOnly)),
-        T_base_sensor_(std::make_shared<const Pose>(Pose{input_.T_base_sensor})),
+      : reader_(resolve_cloud_input(params.get_string("path"), "cloud",
+                                    params.get_list("sensor_pose"), InputKind::DatasetOnly),
+                parse_point_type(params.get_string("point_type"))),
+        T_base_sensor_(std::make_shared<const Pose>(Pose{reader_.input().T_base_sensor})),
         identity_(std::make_shared<const Pose>()) {}
 
-  std::optional<std::size_t> size() const override { return input_.frames.size(); }
+  std::optional<std::size_t> size() const override { return reader_.size(); }
 
   bool next(graph::SourceContext& ctx) override {
-    if (next_index_ >= input_.frames.size()) return false;
-    const CloudFrame& frame = input_.frames[next_index_++];  // advance before anything throws
-    ctx.frame().frame = frame.frame;
-    ctx.frame().t = frame.t;
-    ctx.frame().source = frame.source;
-    if (frame.file.empty()) throw graph::NodeError(frame.missing_reason);
-    ctx.set_packet(kCloud.name, load_pcd(frame.file, point_type_));
+    const CloudFrame* frame = reader_.next(ctx, kCloud.name);
+    if (frame == nullptr) return false;
     ctx.set(kSensorPose, T_base_sensor_);
-    ctx.set(kOdometry, frame.T_world_base ? std::make_shared<const Pose>(Pose{*frame.T_world_base})
-                                          : identity_);
+    ctx.set(kOdometry, frame->T_world_base
+                           ? std::make_shared<const Pose>(Pose{*frame->T_world_base})
+                           : identity_);
     return true;
   }
 
  private:
-  PointType point_type_;
-  CloudInput input_;
+  CloudFrameReader reader_;
   std::shared_ptr<const Pose> T_base_sensor_;
   std::shared_ptr<const Pose> identity_;
-  std::size_t next_index_ = 0;
 };
 
 }  // namespace

@@ -33,34 +33,24 @@ constexpr const char* kExample = R"(source:
 class PcdSource final : public graph::Source {
  public:
   explicit PcdSource(const graph::Params& params)
-      : point_type_(parse_point_type(params.get_string("point_type"))),
-        // `sensor` only selects the robot profile's pose (the loader turns it into
-        // sensor_pose); a dataset always provides its clouds as the `cloud` sensor.
-        input_(resolve_cloud_input(params.get_string("path"), "",
-                                   params.get_list("sensor_pose"), InputKind::AnyCloudInput)),
-        T_base_sensor_(std::make_shared<const Pose>(Pose{input_.T_base_sensor})) {}
+      // `sensor` only selects the robot profile's pose (the loader turns it into
+      // sensor_pose); a dataset always provides its clouds as the `cloud` sensor.
+      : reader_(resolve_cloud_input(params.get_string("path"), "", params.get_list("sensor_pose"),
+                                    InputKind::AnyCloudInput),
+                parse_point_type(params.get_string("point_type"))),
+        T_base_sensor_(std::make_shared<const Pose>(Pose{reader_.input().T_base_sensor})) {}
 
-  std::optional<std::size_t> size() const override { return input_.frames.size(); }
+  std::optional<std::size_t> size() const override { return reader_.size(); }
 
   bool next(graph::SourceContext& ctx) override {
-    if (next_index_ >= input_.frames.size()) return false;
-    // Advance first: if this frame's file is corrupt, only this frame fails and the
-    // next call moves on to the following file.
-    const CloudFrame& frame = input_.frames[next_index_++];
-    ctx.frame().frame = frame.frame;
-    ctx.frame().t = frame.t;
-    ctx.frame().source = frame.source;
-    if (frame.file.empty()) throw graph::NodeError(frame.missing_reason);
-    ctx.set_packet(kCloud.name, load_pcd(frame.file, point_type_));
+    if (reader_.next(ctx, kCloud.name) == nullptr) return false;
     ctx.set(kSensorPose, T_base_sensor_);
     return true;
   }
 
  private:
-  PointType point_type_;
-  CloudInput input_;
+  CloudFrameReader reader_;
   std::shared_ptr<const Pose> T_base_sensor_;
-  std::size_t next_index_ = 0;
 };
 
 }  // namespace

@@ -8,7 +8,7 @@ add_executable(lintel_node_tests
 target_include_directories(lintel_node_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(lintel_node_tests PRIVATE ${PCL_DEFINITIONS}
                                                      LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(lintel_node_tests PRIVATE lintel_nodes lintel_graph GTest::gtest_main
+target_link_libraries(lintel_node_tests PRIVATE lintel_nodes lintel_test_support lintel_graph GTest::gtest_main
                                                 ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} nlohmann_json::nlohmann_json
                                                 lintel_warnings)
 gtest_discover_tests(lintel_node_tests DISCOVERY_TIMEOUT 60)

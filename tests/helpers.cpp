@@ -1,7 +1,9 @@
-#include <gtest/gtest.h>
-
 #include <atomic>
+#include <unistd.h>
+
 #include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 #include "tests/helpers.hpp"
 
@@ -22,11 +24,26 @@ TempDir::~TempDir() {
   fs::remove_all(path_, ignored);
 }
 
-std::string TempDir::write(const std::string& name, const std::string& text) const {
+fs::path TempDir::write(const std::string& name, const std::string& text) const {
   const fs::path file = path_ / name;
   fs::create_directories(file.parent_path());
-  std::ofstream(file) << text;
-  return file.string();
+  std::ofstream(file, std::ios::binary) << text;
+  return file;
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> read_lines(const fs::path& file) {
+  std::istringstream in(read_text(file));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 const graph::Registry& probe_registry() {
