@@ -145,7 +145,8 @@ void print_results_preview(const std::string& path) {
 int run(const graph::Registry& registry, const RunArgs& args) {
   graph::Diagnostics early;
   std::vector<graph::Override> app;
-  app.push_back({"", "path", YAML::Node(args.input), graph::Loc{"--input", 0, 0}});
+  if (!args.input.empty())
+    app.push_back({"", "path", YAML::Node(args.input), graph::Loc{"--input", 0, 0}});
   if (!args.sensor_pose.empty()) {
     YAML::Node list(YAML::NodeType::Sequence);
     for (double v : parse_pose(args.sensor_pose, early)) list.push_back(v);

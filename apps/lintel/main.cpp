@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run a pipeline over a file, a folder or a dataset");
   add_pipeline_options(*run, run_args.pipeline, /*required=*/false);
   run->add_option("-i,--input", run_args.input,
-                  "a file, a folder of files, or a dataset folder (docs/formats.md)")
-      ->required();
+                  "a file, a folder of files, or a dataset folder (docs/formats.md); becomes "
+                  "the source's `path` parameter");
   run->add_option("-o,--output", run_args.output, "results file (JSON Lines, docs/formats.md)");
   run->add_option("--sensor-pose", run_args.sensor_pose,
                   "sensor pose in the base frame: x,y,z,roll_deg,pitch_deg,yaw_deg "
