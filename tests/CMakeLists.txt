@@ -17,3 +17,5 @@ add_dependencies(lintel_tests lintel)
 gtest_discover_tests(lintel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_subdirectory(nodes)
+add_subdirectory(sim)
+add_subdirectory(groundtruth)

@@ -1,0 +1,1 @@
+# Evaluation library (lintel_groundtruth): filled in by the evaluation work.

@@ -1,0 +1,1 @@
+# Simulator library (lintel_sim): filled in by the simulator work.
