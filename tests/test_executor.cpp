@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numeric>
+#include <thread>
 
 #include "graph/probe.hpp"
 #include "tests/helpers.hpp"
@@ -130,6 +131,32 @@ nodes:
   // Frames after the failure are discarded, including those already in flight.
   ASSERT_LE(run.seqs.size(), 3u);
   for (std::size_t i = 0; i < run.seqs.size(); ++i) EXPECT_EQ(run.seqs[i], i);
+}
+
+TEST(Executor, RequestStopDrainsAndReportsAnIncompleteRun) {
+  TempDir dir;
+  const auto plan = plan_of(dir, R"(source: {type: probe.counter, params: {count: 1000000}}
+nodes:
+  - {id: slow, type: probe.slow, params: {delay_us: 200}, inputs: {value: source.value}}
+  - {id: sink, type: probe.collect, params: {name: stopped}, inputs: {value: slow.value}}
+)");
+  graph::Executor executor(plan, {});
+  std::thread stopper([&executor] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    executor.request_stop();  // what lintel's SIGINT handler calls
+  });
+  const auto report = executor.run();
+  stopper.join();
+  EXPECT_TRUE(report.interrupted);
+  EXPECT_FALSE(report.complete());
+  EXPECT_FALSE(report.ok());
+  EXPECT_EQ(report.failed_frames, 0u);
+  const auto run = graph::collected("stopped");
+  EXPECT_GT(run.seqs.size(), 0u);
+  EXPECT_LT(run.seqs.size(), 1000000u);
+  EXPECT_EQ(run.seqs, iota_seqs(run.seqs.size()));  // every admitted frame finished, in order
+  EXPECT_TRUE(run.finished);
+  EXPECT_FALSE(run.complete);  // sinks are told not to commit
 }
 
 TEST(Executor, FanOutAndJoinMatchFramesAndAreDeterministicAcrossThreadCounts) {
