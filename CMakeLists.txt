@@ -28,8 +28,13 @@ if(LINTEL_WERROR)
   target_compile_options(lintel_warnings INTERFACE -Werror)
 endif()
 if(LINTEL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # UB aborts the test instead of printing and going on. The vptr check is off: oneTBB
+  # 2021.8's flow-graph tasks downcast `this` after running their own destructor
+  # (_flow_graph_impl.h, destruct_and_deallocate), which that check reports on every task.
+  set(LINTEL_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr
+                            -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${LINTEL_SANITIZE_FLAGS})
+  add_link_options(${LINTEL_SANITIZE_FLAGS})
 endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
