@@ -163,7 +163,7 @@ class ProcessContext {
   std::shared_ptr<const T> get(const Input<T>& port) const {
     const Packet* packet = inputs_[input_index(port.name)];
     if (packet == nullptr || !packet->data) return nullptr;
-    if (!port_type<T>().accepts(*packet->type) && packet->type != &port_type<T>()) {
+    if (!port_type<T>().accepts(*packet->type)) {
       throw NodeError("input '" + std::string(port.name) + "' holds " +
                       std::string(packet->type->name) + ", not " +
                       std::string(port_type<T>().name));
