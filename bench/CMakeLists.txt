@@ -1,3 +1,8 @@
 add_executable(bench_graph bench_graph.cpp)
 target_link_libraries(bench_graph PRIVATE lintel_graph lintel_warnings benchmark::benchmark)
 set_target_properties(bench_graph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(bench_sim bench_sim.cpp)
+target_compile_definitions(bench_sim PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_sim PRIVATE lintel_sim lintel_warnings benchmark::benchmark TBB::tbb)
+set_target_properties(bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -8,13 +8,14 @@ doc: Transforms a cloud into the base frame, crops it and voxel-downsamples it.
 vars:
   leaf_m: 0.02
   range_m: 6.0
+  point_type: xyz   # xyzi keeps laser intensity (the tilting-laser profile sets it)
 max_in_flight: 8
 on_error: skip
 source:
   id: input
   type: io.pcd_source
   params:
-    point_type: xyzi
+    point_type: ${point_type}
 nodes:
   - id: to_base
     type: cloud.transform

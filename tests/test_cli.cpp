@@ -226,7 +226,7 @@ TEST(Cli, GraphWritesDotWithPortTypes) {
   ASSERT_EQ(result.code, 0) << result.err;
   EXPECT_NE(result.out.find("digraph"), std::string::npos);
   EXPECT_NE(result.out.find("\"input\" -> \"to_base\" [label=\"T_base_sensor -> transform : Pose\"]"), std::string::npos) << result.out;
-  EXPECT_NE(result.out.find("\"crop\" -> \"voxel\" [label=\"cloud -> cloud : CloudXYZI\"]"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("\"crop\" -> \"voxel\" [label=\"cloud -> cloud : CloudXYZ\"]"), std::string::npos) << result.out;
 }
 
 TEST(Cli, NodesListsEveryTypeAndVersionAndHelpWork) {

@@ -33,7 +33,33 @@ struct RunArgs {
   std::string on_error;
 };
 
+struct SimArgs {
+  std::string scenario;
+  std::string out;
+  std::optional<int> frames;
+  std::uint64_t seed = 1;
+  bool quiet = false;
+};
+
+struct EvalArgs {
+  std::string gt;
+  std::string pred;
+  std::string report_dir;
+  double iou = 0.5;
+};
+
+struct ConvertArgs {
+  std::string kind;  // images | depth
+  std::string input;
+  std::string out;
+  std::string intrinsics;
+  std::string poses;
+};
+
 int run(const graph::Registry& registry, const RunArgs& args);
+int sim(const SimArgs& args);
+int eval(const EvalArgs& args);
+int convert(const ConvertArgs& args);
 int validate(const graph::Registry& registry, const PipelineArgs& args);
 int graph_dot(const graph::Registry& registry, const PipelineArgs& args, const std::string& output);
 int nodes(const graph::Registry& registry, bool markdown, const std::string& output);

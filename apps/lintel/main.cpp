@@ -62,6 +62,36 @@ int main(int argc, char** argv) {
   nodes->add_flag("--markdown", markdown, "the full reference as Markdown (docs/nodes.md)");
   nodes->add_option("-o,--output", nodes_output, "write to this file instead of stdout");
 
+  cli::SimArgs sim_args;
+  CLI::App* sim = app.add_subcommand("sim", "simulate a scenario into a dataset folder with ground truth");
+  sim->add_option("scenario", sim_args.scenario, "scenario YAML (sim/scenarios/)")->required();
+  sim->add_option("--out", sim_args.out, "dataset folder to write")->required();
+  sim->add_option("--frames", sim_args.frames, "number of frames (default: the scenario's)")
+      ->check(CLI::Range(1, 1000000));
+  sim->add_option("--seed", sim_args.seed, "noise seed; the same seed gives the same dataset");
+  sim->add_flag("-q,--quiet", sim_args.quiet, "no progress line");
+
+  cli::EvalArgs eval_args;
+  CLI::App* eval = app.add_subcommand("eval", "score results against ground truth (the papers' tables)");
+  eval->add_option("--gt", eval_args.gt,
+                   "dataset folder with groundtruth.json, or an image folder with YOLO labels")
+      ->required();
+  eval->add_option("--pred", eval_args.pred, "results file (JSON Lines)")->required();
+  eval->add_option("--report", eval_args.report_dir, "write report.md, report.json and SVG plots here");
+  eval->add_option("--iou", eval_args.iou, "IoU threshold for image boxes")->check(CLI::Range(0.05, 1.0));
+
+  cli::ConvertArgs convert_args;
+  CLI::App* convert = app.add_subcommand("convert", "turn recordings into a dataset folder");
+  convert->add_option("kind", convert_args.kind, "images (+ YOLO labels) or depth")
+      ->required()
+      ->check(CLI::IsMember({"images", "depth"}));
+  convert->add_option("input", convert_args.input, "folder of images or depth images")->required();
+  convert->add_option("--out", convert_args.out, "dataset folder to write")->required();
+  convert->add_option("--intrinsics", convert_args.intrinsics,
+                      "YAML with fx, fy, cx, cy, width, height (required for depth)");
+  convert->add_option("--poses", convert_args.poses,
+                      "CSV frame,t,x,y,z,qx,qy,qz,qw of T_world_camera (depth)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -76,6 +106,15 @@ int main(int argc, char** argv) {
     if (*validate) return cli::validate(registry, validate_args);
     if (*graph) return cli::graph_dot(registry, graph_args, graph_output);
     if (*nodes) return cli::nodes(registry, markdown, nodes_output);
+    if (*sim) return cli::sim(sim_args);
+    if (*eval) return cli::eval(eval_args);
+    if (*convert) {
+      if (convert_args.kind == "depth" && (convert_args.intrinsics.empty() || convert_args.poses.empty())) {
+        std::cerr << "lintel convert depth: give --intrinsics FILE and --poses FILE\n";
+        return cli::kExitConfig;
+      }
+      return cli::convert(convert_args);
+    }
   } catch (const std::exception& e) {
     std::cerr << "lintel: error: " << e.what() << "\n";
     return cli::kExitProcessing;

@@ -7,5 +7,7 @@ doc: Tilting 2D laser at 1.2 m, level, facing forward.
 pipeline: ../cloud_preprocess.yaml
 sensors:
   tilting_laser: {xyz: [0.0, 0.0, 1.2], rpy_deg: [0, 0, 0]}
+vars:
+  point_type: xyzi
 set:
   voxel.leaf_m: 0.02

@@ -1,1 +1,16 @@
-# Evaluation tests.
+# Evaluation and converter tests (lintel_groundtruth) with hand-made ground truth, plus real
+# DoorDetect images from ../shared/data.
+add_executable(lintel_groundtruth_tests
+  gt_test_support.cpp
+  test_doorway_eval.cpp
+  test_door_eval.cpp
+  test_box_eval.cpp
+  test_eval_errors.cpp
+  test_convert.cpp
+  test_report.cpp)
+target_include_directories(lintel_groundtruth_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(lintel_groundtruth_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(lintel_groundtruth_tests PRIVATE lintel_groundtruth lintel_nodes
+                      lintel_test_support nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+                      GTest::gtest_main lintel_warnings)
+gtest_discover_tests(lintel_groundtruth_tests DISCOVERY_TIMEOUT 60)

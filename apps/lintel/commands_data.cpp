@@ -1,0 +1,74 @@
+// Data subcommands: `lintel sim` (simulated datasets with ground truth), `lintel eval`
+// (score results against ground truth) and `lintel convert` (recordings -> dataset folders).
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "apps/lintel/commands.hpp"
+#include "groundtruth/convert.hpp"
+#include "groundtruth/eval.hpp"
+#include "sim/simulate.hpp"
+
+namespace lintel::cli {
+
+int sim(const SimArgs& args) {
+  sim::SimOptions options;
+  options.frames = args.frames;
+  options.seed = args.seed;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (!args.quiet) {
+    options.on_progress = [tty](int done, int total) {
+      if (!tty && done != total && done % 50 != 0) return;
+      std::cerr << (tty ? "\r" : "") << "lintel sim: frame " << done << "/" << total
+                << (tty ? "   " : "\n") << std::flush;
+    };
+  }
+  try {
+    const sim::SimSummary summary = sim::simulate(args.scenario, args.out, options);
+    if (!args.quiet && tty) std::cerr << "\n";
+    std::cout << "lintel sim: " << summary.scenario << ": " << summary.frames << " frames (";
+    for (std::size_t i = 0; i < summary.sensors.size(); ++i)
+      std::cout << (i ? ", " : "") << summary.sensors[i];
+    std::cout << ") written to " << args.out << "\n";
+    return kExitOk;
+  } catch (const sim::SimError& e) {
+    std::cerr << "lintel sim: error: " << e.what() << "\n";
+    return kExitConfig;
+  }
+}
+
+int eval(const EvalArgs& args) {
+  groundtruth::EvalOptions options;
+  options.report_dir = args.report_dir;
+  options.iou_threshold = args.iou;
+  try {
+    const groundtruth::EvalResult result = groundtruth::evaluate(args.gt, args.pred, options);
+    for (const auto& warning : result.warnings) std::cerr << "lintel eval: warning: " << warning << "\n";
+    std::cout << result.markdown;
+    if (!args.report_dir.empty())
+      std::cerr << "lintel eval: report written to " << args.report_dir << "\n";
+    return kExitOk;
+  } catch (const groundtruth::EvalError& e) {
+    std::cerr << "lintel eval: error: " << e.what() << "\n";
+    return kExitConfig;
+  }
+}
+
+int convert(const ConvertArgs& args) {
+  try {
+    int frames = 0;
+    if (args.kind == "images") {
+      frames = groundtruth::convert_image_folder(args.input, args.out, args.intrinsics);
+    } else {
+      frames = groundtruth::convert_depth_folder(args.input, args.intrinsics, args.poses, args.out);
+    }
+    std::cout << "lintel convert: " << frames << " frames written to " << args.out << "\n";
+    return kExitOk;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "lintel convert: error: " << e.what() << "\n";
+    return kExitConfig;
+  }
+}
+
+}  // namespace lintel::cli

@@ -1,0 +1,201 @@
+#include "groundtruth/convert_common.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include "groundtruth/convert.hpp"
+#include "nodes/io/dataset.hpp"
+
+namespace lintel::groundtruth {
+namespace fs = std::filesystem;
+
+namespace {
+
+class Checker {
+ public:
+  explicit Checker(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
+    std::string where = file_;
+    if (node.Mark().line >= 0) {
+      where += ':';
+      where += std::to_string(node.Mark().line + 1);
+    }
+    where += ": ";
+    where += message;
+    throw ConvertError(where);
+  }
+  double number(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) fail(node, what + " must be a number");
+    double value = 0;
+    const std::string& text = node.Scalar();
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+      fail(node, what + " must be a number, not '" + text + "'");
+    return value;
+  }
+  std::array<double, 3> triple(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsSequence() || node.size() != 3) fail(node, what + " must be a list of 3 numbers");
+    return {number(node[0], what), number(node[1], what), number(node[2], what)};
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+Eigen::Isometry3d ConvertCamera::T_base_sensor() const {
+  constexpr double kDeg = M_PI / 180.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(rpy_deg[2] * kDeg, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy_deg[1] * kDeg, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy_deg[0] * kDeg, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  return T;
+}
+
+ConvertCamera read_convert_intrinsics(const fs::path& file) {
+  if (!fs::is_regular_file(file)) throw ConvertError(file.string() + ": no such intrinsics file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw ConvertError(file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  const Checker check(file.string());
+  if (!root.IsMap()) check.fail(root, "must be a mapping of fx, fy, cx, cy, ...");
+  const std::set<std::string> camera_keys = {"fx", "fy", "cx", "cy", "width", "height"};
+  const std::set<std::string> other_keys = {"intrinsics", "distortion", "depth_scale",
+                                            "T_base_sensor", "frame"};
+  const bool nested = static_cast<bool>(root["intrinsics"]);
+  const YAML::Node camera = nested ? root["intrinsics"] : root;
+  auto only_keys = [&](const YAML::Node& map, std::set<std::string> allowed) {
+    std::string names;
+    for (const auto& name : allowed) names += (names.empty() ? "" : ", ") + name;
+    for (auto it = map.begin(); it != map.end(); ++it)
+      if (allowed.count(it->first.Scalar()) == 0)
+        check.fail(it->first, "unknown key '" + it->first.Scalar() + "' (allowed: " + names + ")");
+  };
+  if (nested) {
+    if (!camera.IsMap()) check.fail(camera, "intrinsics must be a mapping of fx, fy, cx, cy, ...");
+    only_keys(root, other_keys);
+    only_keys(camera, camera_keys);
+  } else {
+    std::set<std::string> allowed = camera_keys;
+    for (const auto& key : other_keys)
+      if (key != "intrinsics") allowed.insert(key);
+    only_keys(root, allowed);
+  }
+  ConvertCamera out;
+  double* values[4] = {&out.fx, &out.fy, &out.cx, &out.cy};
+  const char* names[4] = {"fx", "fy", "cx", "cy"};
+  for (int i = 0; i < 4; ++i) {
+    if (!camera[names[i]]) check.fail(camera, std::string("is missing '") + names[i] + "'");
+    *values[i] = check.number(camera[names[i]], names[i]);
+  }
+  if (out.fx <= 0 || out.fy <= 0) check.fail(camera, "fx and fy must be > 0");
+  for (const char* key : {"width", "height"}) {
+    if (!camera[key]) continue;
+    const double v = check.number(camera[key], key);
+    if (v < 1 || v != std::floor(v)) check.fail(camera[key], std::string(key) + " must be an integer > 0");
+    (std::string(key) == "width" ? out.width : out.height) = static_cast<int>(v);
+  }
+  if ((out.width == 0) != (out.height == 0)) check.fail(camera, "give both width and height, or neither");
+  if (const YAML::Node d = root["distortion"]) {
+    if (!d.IsSequence()) check.fail(d, "distortion must be a list of numbers");
+    for (const auto& value : d) out.distortion.push_back(check.number(value, "distortion"));
+    const std::set<std::size_t> sizes = {4, 5, 8, 12, 14};
+    if (!sizes.count(out.distortion.size())) check.fail(d, "distortion needs 4, 5, 8, 12 or 14 numbers");
+  }
+  if (const YAML::Node s = root["depth_scale"]) {
+    out.depth_scale = check.number(s, "depth_scale");
+    if (*out.depth_scale <= 0) check.fail(s, "depth_scale must be > 0");
+  }
+  if (const YAML::Node pose = root["T_base_sensor"]) {
+    if (!pose.IsMap() || !pose["xyz"] || !pose["rpy_deg"] || pose.size() != 2)
+      check.fail(pose, "T_base_sensor must be {xyz: [x, y, z], rpy_deg: [r, p, y]}");
+    out.xyz = check.triple(pose["xyz"], "T_base_sensor.xyz");
+    out.rpy_deg = check.triple(pose["rpy_deg"], "T_base_sensor.rpy_deg");
+  }
+  if (const YAML::Node frame = root["frame"]) out.frame = frame.Scalar();
+  return out;
+}
+
+PartialFolder::PartialFolder(fs::path out_dir) : out_(std::move(out_dir)) {
+  while (!out_.empty() && out_.filename().empty()) out_ = out_.parent_path();  // trailing '/'
+  if (out_.empty()) throw ConvertError("the output folder name is empty");
+  if (fs::exists(out_))
+    throw ConvertError(out_.string() + ": already exists; remove it or choose another output folder");
+  partial_ = out_;
+  partial_ += ".partial";
+  std::error_code ec;
+  fs::remove_all(partial_, ec);
+  fs::create_directories(partial_, ec);
+  if (ec) throw ConvertError(partial_.string() + ": cannot create: " + ec.message());
+}
+
+PartialFolder::~PartialFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(partial_, ec);
+}
+
+void PartialFolder::commit() {
+  try {
+    io::read_dataset(partial_);
+  } catch (const io::DatasetError& e) {
+    throw ConvertError(std::string("the converted dataset does not read back: ") + e.what());
+  }
+  std::error_code ec;
+  fs::rename(partial_, out_, ec);
+  if (ec) throw ConvertError(out_.string() + ": cannot rename from .partial: " + ec.message());
+  committed_ = true;
+}
+
+std::string format_number(double value) {
+  char text[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, value);
+    if (std::stod(text) == value) break;
+  }
+  return text;
+}
+
+std::string frame_file_name(std::int64_t frame, const std::string& extension) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%06lld", static_cast<long long>(frame));
+  return text + extension;
+}
+
+void write_sensor_yaml(const fs::path& file, const std::string& sensor, const std::string& frame_name,
+                       const ConvertCamera& camera, const std::string& description) {
+  std::string y = "format: lintel-dataset\nversion: 1\ndescription: \"";
+  y += description;
+  y += "\"\nsensors:\n  " + sensor + ":\n    frame: " + frame_name + "\n";
+  y += "    T_base_sensor: {xyz: [" + format_number(camera.xyz[0]) + ", " +
+       format_number(camera.xyz[1]) + ", " + format_number(camera.xyz[2]) + "], rpy_deg: [" +
+       format_number(camera.rpy_deg[0]) + ", " + format_number(camera.rpy_deg[1]) + ", " +
+       format_number(camera.rpy_deg[2]) + "]}\n";
+  y += "    intrinsics: {fx: " + format_number(camera.fx) + ", fy: " + format_number(camera.fy) +
+       ", cx: " + format_number(camera.cx) + ", cy: " + format_number(camera.cy) +
+       ", width: " + std::to_string(camera.width) + ", height: " + std::to_string(camera.height) +
+       "}\n";
+  if (!camera.distortion.empty()) {
+    y += "    distortion: [";
+    for (std::size_t i = 0; i < camera.distortion.size(); ++i)
+      y += (i ? ", " : "") + format_number(camera.distortion[i]);
+    y += "]\n";
+  }
+  if (camera.depth_scale) y += "    depth_scale: " + format_number(*camera.depth_scale) + "\n";
+  std::ofstream out(file);
+  out << y;
+  if (!out) throw ConvertError(file.string() + ": cannot write");
+}
+
+}  // namespace lintel::groundtruth

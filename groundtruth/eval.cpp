@@ -1,0 +1,291 @@
+// evaluate(): reads the ground truth and the results, pairs frames (moving base-frame results
+// into the world with the true T_world_base), runs the metrics that apply and assembles the
+// Markdown / JSON report (plots in report_plots.cpp).
+#include "groundtruth/eval.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "groundtruth/box_eval.hpp"
+#include "groundtruth/door_eval.hpp"
+#include "groundtruth/doorway_eval.hpp"
+#include "groundtruth/report.hpp"
+#include "groundtruth/report_plots.hpp"
+#include "nodes/io/dataset.hpp"
+
+namespace lintel::groundtruth {
+namespace fs = std::filesystem;
+
+namespace {
+
+void check_options(const EvalOptions& o) {
+  auto positive = [](double value, const char* name) {
+    if (!(value > 0)) throw EvalError(std::string("option ") + name + " must be > 0");
+  };
+  if (!(o.iou_threshold > 0 && o.iou_threshold <= 1))
+    throw EvalError("option iou_threshold must be within (0, 1]");
+  positive(o.doorway_center_tolerance_m, "doorway_center_tolerance_m");
+  positive(o.doorway_normal_tolerance_deg, "doorway_normal_tolerance_deg");
+  positive(o.door_center_tolerance_m, "door_center_tolerance_m");
+  positive(o.door_width_tolerance_m, "door_width_tolerance_m");
+  positive(o.door_normal_tolerance_deg, "door_normal_tolerance_deg");
+  positive(o.handle_vertical_tolerance_m, "handle_vertical_tolerance_m");
+  positive(o.handle_lateral_tolerance_m, "handle_lateral_tolerance_m");
+  positive(o.handle_search_radius_m, "handle_search_radius_m");
+  positive(o.offset_bin_deg, "offset_bin_deg");
+  positive(o.distance_bin_m, "distance_bin_m");
+  if (!(o.min_visible >= 0 && o.min_visible <= 1))
+    throw EvalError("option min_visible must be within 0..1");
+}
+
+std::string list_some(const std::vector<std::int64_t>& frames) {
+  std::string out;
+  for (std::size_t i = 0; i < frames.size() && i < 10; ++i)
+    out += (i ? ", " : "") + std::to_string(frames[i]);
+  if (frames.size() > 10) out += ", ...";
+  return out;
+}
+
+void warn_failed(const Predictions& predictions, std::vector<std::string>& warnings) {
+  for (const PredictedFrame& frame : predictions.frames)
+    if (frame.error)
+      warnings.push_back(predictions.where(frame) + ": frame " + std::to_string(frame.frame) +
+                         " failed and counts as a frame with no detections: " + *frame.error);
+}
+
+io::Dataset read_dataset_checked(const fs::path& folder) {
+  try {
+    return io::read_dataset(folder);
+  } catch (const io::DatasetError& e) {
+    throw EvalError(e.what());
+  }
+}
+
+// The frames.csv column (sensor) whose file the source names, or "" when it names none.
+std::string source_sensor(const io::DatasetFrame& row, const std::string& source) {
+  if (source == "frames.csv:" + std::to_string(row.csv_line)) return "?";
+  const std::string normal = fs::path(source).lexically_normal().generic_string();
+  for (std::size_t i = 0; i < io::kDatasetSensors.size(); ++i) {
+    const std::string& file = row.files[i];
+    if (file.empty()) continue;
+    if (fs::path(file).lexically_normal().generic_string() == normal ||
+        fs::path(file).filename().string() == normal)
+      return io::kDatasetSensors[i];
+  }
+  return "";
+}
+
+std::string choose_sensor(const GroundTruth& gt, const EvalOptions& options,
+                          const std::map<std::string, int>& source_sensors,
+                          std::vector<std::string>& warnings) {
+  std::set<std::string> known;
+  for (const TruthFrame& f : gt.frames)
+    for (const auto& [name, pose] : f.T_world_sensor) known.insert(name);
+  if (!options.sensor.empty()) {
+    if (known.count(options.sensor) == 0)
+      throw EvalError(gt.file.string() + ": no frame gives the pose of sensor '" + options.sensor +
+                      "' (frames[].sensors)");
+    return options.sensor;
+  }
+  std::string best;
+  int votes = 0;
+  for (const auto& [name, count] : source_sensors)
+    if (known.count(name) && count > votes) best = name, votes = count;
+  if (!best.empty()) return best;
+  for (const char* name : io::kDatasetSensors)
+    if (known.count(name)) return name;
+  if (!known.empty()) return *known.begin();
+  warnings.push_back(gt.file.string() +
+                     ": frames give no sensor poses; viewing distances are from the base origin");
+  return "";
+}
+
+struct Paired {
+  std::vector<PredictedFrame> world;  // results moved into the world frame
+  std::vector<EvalFrame> frames;
+};
+
+Paired pair_frames(const GroundTruth& gt, const fs::path& folder, const Predictions& predictions,
+                   const EvalOptions& options, std::vector<std::string>& warnings) {
+  std::optional<io::Dataset> dataset;
+  if (io::is_dataset_folder(folder)) dataset = read_dataset_checked(folder);
+  std::map<std::string, int> source_sensors;
+  Paired paired;
+  paired.world.reserve(predictions.frames.size());
+  std::set<std::int64_t> scored;
+  for (const PredictedFrame& p : predictions.frames) {
+    const TruthFrame* truth = gt.find_frame(p.frame);
+    if (truth == nullptr) {
+      std::string message = predictions.where(p) + ": frame " + std::to_string(p.frame) +
+                            " is not in the ground truth " + gt.file.string();
+      if (!gt.frames.empty())
+        message += " (it has frames " + std::to_string(gt.frames.front().frame) + " to " +
+                   std::to_string(gt.frames.back().frame) + ")";
+      throw EvalError(message);
+    }
+    if (dataset && !p.source.empty()) {
+      const auto row = std::find_if(dataset->frames.begin(), dataset->frames.end(),
+                                    [&](const io::DatasetFrame& r) { return r.frame == p.frame; });
+      if (row == dataset->frames.end())
+        throw EvalError(predictions.where(p) + ": frame " + std::to_string(p.frame) +
+                        " is not in " + (folder / "frames.csv").string());
+      const std::string sensor = source_sensor(*row, p.source);
+      if (sensor.empty())
+        throw EvalError(predictions.where(p) + ": source '" + p.source + "' is not a file of frame " +
+                        std::to_string(p.frame) + " in " + (folder / "frames.csv").string() +
+                        " (line " + std::to_string(row->csv_line) + ")");
+      ++source_sensors[sensor];
+    }
+    PredictedFrame world = p;
+    if (!world.world) move_to_world(world, truth->T_world_base);
+    paired.world.push_back(std::move(world));
+    scored.insert(p.frame);
+  }
+  const std::string sensor = choose_sensor(gt, options, source_sensors, warnings);
+  for (std::size_t i = 0; i < paired.world.size(); ++i) {
+    EvalFrame frame;
+    frame.truth = gt.find_frame(paired.world[i].frame);
+    frame.results = &paired.world[i];
+    const auto it = frame.truth->T_world_sensor.find(sensor);
+    frame.viewpoint = it != frame.truth->T_world_sensor.end()
+                          ? Eigen::Vector3d(it->second.translation())
+                          : Eigen::Vector3d(frame.truth->T_world_base.translation());
+    paired.frames.push_back(frame);
+  }
+  std::vector<std::int64_t> missing;
+  for (const TruthFrame& f : gt.frames)
+    if (!scored.count(f.frame)) missing.push_back(f.frame);
+  if (!missing.empty())
+    warnings.push_back(std::to_string(missing.size()) + " of " + std::to_string(gt.frames.size()) +
+                       " ground-truth frames have no results line and are not scored: " +
+                       list_some(missing));
+  return paired;
+}
+
+// Boxes: pairs results lines with labelled images by `source`.
+// sources_checked: the sources were already checked against frames.csv (a dataset with
+// groundtruth.json), so a source naming another sensor's file finds the image by frame number.
+void score_boxes(const BoxTruth& truth, const Predictions& predictions, const EvalOptions& options,
+                 bool sources_checked, EvalResult& result, std::string& markdown) {
+  for (const auto& w : truth.warnings) result.warnings.push_back(w);
+  std::vector<ScoredImage> images;
+  std::map<const LabeledImage*, int> line_of;
+  auto by_frame = [&](std::int64_t frame) -> const LabeledImage* {
+    for (const LabeledImage& image : truth.images)
+      if (image.frame == frame) return &image;
+    return nullptr;
+  };
+  for (const PredictedFrame& p : predictions.frames) {
+    const LabeledImage* image = truth.find(p.source);
+    if (image == nullptr && sources_checked) {
+      image = by_frame(p.frame);
+      if (image == nullptr) continue;  // a frame without a colour image: nothing to score
+    }
+    if (p.source.empty() && image == nullptr)
+      throw EvalError(predictions.where(p) +
+                      ": source is empty; box results are matched to images by their source");
+    if (image == nullptr)
+      throw EvalError(predictions.where(p) + ": source '" + p.source + "' is not an image of " +
+                      truth.root.string());
+    if (image->frame >= 0 && image->frame != p.frame)
+      throw EvalError(predictions.where(p) + ": source '" + p.source + "' is frame " +
+                      std::to_string(image->frame) + ", not frame " + std::to_string(p.frame));
+    const auto [it, inserted] = line_of.emplace(image, p.line);
+    if (!inserted)
+      throw EvalError(predictions.where(p) + ": image '" + image->key +
+                      "' was already scored on line " + std::to_string(it->second));
+    images.push_back({image, &p});
+  }
+  const std::size_t missing = truth.images.size() - images.size();
+  if (missing > 0)
+    result.warnings.push_back(std::to_string(missing) + " of " +
+                              std::to_string(truth.images.size()) +
+                              " labelled images have no results line and are not scored");
+  const BoxResult boxes = evaluate_boxes(truth, images, options, result.warnings);
+  result.json["boxes"] = boxes_json(boxes, options);
+  markdown += boxes_markdown(boxes, options);
+}
+
+}  // namespace
+
+EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const EvalOptions& options) {
+  check_options(options);
+  fs::path folder = gt_arg;
+  if (!fs::exists(folder)) throw EvalError(gt_arg + ": no such ground-truth file or folder");
+  if (fs::is_regular_file(folder)) folder = folder.parent_path();
+  const Predictions predictions = read_predictions(pred);
+
+  EvalResult result;
+  result.json = {{"format", "lintel-eval"}, {"version", 1}, {"ground_truth", gt_arg},
+                 {"results", pred}};
+  warn_failed(predictions, result.warnings);
+  int failed = 0;
+  for (const auto& f : predictions.frames) failed += f.error ? 1 : 0;
+  std::string markdown = "# lintel eval\n\nGround truth `" + gt_arg + "`, results `" + pred + "`: ";
+  markdown += std::to_string(predictions.frames.size()) + " results lines (" +
+              std::to_string(failed) + " failed).\n\n";
+  std::vector<NamedPlot> plots;
+
+  const fs::path gt_file = folder / "groundtruth.json";
+  const bool has_labels = fs::is_directory(folder / "labels") && io::is_dataset_folder(folder);
+  if (fs::is_regular_file(gt_file)) {
+    const GroundTruth gt = read_groundtruth(gt_file);
+    const Paired paired = pair_frames(gt, folder, predictions, options, result.warnings);
+    result.json["frames"] = {{"ground_truth", gt.frames.size()},
+                             {"results", predictions.frames.size()},
+                             {"failed", failed}};
+    result.json["scenario"] = gt.scenario;
+    if (!gt.doorways.empty()) {
+      const DoorwayResult doorways = evaluate_doorways(gt, paired.frames, options);
+      result.json["doorways"] = doorways_json(doorways, options);
+      markdown += doorways_markdown(doorways, options);
+      add_doorway_plots(doorways, options, plots);
+    }
+    if (!gt.doors.empty()) {
+      const DoorResult doors = evaluate_doors(gt, paired.frames, options);
+      result.json["doors"] = doors_json(doors, gt, options);
+      markdown += doors_markdown(doors, gt, options);
+      add_door_plots(doors, plots);
+    }
+    if (gt.doors.empty() && gt.doorways.empty())
+      result.warnings.push_back(gt_file.string() + ": lists no doors and no doorways");
+    if (has_labels) {
+      score_boxes(read_dataset_labels(folder), predictions, options, true, result, markdown);
+    } else {
+      int boxes = 0;
+      for (const auto& f : predictions.frames) boxes += static_cast<int>(f.boxes.size());
+      if (boxes > 0)
+        result.warnings.push_back(std::to_string(boxes) +
+                                  " predicted boxes are not scored: the ground truth has no 2D "
+                                  "labels (labels/ folder)");
+    }
+  } else if (has_labels) {
+    score_boxes(read_dataset_labels(folder), predictions, options, false, result, markdown);
+  } else if (io::is_dataset_folder(folder)) {
+    throw EvalError(folder.string() +
+                    ": dataset folder without groundtruth.json or labels/: nothing to score against");
+  } else {
+    score_boxes(read_yolo_folder(folder), predictions, options, false, result, markdown);
+  }
+  if (!result.warnings.empty()) {
+    markdown += "## Warnings\n\n";
+    for (const auto& w : result.warnings) markdown += "- " + w + "\n";
+    markdown += "\n";
+  }
+  result.json["warnings"] = result.warnings;
+  result.markdown = markdown;
+  if (!options.report_dir.empty()) {
+    std::string report = markdown;
+    if (!plots.empty()) {
+      report += "## Plots\n\n";
+      for (const NamedPlot& p : plots) report += "![" + p.title + "](" + p.file + ")\n\n";
+    }
+    for (const NamedPlot& p : plots) write_file_atomically(options.report_dir, p.file, p.svg);
+    write_file_atomically(options.report_dir, "report.json", result.json.dump(2) + "\n");
+    write_file_atomically(options.report_dir, "report.md", report);
+  }
+  return result;
+}
+
+}  // namespace lintel::groundtruth

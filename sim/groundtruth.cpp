@@ -1,0 +1,127 @@
+#include "sim/groundtruth.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace lintel::sim {
+namespace {
+
+using Eigen::Vector3d;
+using json = nlohmann::ordered_json;
+
+// Rounded to 0.1 micrometre so the file stays readable; far below any sensor's resolution.
+double tidy(double value) {
+  const double rounded = std::round(value * 1e7) / 1e7;
+  return rounded == 0 ? 0.0 : rounded;  // no "-0.0"
+}
+
+json vec(const Vector3d& v) { return json::array({tidy(v.x()), tidy(v.y()), tidy(v.z())}); }
+
+json quad(const std::array<Vector3d, 4>& corners, const Eigen::Isometry3d& T) {
+  json out = json::array();
+  for (const Vector3d& c : corners) out.push_back(vec(T * c));
+  return out;
+}
+
+json pose(const Eigen::Isometry3d& T) {
+  Eigen::Quaterniond q(T.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;  // one canonical sign
+  return json{{"xyz", vec(T.translation())},
+              {"quat_xyzw", json::array({tidy(q.x()), tidy(q.y()), tidy(q.z()), tidy(q.w())})}};
+}
+
+}  // namespace
+
+double visible_fraction(const World& world, const std::array<Vector3d, 4>& quad_corners,
+                        const std::vector<int>& own_objects, const Eigen::Isometry3d& T_scene_sensor,
+                        const FieldOfView& fov, double tolerance) {
+  constexpr int kAlong = 16, kUp = 24;  // samples across and up the quad
+  const Eigen::Isometry3d T_sensor_scene = T_scene_sensor.inverse();
+  const Vector3d origin = T_scene_sensor.translation();
+  int visible = 0;
+  for (int i = 0; i < kAlong; ++i) {
+    for (int j = 0; j < kUp; ++j) {
+      const double a = (i + 0.5) / kAlong, b = (j + 0.5) / kUp;
+      const Vector3d p = quad_corners[0] + a * (quad_corners[1] - quad_corners[0]) +
+                         b * (quad_corners[3] - quad_corners[0]);
+      if (!fov(T_sensor_scene * p)) continue;
+      const double distance = (p - origin).norm();
+      const Hit hit = world.cast(Ray{origin, (p - origin) / distance}, false, distance + 1.0);
+      bool seen = !hit.found() || hit.t >= distance - tolerance;
+      if (!seen) {
+        const int object = world.primitive(hit.primitive).object;
+        seen = std::find(own_objects.begin(), own_objects.end(), object) != own_objects.end();
+      }
+      visible += seen ? 1 : 0;
+    }
+  }
+  return static_cast<double>(visible) / (kAlong * kUp);
+}
+
+std::string groundtruth_json(const std::string& scenario, const Scene& scene,
+                             const Eigen::Isometry3d& T, const std::vector<GroundTruthFrame>& frames) {
+  json root;
+  root["format"] = "lintel-groundtruth";
+  root["version"] = 1;
+  root["scenario"] = scenario;
+  json doors = json::array();
+  for (const DoorTruth& d : scene.doors) {
+    json door;
+    door["id"] = d.id;
+    door["corners"] = quad(d.corners, T);
+    door["opening_corners"] = quad(d.opening_corners, T);
+    door["center"] = vec(T * d.center);
+    door["normal"] = vec(T.linear() * d.normal);
+    door["width"] = tidy(d.width);
+    door["height"] = tidy(d.height);
+    door["hinge_axis"] = json{{"point", vec(T * d.hinge_point)},
+                              {"direction", vec(T.linear() * d.hinge_direction)}};
+    door["hinge_side"] = d.hinge_side;
+    door["opening_angle_deg"] = tidy(d.angle_deg);
+    door["state"] = d.state;
+    if (d.handle) {
+      door["handle"] = json{{"position", vec(T * d.handle->position)},
+                            {"axis", vec(T.linear() * d.handle->axis)},
+                            {"type", d.handle->type},
+                            {"side", d.handle->side}};
+    } else {
+      door["handle"] = nullptr;
+    }
+    if (!d.double_door.empty()) door["double_door"] = d.double_door;
+    doors.push_back(door);
+  }
+  root["doors"] = doors;
+  json doorways = json::array();
+  for (const DoorwayTruth& w : scene.doorways) {
+    json doorway;
+    doorway["id"] = w.id;
+    if (!w.door.empty()) doorway["door"] = w.door;
+    doorway["center"] = vec(T * w.center);
+    doorway["normal"] = vec(T.linear() * w.normal);
+    doorway["width"] = tidy(w.width);
+    doorway["height"] = tidy(w.height);
+    doorways.push_back(doorway);
+  }
+  root["doorways"] = doorways;
+  json out_frames = json::array();
+  for (const GroundTruthFrame& f : frames) {
+    json frame;
+    frame["frame"] = f.frame;
+    frame["t"] = tidy(f.t);
+    frame["T_world_base"] = pose(f.T_world_base);
+    json sensors = json::object();
+    for (const auto& [name, pose_world] : f.T_world_sensor) sensors[name] = json{{"T_world_sensor", pose(pose_world)}};
+    frame["sensors"] = sensors;
+    json visible = json::object();
+    for (const auto& [id, fraction] : f.visible) visible[id] = std::round(fraction * 1e4) / 1e4;
+    frame["visible"] = visible;
+    out_frames.push_back(frame);
+  }
+  root["frames"] = out_frames;
+  return root.dump(1) + "\n";
+}
+
+}  // namespace lintel::sim
