@@ -44,6 +44,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io filters)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(apriltag REQUIRED)
 
 if(LINTEL_BUILD_TESTS)
   enable_testing()
