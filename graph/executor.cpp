@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <mutex>
 
 namespace lintel::graph {
@@ -51,6 +52,10 @@ struct Executor::Impl {
   std::atomic<bool> stop{false};
   bool stopped_early = false;  // source thread only: stop was seen before the end
   std::atomic<bool> aborted{false};
+  // on_error: abort: the earliest failed frame. Frames before it still run (they may be in
+  // flight already), frames after it are discarded, so which frames made it into the
+  // results does not depend on thread timing.
+  std::atomic<std::uint64_t> abort_seq{std::numeric_limits<std::uint64_t>::max()};
   std::atomic<std::int64_t> in_flight{0};
   std::atomic<std::int64_t> peak_in_flight{0};
   std::uint64_t next_seq = 0;  // source thread only
@@ -94,10 +99,12 @@ struct Executor::Impl {
     std::lock_guard lock(failures_mutex);
     failures.push_back({in.seq, in.frame ? in.frame->frame : 0,
                         in.frame ? in.frame->source : std::string(), node.id, message});
-    if (on_error == OnError::Abort && !aborted.exchange(true)) {
+    if (on_error == OnError::Abort && in.seq < abort_seq.load()) {
+      abort_seq.store(in.seq);  // under failures_mutex: only lowered
       auto reason = std::make_shared<Failure>();
       reason->text = "run aborted after " + failure->text;
       abort_failure = reason;
+      aborted.store(true);
     }
   }
 
@@ -165,7 +172,7 @@ struct Executor::Impl {
       out->failure = in->failure;
       return out;
     }
-    if (aborted.load() && !in->failure) {
+    if (in->seq > abort_seq.load() && !in->failure) {
       out->failure = current_abort_failure();
       if (!spec.sees_failed_frames) return out;
     }

@@ -2,6 +2,7 @@
 // joins and determinism across thread counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numeric>
 #include <thread>
 
@@ -123,14 +124,20 @@ nodes:
   EXPECT_TRUE(report.aborted);
   EXPECT_FALSE(report.ok());
   ASSERT_GE(report.failures.size(), 1u);
-  EXPECT_EQ(report.failures.front().seq, 3u);
+  // Frame 4 may fail before frame 3 (both in flight); frame 3 still runs and becomes the
+  // failure that stops the run, and nothing after the in-flight window is run.
+  std::uint64_t first_failed = report.failures.front().seq;
+  for (const auto& f : report.failures) {
+    first_failed = std::min(first_failed, f.seq);
+    EXPECT_LT(f.seq, 3u + 2u);
+  }
+  EXPECT_EQ(first_failed, 3u);
   EXPECT_LT(report.frames, 10u);  // the source stopped within max_in_flight of the failure
   const auto run = graph::collected("abort");
   EXPECT_TRUE(run.finished);
   EXPECT_FALSE(run.complete);
-  // Frames after the failure are discarded, including those already in flight.
-  ASSERT_LE(run.seqs.size(), 3u);
-  for (std::size_t i = 0; i < run.seqs.size(); ++i) EXPECT_EQ(run.seqs[i], i);
+  // Every frame before the first failure is processed; everything after it is discarded.
+  EXPECT_EQ(run.seqs, iota_seqs(3));
 }
 
 TEST(Executor, RequestStopDrainsAndReportsAnIncompleteRun) {
