@@ -2,6 +2,7 @@
 // (score results against ground truth) and `lintel convert` (recordings -> dataset folders).
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -44,7 +45,12 @@ int eval(const EvalArgs& args) {
   options.iou_threshold = args.iou;
   try {
     const groundtruth::EvalResult result = groundtruth::evaluate(args.gt, args.pred, options);
-    for (const auto& warning : result.warnings) std::cerr << "lintel eval: warning: " << warning << "\n";
+    constexpr std::size_t kShownWarnings = 5;
+    for (std::size_t i = 0; i < std::min(result.warnings.size(), kShownWarnings); ++i)
+      std::cerr << "lintel eval: warning: " << result.warnings[i] << "\n";
+    if (result.warnings.size() > kShownWarnings)
+      std::cerr << "lintel eval: ... and " << result.warnings.size() - kShownWarnings
+                << " more warnings\n";
     std::cout << result.markdown;
     if (!args.report_dir.empty())
       std::cerr << "lintel eval: report written to " << args.report_dir << "\n";
