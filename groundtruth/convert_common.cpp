@@ -9,6 +9,7 @@
 #include <set>
 
 #include "groundtruth/convert.hpp"
+#include "nodes/common/types.hpp"
 #include "nodes/io/dataset.hpp"
 
 namespace lintel::groundtruth {
@@ -50,14 +51,7 @@ class Checker {
 }  // namespace
 
 Eigen::Isometry3d ConvertCamera::T_base_sensor() const {
-  constexpr double kDeg = M_PI / 180.0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(rpy_deg[2] * kDeg, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy_deg[1] * kDeg, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy_deg[0] * kDeg, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  T.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
-  return T;
+  return pose_from_xyz_rpy_deg({xyz[0], xyz[1], xyz[2], rpy_deg[0], rpy_deg[1], rpy_deg[2]});
 }
 
 ConvertCamera read_convert_intrinsics(const fs::path& file) {
