@@ -15,6 +15,7 @@ add_library(lintel_sim
   sensor_depth.cpp
   sensor_laser.cpp
   simulate.cpp
+  tag_family.cpp
   trajectory.cpp
   yaml_check.cpp)
 target_include_directories(lintel_sim PUBLIC ${PROJECT_SOURCE_DIR})
@@ -22,7 +23,7 @@ target_include_directories(lintel_sim SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenC
 target_compile_definitions(lintel_sim PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(lintel_sim
   PUBLIC Eigen3::Eigen yaml-cpp
-  PRIVATE lintel_graph TBB::tbb nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  PRIVATE lintel_nodes lintel_graph TBB::tbb apriltag::apriltag nlohmann_json::nlohmann_json ${OpenCV_LIBS}
           ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} lintel_warnings)
 
 # Renders the documentation pictures (docs/images/sim_default_*.png) from a scenario.

@@ -62,7 +62,8 @@ double visible_fraction(const World& world, const std::array<Vector3d, 4>& quad_
 }
 
 std::string groundtruth_json(const std::string& scenario, const Scene& scene,
-                             const Eigen::Isometry3d& T, const std::vector<GroundTruthFrame>& frames) {
+                             const Eigen::Isometry3d& T, const std::vector<GroundTruthFrame>& frames,
+                             const std::vector<std::pair<std::string, Eigen::Isometry3d>>& T_ee_sensor) {
   json root;
   root["format"] = "lintel-groundtruth";
   root["version"] = 1;
@@ -106,6 +107,24 @@ std::string groundtruth_json(const std::string& scenario, const Scene& scene,
     doorways.push_back(doorway);
   }
   root["doorways"] = doorways;
+  // Extension (docs/sim.md): every AprilTag, corners in the detector's order.
+  json tags = json::array();
+  for (const TagTruth& t : scene.tags) {
+    json tag;
+    tag["id"] = t.id;
+    tag["family"] = t.family;
+    tag["size"] = tidy(t.size);
+    if (!t.board.empty()) tag["board"] = t.board;
+    tag["corners"] = quad(t.corners, T);
+    tag["T_world_tag"] = pose(T * t.pose);
+    tags.push_back(tag);
+  }
+  root["tags"] = tags;
+  if (!T_ee_sensor.empty()) {  // extension: eye-in-hand sensors (robot_poses.csv has T_base_ee)
+    json sensors = json::object();
+    for (const auto& [name, T_ee] : T_ee_sensor) sensors[name] = json{{"T_ee_sensor", pose(T_ee)}};
+    root["arm"] = json{{"sensors", sensors}};
+  }
   json out_frames = json::array();
   for (const GroundTruthFrame& f : frames) {
     json frame;

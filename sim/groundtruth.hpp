@@ -33,8 +33,10 @@ struct GroundTruthFrame {
 };
 
 // groundtruth.json text. Scene-frame truth is mapped into the world with T_world_scene.
+// `T_ee_sensor` (dataset sensor names on a robot arm's end effector) adds the `arm` extension.
 std::string groundtruth_json(const std::string& scenario, const Scene& scene,
                              const Eigen::Isometry3d& T_world_scene,
-                             const std::vector<GroundTruthFrame>& frames);
+                             const std::vector<GroundTruthFrame>& frames,
+                             const std::vector<std::pair<std::string, Eigen::Isometry3d>>& T_ee_sensor = {});
 
 }  // namespace lintel::sim

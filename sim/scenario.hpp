@@ -5,6 +5,9 @@
 
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include "sim/scene.hpp"
 #include "sim/sensors.hpp"
@@ -18,6 +21,17 @@ namespace lintel::sim {
 
 class YamlCheck;
 
+// Sensors on a robot arm's end effector (eye in hand): their `mount` is T_ee_sensor, and the
+// arm moves the end effector through T_base_ee keyframes, visited at equal frame spacing
+// (linear in position, slerp in rotation). simulate() writes the true T_base_ee of every frame
+// to robot_poses.csv.
+struct ArmSpec {
+  std::vector<std::string> sensors;      // scenario sensor names: depth, laser, color, stereo
+  std::vector<Eigen::Isometry3d> poses;  // T_base_ee keyframes
+  Eigen::Isometry3d at(double frame, int frames) const;
+  bool carries(const std::string& sensor) const;
+};
+
 struct Scenario {
   std::string file, name, description;
   int frames = 20;
@@ -30,6 +44,7 @@ struct Scenario {
   std::string main_sensor;           // depth | laser | color | stereo: visibility is for it
   TrajectorySpec trajectory;
   OdometrySpec odometry;
+  std::optional<ArmSpec> arm;
 };
 
 Scenario load_scenario(const std::string& path);

@@ -1,6 +1,7 @@
 // Reads a scenario file: top-level keys, sensors, trajectory (or grid) and odometry drift.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -176,7 +177,50 @@ TrajectorySpec read_trajectory(const YamlCheck& check, const YAML::Node& node) {
   return t;
 }
 
+ArmSpec read_arm(const YamlCheck& check, const YAML::Node& node, const Scenario& s) {
+  const std::string what = "arm";
+  check.only_keys(node, {"sensors", "poses"}, what);
+  ArmSpec arm;
+  if (!node["sensors"] || !node["poses"]) check.fail(node, "arm needs 'sensors' (on the end effector) and 'poses'");
+  check.expect_list(node["sensors"], "arm.sensors");
+  for (std::size_t i = 0; i < node["sensors"].size(); ++i) {
+    const YAML::Node item = node["sensors"][i];
+    if (!item.IsScalar()) check.fail(item, "arm.sensors must list sensor names");
+    const std::string name = item.Scalar();
+    const bool present = (name == "depth" && s.depth) || (name == "laser" && s.laser) ||
+                         (name == "color" && s.color) || (name == "stereo" && s.stereo);
+    if (!present) check.fail(item, "arm.sensors: '" + name + "' is not under sensors");
+    arm.sensors.push_back(name);
+  }
+  check.expect_list(node["poses"], "arm.poses");
+  for (std::size_t i = 0; i < node["poses"].size(); ++i) {
+    std::string w = "arm.poses[";
+    w += std::to_string(i);
+    w += "]";
+    const Mount m = read_mount(check, node["poses"][i], Mount{{0, 0, 0}, {0, 0, 0}}, w);
+    arm.poses.push_back(m.T_base_sensor());
+  }
+  if (arm.poses.empty()) check.fail(node["poses"], "arm.poses is empty");
+  return arm;
+}
+
 }  // namespace
+
+Eigen::Isometry3d ArmSpec::at(double frame, int frames) const {
+  if (poses.size() == 1 || frames <= 1) return poses.front();
+  const double s = std::clamp(frame / (frames - 1), 0.0, 1.0) * static_cast<double>(poses.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(s), poses.size() - 2);
+  const double f = s - static_cast<double>(i);
+  const Eigen::Quaterniond a(poses[i].linear()), b(poses[i + 1].linear());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = a.slerp(f, b).toRotationMatrix();
+  T.translation() = (1 - f) * poses[i].translation() + f * poses[i + 1].translation();
+  return T;
+}
+
+bool ArmSpec::carries(const std::string& sensor) const {
+  return std::find(sensors.begin(), sensors.end(), sensor) != sensors.end();
+}
 
 Scenario parse_scenario(const std::string& text, const std::string& file) {
   const YamlCheck check(file);
@@ -188,7 +232,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
                    std::to_string(e.mark.column + 1) + ": error: not valid YAML: " + e.msg);
   }
   check.only_keys(root, {"name", "description", "frames", "rate_hz", "materials", "scene",
-                         "sensors", "main_sensor", "trajectory", "odometry"}, "the scenario");
+                         "sensors", "main_sensor", "trajectory", "odometry", "arm"}, "the scenario");
   Scenario s;
   s.file = file;
   s.name = check.get_text(root, "name", "", "scenario");
@@ -215,6 +259,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   if (!present) check.fail(root["main_sensor"], "main_sensor '" + s.main_sensor + "' is not under sensors");
 
   if (root["trajectory"]) s.trajectory = read_trajectory(check, root["trajectory"]);
+  if (root["arm"]) s.arm = read_arm(check, root["arm"], s);
   const int natural = s.trajectory.natural_frames();
   s.frames = check.get_int(root, "frames", natural > 0 ? natural : s.frames, 1, 1000000, "scenario");
   if (const YAML::Node odometry = root["odometry"]) {

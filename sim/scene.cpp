@@ -26,6 +26,7 @@ std::map<std::string, Material> default_materials() {
   add("floor", {0.45, 0.43, 0.40}, 0.40, false, false, Texture::Noise);
   add("person", {0.25, 0.30, 0.45}, 0.35, false, false, Texture::Noise);
   add("clutter", {0.30, 0.50, 0.35}, 0.55, false, false, Texture::None);
+  add("paper", {0.90, 0.90, 0.88}, 0.80, false, false, Texture::None);  // tag board backing
   return m;
 }
 
@@ -33,6 +34,24 @@ std::string door_state(double angle_deg) {
   if (angle_deg < 2.0) return "closed";
   if (angle_deg <= 45.0) return "ajar";
   return "open";
+}
+
+std::optional<bool> TagDecal::white_at(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d d = p - origin;
+  if (std::fabs(d.dot(out)) > 1e-4) return std::nullopt;  // another face of the surface
+  const double x = d.dot(right), y = d.dot(up);
+  if (std::fabs(x) > half_width || std::fabs(y) > half_height) return std::nullopt;
+  const double span = total_width * cell;
+  const double fx = (x - x0) / pitch, fy = (y - y0) / pitch;
+  const double c = std::floor(fx), r = std::floor(fy);
+  if (c < 0 || r < 0 || c >= cols || r >= rows) return true;
+  const double lx = x - x0 - c * pitch, ly = y - y0 - r * pitch;  // inside the tag's square
+  if (lx >= span || ly >= span) return true;  // the paper between tags
+  const int column = std::min(total_width - 1, static_cast<int>(lx / cell));
+  const int row = total_width - 1 - std::min(total_width - 1, static_cast<int>(ly / cell));
+  const auto& tag = cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) +
+                          static_cast<std::size_t>(c)];
+  return static_cast<bool>(tag[static_cast<std::size_t>(row * total_width + column)]);
 }
 
 Eigen::Vector2d occluder_position(const OccluderDesc& occluder, double time_s) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <map>
 #include <optional>
@@ -89,6 +90,35 @@ struct OccluderDesc {
   std::string material = "person";
 };
 
+// Where a tag patch or board is printed. Exactly one of: on a wall face (`wall`), on a door
+// leaf face (`door`), or free-standing (neither: a thin board of `thickness` and `material` is
+// built behind the printed face). The patch frame is x = the print's right, y = its up,
+// z = out of the printed face, origin at the patch centre.
+struct TagPlacement {
+  std::string wall, door;
+  std::string face = "front";  // front | back of the wall / leaf
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();  // wall: along from start, height; door: from
+                                                 // the hinge edge across the leaf, height
+  double rotate_deg = 0;  // wall/door: in-plane rotation, counter-clockwise seen from the front
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   // free-standing: patch centre
+  Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();  // free-standing: R = Rz Ry Rx of the patch
+  double thickness = 0.005;
+  std::string material = "paper";
+};
+
+// A grid of AprilTags on white paper (a single tag is a 1 x 1 board). Tag (row r, column c) has
+// id first_id + r * cols + c; row 0 is the bottom row, column 0 the left one (seen from the
+// printed side), as in Kalibr's aprilgrid.
+struct TagBoardDesc {
+  std::string name;  // ground truth: board of each tag ("" for a single tag)
+  std::string family = "tag36h11";
+  int first_id = 0, rows = 1, cols = 1;
+  double size = 0.16;    // outer edge of the black border (AprilTag's tag size), m
+  double spacing = 0;    // gap between the border squares of neighbouring tags, m
+  double margin = 0;     // white paper beyond the outer tags' border squares, m
+  TagPlacement place;
+};
+
 struct LightDesc {
   Eigen::Vector3d direction{-0.4, 0.3, -1.0};  // direction the light travels (towards the floor)
   double ambient = 0.35, diffuse = 0.65;
@@ -101,6 +131,7 @@ struct SceneDesc {
   std::vector<WallDesc> walls;
   std::vector<BoxDesc> boxes;
   std::vector<OccluderDesc> occluders;
+  std::vector<TagBoardDesc> tag_boards;  // `tags` (1 x 1) and `tag_boards`
   LightDesc light;
 };
 
@@ -132,6 +163,35 @@ struct DoorwayTruth {
   std::vector<int> door_objects;           // leaves that fill it
 };
 
+// One AprilTag. `corners` are the border square's outer corners in the order the AprilTag
+// detector returns them (apriltag.h, detection p[0..3], counter-clockwise in the tag's frame):
+// bottom-left, bottom-right, top-right, top-left as the tag is seen from its printed side.
+// `pose` is T_scene_tag in the convention of apriltag_pose.h: origin at the tag centre, x right,
+// y down, z into the tag (away from a viewer in front of it).
+struct TagTruth {
+  int id = 0;
+  std::string family, board;
+  double size = 0;
+  std::array<Eigen::Vector3d, 4> corners;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+// A printed patch as the RGB camera sees it: white paper with tag cells, lying on the front face
+// (normal `out`) of `surfaces` (primitive indices). Depth and laser ignore it.
+struct TagDecal {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // patch centre
+  Eigen::Vector3d right = Eigen::Vector3d::UnitX(), up = Eigen::Vector3d::UnitY(),
+                  out = Eigen::Vector3d::UnitZ();
+  double half_width = 0, half_height = 0;  // white paper, m
+  double x0 = 0, y0 = 0;  // patch-frame lower-left corner of tag (0, 0)'s total_width square
+  double pitch = 0, cell = 0;
+  int rows = 1, cols = 1, total_width = 10;
+  std::vector<std::vector<bool>> cells;  // per tag r * cols + c: total_width^2, row 0 at the top
+  std::vector<int> surfaces;
+  // Paper (true), ink (false) or not on the patch (nullopt) at a point of a surface.
+  std::optional<bool> white_at(const Eigen::Vector3d& p) const;
+};
+
 std::string door_state(double angle_deg);  // closed < 2 deg, ajar 2-45, open > 45
 
 class Scene {
@@ -144,6 +204,9 @@ class Scene {
   std::vector<DoorwayTruth> doorways;
   std::vector<OccluderDesc> occluders;
   std::vector<int> occluder_materials, occluder_objects;
+  std::vector<TagTruth> tags;
+  std::vector<TagDecal> decals;
+  std::vector<std::vector<int>> primitive_decals;  // per static primitive: decals printed on it
   LightDesc light;
   Bvh bvh;
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sim/scene.hpp"
+#include "sim/tag_family.hpp"
 
 namespace lintel::sim {
 namespace {
@@ -62,6 +63,8 @@ class Builder {
   void handle(const HandleDesc& h, const DoorDesc& d, const Vector3d& spindle, const Vector3d& out,
               const Vector3d& along, int obj, DoorTruth& truth, bool front);
 
+  void tag_board(const TagBoardDesc& b);
+
   void finish() {
     for (const BoxDesc& b : desc_.boxes) {
       const Matrix3d axes =
@@ -77,13 +80,35 @@ class Builder {
       scene_.occluder_materials.push_back(material(o.material));
       scene_.occluder_objects.push_back(object(o.id.empty() ? "occluder" : o.id));
     }
+    for (const TagBoardDesc& b : desc_.tag_boards) tag_board(b);
+    scene_.primitive_decals.assign(scene_.primitives.size(), {});
+    for (std::size_t i = 0; i < scene_.decals.size(); ++i)
+      for (const int p : scene_.decals[i].surfaces)
+        scene_.primitive_decals[static_cast<std::size_t>(p)].push_back(static_cast<int>(i));
     scene_.light = desc_.light;
   }
 
  private:
+  // What tags printed on a wall or a leaf need to know about it.
+  struct WallInfo {
+    WallFrame f;
+    double length = 0, height = 0, half_thickness = 0;
+    std::vector<std::array<double, 4>> holes;  // openings: along0, z0, along1, z1
+    int first = 0, last = 0;                   // its primitives [first, last)
+    bool glass = false;
+  };
+  struct LeafInfo {
+    Vector3d H, X, N;
+    double eta_front = 0, thickness = 0, width = 0, zb = 0, zt = 0;
+    int primitive = 0;
+    bool glass = false;
+  };
+
   const SceneDesc& desc_;
   Scene& scene_;
   std::map<std::string, int> index_;
+  std::map<std::string, WallInfo> walls_;
+  std::map<std::string, LeafInfo> leaves_;
 };
 
 void Builder::wall(const WallDesc& w) {
@@ -100,8 +125,16 @@ void Builder::wall(const WallDesc& w) {
   std::vector<OpeningDesc> openings = w.openings;
   std::sort(openings.begin(), openings.end(),
             [](const OpeningDesc& a, const OpeningDesc& b) { return a.offset < b.offset; });
+  WallInfo info;
+  info.f = f;
+  info.length = length;
+  info.height = height;
+  info.half_thickness = t;
+  info.first = static_cast<int>(scene_.primitives.size());
+  info.glass = scene_.materials[static_cast<std::size_t>(mat)].glass;
   double cursor = 0;
   for (const OpeningDesc& op : openings) {
+    info.holes.push_back({op.offset, op.sill, op.offset + op.width, op.sill + op.height});
     const double a0 = op.offset, a1 = op.offset + op.width;
     const double zb = op.sill, zt = op.sill + op.height;
     if (a0 < cursor - 1e-9 || a1 > length + 1e-9 || zt > height + 1e-9)
@@ -142,6 +175,9 @@ void Builder::wall(const WallDesc& w) {
     cursor = a1;
   }
   box(f, {cursor, -t, 0}, {length, t, height}, mat);
+  // Door leaves and their handles were pushed in between; a tag checks the plane it lies in.
+  info.last = static_cast<int>(scene_.primitives.size());
+  walls_[w.id] = info;
 }
 
 void Builder::door(const WallFrame& f, double thickness, const OpeningDesc& op,
@@ -188,6 +224,9 @@ void Builder::leaf(const WallFrame& f, double thickness, const OpeningDesc& op, 
                           0.5 * (zb + zt) * Vector3d::UnitZ();
   scene_.primitives.push_back(
       make_box(axes, centre, {leaf_width, th, zt - zb}, material(d.material), obj));
+  leaves_[id] = LeafInfo{H, X, N, eta_front, th, leaf_width, zb, zt,
+                         static_cast<int>(scene_.primitives.size()) - 1,
+                         scene_.materials[static_cast<std::size_t>(material(d.material))].glass};
 
   DoorTruth truth;
   truth.id = id;
@@ -252,6 +291,131 @@ void Builder::handle(const HandleDesc& h, const DoorDesc& d, const Vector3d& spi
   const std::string back_side = push ? "pull" : "push";
   gt.side = h.faces == "both" ? "both" : (front ? front_side : back_side);
   if (front || !truth.handle) truth.handle = gt;
+}
+
+void Builder::tag_board(const TagBoardDesc& b) {
+  const TagFamily& family = tag_family(b.family);
+  const std::string what = b.name.empty() ? "tag " + std::to_string(b.first_id) : "tag board '" + b.name + "'";
+  const double cell = b.size / family.width_at_border;
+  const double ring = family.ring() * cell;
+  if ((b.rows > 1 || b.cols > 1) && b.spacing < 2 * ring - 1e-9)
+    throw std::invalid_argument(what + ": spacing " + std::to_string(b.spacing) +
+                                " m is less than the two outer rings of cells (" +
+                                std::to_string(2 * ring) + " m) that tags need between them");
+  if (b.margin < ring - 1e-9)
+    throw std::invalid_argument(what + ": margin " + std::to_string(b.margin) +
+                                " m is less than the tag's outer ring of cells (" + std::to_string(ring) + " m)");
+  const double grid_w = b.cols * b.size + (b.cols - 1) * b.spacing;
+  const double grid_h = b.rows * b.size + (b.rows - 1) * b.spacing;
+  TagDecal decal;
+  decal.half_width = grid_w / 2 + b.margin;
+  decal.half_height = grid_h / 2 + b.margin;
+  decal.x0 = -grid_w / 2 - ring;
+  decal.y0 = -grid_h / 2 - ring;
+  // A lone tag's square (total_width cells) is wider than size + spacing; boards are checked above.
+  decal.pitch = std::max(b.size + b.spacing, family.total_width * cell);
+  decal.cell = cell;
+  decal.rows = b.rows;
+  decal.cols = b.cols;
+  decal.total_width = family.total_width;
+
+  const TagPlacement& p = b.place;
+  const auto rotate = [&](double deg) {
+    const double c = std::cos(deg * kDegToRad), s = std::sin(deg * kDegToRad);
+    const Vector3d right = c * decal.right + s * decal.up;
+    decal.up = -s * decal.right + c * decal.up;
+    decal.right = right;
+  };
+  // The patch's four corners, for the checks that it fits on its surface.
+  const auto corners = [&] {
+    std::array<Vector3d, 4> c;
+    for (int i = 0; i < 4; ++i)
+      c[static_cast<std::size_t>(i)] = decal.origin + ((i & 1) ? 1.0 : -1.0) * decal.half_width * decal.right +
+                                       ((i & 2) ? 1.0 : -1.0) * decal.half_height * decal.up;
+    return c;
+  };
+  const bool front = p.face == "front";
+  if (!p.wall.empty()) {
+    const auto it = walls_.find(p.wall);
+    if (it == walls_.end()) throw std::invalid_argument(what + ": no wall '" + p.wall + "'");
+    const WallInfo& w = it->second;
+    if (w.glass) throw std::invalid_argument(what + ": wall '" + p.wall + "' is glass");
+    decal.out = front ? w.f.n : Vector3d(-w.f.n);
+    decal.up = Vector3d::UnitZ();
+    decal.right = decal.up.cross(decal.out);
+    decal.origin = w.f.at(p.at.x(), front ? w.half_thickness : -w.half_thickness, p.at.y());
+    rotate(p.rotate_deg);
+    double a0 = 1e9, a1 = -1e9, z0 = 1e9, z1 = -1e9;
+    for (const Vector3d& c : corners()) {
+      const double a = (c - w.f.origin).dot(w.f.u);
+      a0 = std::min(a0, a);
+      a1 = std::max(a1, a);
+      z0 = std::min(z0, c.z());
+      z1 = std::max(z1, c.z());
+    }
+    if (a0 < -1e-9 || a1 > w.length + 1e-9 || z0 < -1e-9 || z1 > w.height + 1e-9)
+      throw std::invalid_argument(what + " does not fit on wall '" + p.wall + "'");
+    for (const auto& h : w.holes)
+      if (a1 > h[0] + 1e-9 && a0 < h[2] - 1e-9 && z1 > h[1] + 1e-9 && z0 < h[3] - 1e-9)
+        throw std::invalid_argument(what + " overlaps an opening of wall '" + p.wall + "'");
+    for (int i = w.first; i < w.last; ++i) decal.surfaces.push_back(i);
+  } else if (!p.door.empty()) {
+    const auto it = leaves_.find(p.door);
+    if (it == leaves_.end()) throw std::invalid_argument(what + ": no door leaf '" + p.door + "'");
+    const LeafInfo& l = it->second;
+    if (l.glass) throw std::invalid_argument(what + ": door '" + p.door + "' is glass");
+    decal.out = front ? l.N : Vector3d(-l.N);
+    decal.up = Vector3d::UnitZ();
+    decal.right = decal.up.cross(decal.out);
+    decal.origin = l.H + p.at.x() * l.X + (front ? l.eta_front : l.eta_front - l.thickness) * l.N +
+                   p.at.y() * Vector3d::UnitZ();
+    rotate(p.rotate_deg);
+    for (const Vector3d& c : corners()) {
+      const double xi = (c - l.H).dot(l.X);
+      if (xi < -1e-9 || xi > l.width + 1e-9 || c.z() < l.zb - 1e-9 || c.z() > l.zt + 1e-9)
+        throw std::invalid_argument(what + " does not fit on door leaf '" + p.door + "'");
+    }
+    decal.surfaces.push_back(l.primitive);
+  } else {
+    const Matrix3d R = (Eigen::AngleAxisd(p.rpy_deg.z() * kDegToRad, Vector3d::UnitZ()) *
+                        Eigen::AngleAxisd(p.rpy_deg.y() * kDegToRad, Vector3d::UnitY()) *
+                        Eigen::AngleAxisd(p.rpy_deg.x() * kDegToRad, Vector3d::UnitX())).toRotationMatrix();
+    decal.right = R.col(0);
+    decal.up = R.col(1);
+    decal.out = R.col(2);
+    decal.origin = p.center;
+    const int mat = material(p.material);
+    if (scene_.materials[static_cast<std::size_t>(mat)].glass)
+      throw std::invalid_argument(what + ": a tag board cannot be glass");
+    scene_.primitives.push_back(make_box(R, p.center - 0.5 * p.thickness * decal.out,
+                                         {2 * decal.half_width, 2 * decal.half_height, p.thickness}, mat, -1));
+    decal.surfaces.push_back(static_cast<int>(scene_.primitives.size()) - 1);
+  }
+
+  const auto at = [&](double x, double y) { return Vector3d(decal.origin + x * decal.right + y * decal.up); };
+  for (int r = 0; r < b.rows; ++r) {
+    for (int c = 0; c < b.cols; ++c) {
+      const int id = b.first_id + r * b.cols + c;
+      if (id >= static_cast<int>(family.codes.size()))
+        throw std::invalid_argument(what + ": tag id " + std::to_string(id) + " is beyond " + family.name +
+                                    "'s " + std::to_string(family.codes.size()) + " codes");
+      decal.cells.push_back(family.cells(id));
+      const double pitch = b.size + b.spacing;
+      const double bx = -grid_w / 2 + c * pitch, by = -grid_h / 2 + r * pitch, s = b.size;
+      TagTruth truth;
+      truth.id = id;
+      truth.family = family.name;
+      truth.board = b.name;
+      truth.size = s;
+      truth.corners = {at(bx, by), at(bx + s, by), at(bx + s, by + s), at(bx, by + s)};
+      truth.pose.translation() = at(bx + s / 2, by + s / 2);
+      Matrix3d axes;
+      axes << decal.right, -decal.up, -decal.out;  // apriltag_pose.h: x right, y down, z into the tag
+      truth.pose.linear() = axes;
+      scene_.tags.push_back(truth);
+    }
+  }
+  scene_.decals.push_back(decal);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "sim/scenario.hpp"
+#include "sim/tag_family.hpp"
 #include "sim/yaml_check.hpp"
 
 namespace lintel::sim {
@@ -142,6 +143,82 @@ WallDesc read_wall(const YamlCheck& check, const YAML::Node& node, const SceneDe
   return w;
 }
 
+// Joins pieces with += (GCC 12 reports false -Wrestrict on long `a + b + c` chains).
+template <typename... Parts>
+std::string cat(const Parts&... parts) {
+  std::string text;
+  ((text += parts), ...);
+  return text;
+}
+
+const std::vector<std::string> kPlacementKeys = {"wall", "door", "face", "at", "rotate_deg",
+                                                "center", "rpy_deg", "thickness", "material"};
+
+TagPlacement read_placement(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene,
+                            double default_thickness, const std::string& what) {
+  TagPlacement p;
+  const int where = (node["wall"] ? 1 : 0) + (node["door"] ? 1 : 0) + (node["center"] ? 1 : 0);
+  if (where != 1)
+    check.fail(node, cat(what, " needs exactly one of 'wall' (on a wall face), 'door' (on a leaf) or "
+                                "'center' (free-standing board)"));
+  if (node["center"]) {
+    for (const char* key : {"face", "at", "rotate_deg"})
+      if (node[key]) check.fail(node[key], cat(what, ".", key, " is for tags on a wall or door; a free-standing "
+                                                     "board takes 'center' and 'rpy_deg'"));
+    p.center = check.vec3(node["center"], cat(what, ".center"));
+    if (node["rpy_deg"]) p.rpy_deg = check.vec3(node["rpy_deg"], cat(what, ".rpy_deg"));
+    p.thickness = check.get(node, "thickness", default_thickness, 0.0005, 0.5, what);
+    p.material = material_name(check, node, "material", "paper", scene, what);
+    if (scene.materials.at(p.material).glass) check.fail(node["material"], cat(what, ": a tag board cannot be glass"));
+    return p;
+  }
+  for (const char* key : {"rpy_deg", "thickness", "material"})
+    if (node[key]) check.fail(node[key], cat(what, ".", key, " is for free-standing boards ('center')"));
+  if (node["wall"]) p.wall = check.get_text(node, "wall", "", what);
+  if (node["door"]) p.door = check.get_text(node, "door", "", what);
+  p.face = check.get_choice(node, "face", "front", {"front", "back"}, what);
+  if (!node["at"]) check.fail(node, cat(what, " needs 'at' [along, height] of the patch centre"));
+  p.at = check.vec2(node["at"], cat(what, ".at"));
+  p.rotate_deg = check.get(node, "rotate_deg", 0, -360, 360, what);
+  return p;
+}
+
+TagBoardDesc read_tags(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene, bool board,
+                       std::size_t index, const std::string& what) {
+  std::vector<std::string> keys = kPlacementKeys;
+  for (const char* key : {"family", "size", "margin"}) keys.emplace_back(key);
+  for (const char* key : board ? std::vector<const char*>{"name", "first_id", "rows", "cols", "spacing"}
+                               : std::vector<const char*>{"id"})
+    keys.emplace_back(key);
+  check.only_keys(node, keys, what);
+  TagBoardDesc b;
+  const std::vector<std::string> families = tag_family_names();
+  b.family = check.get_choice(node, "family", "tag36h11", families, what);
+  const TagFamily& family = tag_family(b.family);
+  const int last_id = static_cast<int>(family.codes.size()) - 1;
+  b.size = check.need(node, "size", 0.005, 5, what);
+  const double ring = family.ring() * b.size / family.width_at_border;
+  if (board) {
+    b.name = check.get_text(node, "name", cat("board", std::to_string(index)), what);
+    b.first_id = check.get_int(node, "first_id", 0, 0, last_id, what);
+    if (!node["rows"] || !node["cols"]) check.fail(node, cat(what, " needs 'rows' and 'cols'"));
+    b.rows = check.get_int(node, "rows", 1, 1, 100, what);
+    b.cols = check.get_int(node, "cols", 1, 1, 100, what);
+    b.spacing = check.get(node, "spacing", 0.3 * b.size, 2 * ring, 5, what);
+    if (b.first_id + b.rows * b.cols - 1 > last_id)
+      check.fail(node, cat(what, ": ids ", std::to_string(b.first_id), "..",
+                           std::to_string(b.first_id + b.rows * b.cols - 1), " go beyond ", b.family,
+                           "'s last id ", std::to_string(last_id)));
+    b.margin = check.get(node, "margin", std::max(ring, b.spacing), ring, 5, what);
+  } else {
+    if (!node["id"]) check.fail(node, cat(what, " needs the tag 'id' (0-", std::to_string(last_id), " in ", b.family, ")"));
+    b.first_id = check.get_int(node, "id", 0, 0, last_id, what);
+    b.margin = check.get(node, "margin", ring, ring, 5, what);
+  }
+  b.place = read_placement(check, node, scene, board ? 0.005 : 0.003, what);
+  return b;
+}
+
 }  // namespace
 
 void read_materials(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene) {
@@ -172,7 +249,7 @@ void read_materials(const YamlCheck& check, const YAML::Node& node, SceneDesc& s
 }
 
 void read_scene(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene) {
-  check.only_keys(node, {"floor", "light", "walls", "boxes", "occluders"}, "scene");
+  check.only_keys(node, {"floor", "light", "walls", "boxes", "occluders", "tags", "tag_boards"}, "scene");
   if (const YAML::Node floor = node["floor"]) {
     if (floor.IsScalar()) {
       scene.floor = check.get_bool(node, "floor", true, "scene");
@@ -230,6 +307,16 @@ void read_scene(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene
       o.loop = check.get_bool(p, "loop", o.loop, what);
       o.material = material_name(check, p, "material", "person", scene, what);
       scene.occluders.push_back(o);
+    }
+  }
+  for (const bool board : {false, true}) {
+    const char* key = board ? "tag_boards" : "tags";
+    if (const YAML::Node list = node[key]) {
+      check.expect_list(list, cat("scene.", key));
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string what = cat("scene.", key, "[", std::to_string(i), "]");
+        scene.tag_boards.push_back(read_tags(check, list[i], scene, board, i, what));
+      }
     }
   }
 }

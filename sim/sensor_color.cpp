@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "sim/rng.hpp"
 #include "sim/sensors.hpp"
@@ -56,6 +57,23 @@ Vector3d albedo(const Material& m, const Vector3d& local) {
 }
 
 const Vector3d kBackground(0.78, 0.80, 0.84);  // no ceiling is modelled: a neutral grey
+// Printed tags: matte laser-printer toner on white paper (linear reflectance).
+const Vector3d kPaper(0.85, 0.85, 0.83);
+const Vector3d kInk(0.03, 0.03, 0.03);
+
+// The printed colour at a hit, when the hit lies on a tag patch.
+std::optional<Vector3d> printed(const World& world, const Ray& ray, const Hit& hit) {
+  const Scene& scene = world.scene();
+  const auto index = static_cast<std::size_t>(hit.primitive);
+  if (index >= scene.primitive_decals.size() || scene.primitive_decals[index].empty()) return std::nullopt;
+  const Vector3d p = ray.origin + hit.t * ray.dir;
+  for (const int d : scene.primitive_decals[index]) {
+    const TagDecal& decal = scene.decals[static_cast<std::size_t>(d)];
+    if (hit.normal.dot(decal.out) < 0.999) continue;
+    if (const std::optional<bool> white = decal.white_at(p)) return *white ? kPaper : kInk;
+  }
+  return std::nullopt;
+}
 
 Vector3d shade(const World& world, const Ray& ray) {
   const Hit hit = world.cast(ray, true);
@@ -65,6 +83,8 @@ Vector3d shade(const World& world, const Ray& ray) {
   const Vector3d to_light = -light.direction.normalized();
   Vector3d n = hit.normal;
   if (n.dot(ray.dir) > 0) n = -n;
+  if (const std::optional<Vector3d> print = printed(world, ray, hit))  // matte: no highlight
+    return *print * (light.ambient + light.diffuse * std::max(0.0, n.dot(to_light)));
   const Vector3d half = (to_light - ray.dir).normalized();
   const double highlight = m.specular ? 0.6 * std::pow(std::max(0.0, n.dot(half)), 60.0) : 0.0;
   if (m.glass) {
@@ -74,7 +94,9 @@ Vector3d shade(const World& world, const Ray& ray) {
       const Material& b = world.material(behind);
       Vector3d nb = behind.normal;
       if (nb.dot(ray.dir) > 0) nb = -nb;
-      beyond = albedo(b, behind.local) * (light.ambient + light.diffuse * std::max(0.0, nb.dot(to_light)));
+      const std::optional<Vector3d> print = printed(world, ray, behind);
+      beyond = (print ? *print : albedo(b, behind.local)) *
+               (light.ambient + light.diffuse * std::max(0.0, nb.dot(to_light)));
     }
     return 0.82 * beyond + 0.18 * m.color + Vector3d::Constant(highlight);
   }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nodes/common/types.hpp"
 #include "sim/rng.hpp"
 #include "sim/sensors.hpp"
 
@@ -32,14 +33,7 @@ double kinect_axial_sigma(const DepthSpec& spec, double z, double cos_theta) {
 }  // namespace
 
 Eigen::Isometry3d Mount::T_base_sensor() const {
-  constexpr double kDeg = kPi / 180.0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(rpy_deg[2] * kDeg, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy_deg[1] * kDeg, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy_deg[0] * kDeg, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  T.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
-  return T;
+  return pose_from_xyz_rpy_deg({xyz[0], xyz[1], xyz[2], rpy_deg[0], rpy_deg[1], rpy_deg[2]});
 }
 
 DepthImage render_depth(const World& world, const DepthSpec& spec,

@@ -64,6 +64,19 @@ FieldOfView main_fov(const Scenario& s) {
   return [k = c.camera](const Eigen::Vector3d& p) { return in_image(k, p, 0.05, 1e3); };
 }
 
+// The scenario sensor behind a dataset sensor name.
+std::string scenario_sensor(const Scenario& s, const std::string& dataset_name) {
+  if (dataset_name == "cloud") return s.laser ? "laser" : "depth";
+  if (dataset_name == "left" || dataset_name == "right") return "stereo";
+  return dataset_name;
+}
+
+// T_base_sensor at a (fractional) frame: the mount, or for sensors on the arm T_base_ee * mount.
+Isometry3d in_base(const Scenario& s, const std::string& sensor, const Mount& mount, double frame, int frames) {
+  if (s.arm && s.arm->carries(sensor)) return s.arm->at(frame, frames) * mount.T_base_sensor();
+  return mount.T_base_sensor();
+}
+
 Mount main_mount(const Scenario& s) {
   if (s.main_sensor == "depth") return s.depth->mount;
   if (s.main_sensor == "laser") return s.laser->mount;
@@ -97,14 +110,14 @@ void check_unique_ids(const Scenario& s, const Scene& scene) {
 }
 
 // Camera poses over the exposure ending at `frame` (one pose without motion blur).
-std::vector<Isometry3d> exposure_poses(const Scenario& s, const CameraSpec& c, const Mount& mount,
-                                       int frame, int frames) {
+std::vector<Isometry3d> exposure_poses(const Scenario& s, const CameraSpec& c, const std::string& sensor,
+                                       const Mount& mount, int frame, int frames) {
   std::vector<Isometry3d> poses;
   const int n = std::max(1, c.blur_samples);
   for (int i = 0; i < n; ++i) {
     const double back = n == 1 ? 0.0 : c.exposure_s * s.rate_hz * (1.0 - double(i) / (n - 1));
     const double at = s.trajectory.type == "grid" ? frame : std::max(0.0, frame - back);
-    poses.push_back(base_pose(s.trajectory, at, frames) * mount.T_base_sensor());
+    poses.push_back(base_pose(s.trajectory, at, frames) * in_base(s, sensor, mount, at, frames));
   }
   return poses;
 }
@@ -136,12 +149,14 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
   const std::vector<Isometry3d> odometry = drifting_odometry(truth, s.odometry, options.seed);
 
   // Doorway normals point from the sensor side (at frame 0) through the opening.
-  const Eigen::Vector3d sensor0 = (T_scene_base.front() * main_mount(s).T_base_sensor()).translation();
+  const Eigen::Vector3d sensor0 =
+      (T_scene_base.front() * in_base(s, s.main_sensor, main_mount(s), 0, frames)).translation();
   for (DoorwayTruth& w : scene.doorways)
     if ((sensor0 - w.center).dot(w.normal) > 0) w.normal = -w.normal;
   const FieldOfView fov = main_fov(s);
 
   std::string csv = "frame,t,cloud,depth,color,left,right,x,y,z,qx,qy,qz,qw\n";
+  std::string robot_csv = "frame,x,y,z,qx,qy,qz,qw\n";  // arm only: true T_base_ee
   std::vector<GroundTruthFrame> gt_frames;
   for (int k = 0; k < frames; ++k) {
     const double t = k / s.rate_hz;
@@ -152,10 +167,11 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     gt.t = t;
     gt.T_world_base = truth[static_cast<std::size_t>(k)];
     for (const SensorEntry& e : entries)
-      gt.T_world_sensor.emplace_back(e.name, gt.T_world_base * e.mount.T_base_sensor());
+      gt.T_world_sensor.emplace_back(e.name, gt.T_world_base * in_base(s, scenario_sensor(s, e.name), e.mount, k, frames));
     const Isometry3d& base = T_scene_base[static_cast<std::size_t>(k)];
     if (s.depth) {
-      const DepthImage depth = render_depth(world, *s.depth, base * s.depth->mount.T_base_sensor(), options.seed, k);
+      const DepthImage depth = render_depth(world, *s.depth, base * in_base(s, "depth", s.depth->mount, k, frames),
+                                            options.seed, k);
       files["depth"] = frame_file("depth", k, "png");
       write_depth_png(out.partial() / files["depth"], depth);
       if (!s.laser) {
@@ -166,12 +182,13 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     if (s.laser) {
       files["cloud"] = frame_file("cloud", k, "pcd");
       write_laser_cloud(out.partial() / files["cloud"],
-                        render_laser(world, *s.laser, base * s.laser->mount.T_base_sensor(), options.seed, k));
+                        render_laser(world, *s.laser, base * in_base(s, "laser", s.laser->mount, k, frames),
+                                     options.seed, k));
     }
     if (s.color) {
       files["color"] = frame_file("color", k, "png");
       write_color_png(out.partial() / files["color"],
-                      render_color(world, *s.color, exposure_poses(s, *s.color, s.color->mount, k, frames),
+                      render_color(world, *s.color, exposure_poses(s, *s.color, "color", s.color->mount, k, frames),
                                    options.seed, k, kColorStream));
     }
     if (s.stereo) {
@@ -179,13 +196,13 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
       files["left"] = frame_file("left", k, "png");
       files["right"] = frame_file("right", k, "png");
       write_color_png(out.partial() / files["left"],
-                      render_color(world, *s.stereo, exposure_poses(s, *s.stereo, s.stereo->mount, k, frames),
+                      render_color(world, *s.stereo, exposure_poses(s, *s.stereo, "stereo", s.stereo->mount, k, frames),
                                    options.seed, k, kLeftStream));
       write_color_png(out.partial() / files["right"],
-                      render_color(world, *s.stereo, exposure_poses(s, *s.stereo, right, k, frames),
+                      render_color(world, *s.stereo, exposure_poses(s, *s.stereo, "stereo", right, k, frames),
                                    options.seed, k, kRightStream));
     }
-    const Isometry3d T_scene_main = base * main_mount(s).T_base_sensor();
+    const Isometry3d T_scene_main = base * in_base(s, s.main_sensor, main_mount(s), k, frames);
     for (const DoorTruth& d : scene.doors)
       gt.visible.emplace_back(d.id, visible_fraction(world, d.corners, {d.object}, T_scene_main, fov));
     for (const DoorwayTruth& w : scene.doorways)
@@ -207,6 +224,19 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
       csv += csv_number(v);
     }
     csv += "\n";
+    if (s.arm) {
+      const Isometry3d ee = s.arm->at(k, frames);
+      Eigen::Quaterniond qe(ee.linear());
+      qe.normalize();
+      if (qe.w() < 0) qe.coeffs() *= -1;
+      robot_csv += std::to_string(k);
+      for (const double v : {ee.translation().x(), ee.translation().y(), ee.translation().z(), qe.x(), qe.y(),
+                             qe.z(), qe.w()}) {
+        robot_csv += ",";
+        robot_csv += csv_number(v);
+      }
+      robot_csv += "\n";
+    }
     if (options.on_progress) options.on_progress(k + 1, frames);
   }
 
@@ -214,7 +244,13 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
   if (!s.description.empty()) description += ": " + s.description;
   out.write_text("sensor.yaml", sensor_yaml(description, entries));
   out.write_text("frames.csv", csv);
-  out.write_text("groundtruth.json", groundtruth_json(s.name, scene, T_world_scene, gt_frames));
+  std::vector<std::pair<std::string, Isometry3d>> T_ee_sensor;
+  if (s.arm) {
+    out.write_text("robot_poses.csv", robot_csv);
+    for (const SensorEntry& e : entries)
+      if (s.arm->carries(scenario_sensor(s, e.name))) T_ee_sensor.emplace_back(e.name, e.mount.T_base_sensor());
+  }
+  out.write_text("groundtruth.json", groundtruth_json(s.name, scene, T_world_scene, gt_frames, T_ee_sensor));
   out.commit();
 
   SimSummary summary;

@@ -218,9 +218,10 @@ TEST(SimScenarios, EveryBundledScenarioBuilds) {
     Scene scene;
     ASSERT_NO_THROW(build_scene(s.scene, scene));
     EXPECT_EQ(entry.path().stem().string(), s.name);
-    EXPECT_FALSE(scene.doorways.empty() && scene.doors.empty() && s.name != "laser_door_like_wall");
+    EXPECT_FALSE(scene.doorways.empty() && scene.doors.empty() && scene.tags.empty() &&
+                 s.name != "laser_door_like_wall");
   }
-  EXPECT_GE(count, 15);
+  EXPECT_GE(count, 20);
 }
 
 TEST(SimScenarios, TableOneGridExpandsToFifteenFramesPerCell) {
