@@ -220,6 +220,46 @@ TEST(Cli, ConfigurationMistakesExit2WithAClearMessage) {
   EXPECT_FALSE(fs::exists(output));
 }
 
+TEST(Cli, SimulateRunAndEvaluateTheDefaultScenario) {
+  TempDir dir;
+  const fs::path dataset = dir.path() / "scene";
+  const auto sim = lintel(dir, "sim sim/scenarios/default.yaml --out " + dataset.string() +
+                                   " --frames 3 --seed 5 --quiet");
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  EXPECT_TRUE(fs::exists(dataset / "groundtruth.json"));
+  EXPECT_FALSE(fs::exists(dataset.string() + ".partial"));
+  const fs::path results = dir.path() / "scene.jsonl";
+  const auto run = lintel(dir, "run pipelines/cloud_preprocess.yaml --input " + dataset.string() +
+                                   " --output " + results.string() + " --quiet");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto lines = read_jsonl(results);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0]["source"], "cloud/000000.pcd");
+  // The depth camera sees the corridor wall 4 m ahead, so cropped points exist.
+  EXPECT_GT(lines[0]["cloud"]["points"].get<int>(), 1000);
+  const auto eval = lintel(dir, "eval --gt " + dataset.string() + " --pred " + results.string() +
+                                    " --report " + (dir.path() / "report").string());
+  ASSERT_EQ(eval.code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("## Doorways (wheelchair paper, Table I)"), std::string::npos) << eval.out;
+  EXPECT_TRUE(fs::exists(dir.path() / "report" / "report.md"));
+  EXPECT_TRUE(fs::exists(dir.path() / "report" / "report.json"));
+}
+
+TEST(Cli, DataCommandsRejectBadInputWithExit2) {
+  TempDir dir;
+  const std::string scenario = dir.write("bad.yaml", "name: bad\nframez: 3\n");
+  const auto sim = lintel(dir, "sim " + scenario + " --out " + (dir.path() / "x").string());
+  EXPECT_EQ(sim.code, 2);
+  EXPECT_NE(sim.err.find("bad.yaml:2:1"), std::string::npos) << sim.err;
+  const auto eval = lintel(dir, "eval --gt examples/doorway_scan --pred /nonexistent.jsonl");
+  EXPECT_EQ(eval.code, 2);
+  EXPECT_NE(eval.err.find("/nonexistent.jsonl"), std::string::npos) << eval.err;
+  const auto convert = lintel(dir, "convert depth " + dir.path().string() + " --out " +
+                                       (dir.path() / "y").string());
+  EXPECT_EQ(convert.code, 2);
+  EXPECT_NE(convert.err.find("--intrinsics"), std::string::npos) << convert.err;
+}
+
 TEST(Cli, GraphWritesDotWithPortTypes) {
   TempDir dir;
   const auto result = lintel(dir, "graph pipelines/cloud_preprocess.yaml");
@@ -239,7 +279,7 @@ TEST(Cli, NodesListsEveryTypeAndVersionAndHelpWork) {
   const auto version = lintel(dir, "--version");
   EXPECT_EQ(version.code, 0);
   EXPECT_NE(version.out.find("lintel 0."), std::string::npos);
-  for (const char* command : {"run", "validate", "graph", "nodes"}) {
+  for (const char* command : {"run", "validate", "graph", "nodes", "sim", "eval", "convert"}) {
     const auto help = lintel(dir, std::string(command) + " --help");
     EXPECT_EQ(help.code, 0) << command;
     EXPECT_NE(help.out.find("Usage"), std::string::npos) << command;
