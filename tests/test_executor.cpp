@@ -187,6 +187,30 @@ nodes:
   for (std::size_t i = 0; i < 200; ++i) EXPECT_EQ(results[0][i], 2 * static_cast<std::int64_t>(i) + 1);
 }
 
+TEST(Executor, TenThousandNodeChainValidatesAndRuns) {
+  TempDir dir;
+  std::string yaml = "source: {type: probe.counter, params: {count: 5}}\nnodes:\n";
+  std::string previous = "source";
+  for (int i = 0; i < 10000; ++i) {
+    std::string id = "n";
+    id += std::to_string(i);
+    yaml += "  - {id: ";
+    yaml += id;
+    yaml += ", type: probe.add, params: {constant: 1}, inputs: {value: ";
+    yaml += previous;
+    yaml += ".value}}\n";
+    previous = id;
+  }
+  yaml += "  - {id: sink, type: probe.collect, params: {name: long_chain}, inputs: {value: ";
+  yaml += previous;
+  yaml += ".value}}\n";
+  const auto plan = plan_of(dir, yaml);
+  EXPECT_EQ(plan.nodes.size(), 10002u);
+  EXPECT_TRUE(run_plan(plan).ok());
+  EXPECT_EQ(graph::collected("long_chain").values,
+            (std::vector<std::int64_t>{10000, 10001, 10002, 10003, 10004}));
+}
+
 TEST(Executor, ProfileCountsEveryNodeCall) {
   TempDir dir;
   const auto plan = plan_of(dir, R"(source: {type: probe.counter, params: {count: 30}}
