@@ -451,7 +451,7 @@ PipelineDoc load_pipeline(const std::string& path, const LoadOptions& options,
 }
 
 std::string profile_pipeline(const std::string& profile_path, Diagnostics& diagnostics) {
-  auto profile = read_yaml(profile_path, Loc{"--robot", 0, 0}, diagnostics);
+  const auto profile = read_yaml(profile_path, Loc{"--robot", 0, 0}, diagnostics);
   if (!profile || !profile->IsMap()) return {};
   const YAML::Node pipeline = (*profile)["pipeline"];
   if (!pipeline) return {};
