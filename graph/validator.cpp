@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 
 namespace lintel::graph {
 namespace {
@@ -371,13 +372,13 @@ class Validator {
   }
 
   void warn_unused_outputs() {
+    std::set<std::pair<std::string, std::string>> used_outputs;
+    for (const auto& consumer : nodes_)
+      for (const auto& input : consumer.decl->inputs) used_outputs.emplace(input.node, input.output);
     for (const auto& checked : nodes_) {
       if (checked.spec == nullptr) continue;
       for (const auto& out : checked.spec->outputs) {
-        bool used = false;
-        for (const auto& other : nodes_)
-          for (const auto& input : other.decl->inputs)
-            used = used || (input.node == checked.decl->id && input.output == out.name);
+        const bool used = used_outputs.count({checked.decl->id, out.name}) != 0;
         if (!used)
           diagnostics_.warning(checked.decl->loc, "output '" + checked.decl->id + "." + out.name +
                                                       "' is not used");
