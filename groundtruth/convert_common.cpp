@@ -2,12 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <set>
 
+#include "graph/parse.hpp"
 #include "groundtruth/convert.hpp"
 #include "nodes/common/types.hpp"
 #include "nodes/io/dataset.hpp"
@@ -32,12 +32,10 @@ class Checker {
   }
   double number(const YAML::Node& node, const std::string& what) const {
     if (!node.IsScalar()) fail(node, what + " must be a number");
-    double value = 0;
     const std::string& text = node.Scalar();
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-      fail(node, what + " must be a number, not '" + text + "'");
-    return value;
+    const auto value = parse_finite(text);
+    if (!value) fail(node, what + " must be a number, not '" + text + "'");
+    return *value;
   }
   std::array<double, 3> triple(const YAML::Node& node, const std::string& what) const {
     if (!node.IsSequence() || node.size() != 3) fail(node, what + " must be a list of 3 numbers");

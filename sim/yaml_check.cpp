@@ -1,10 +1,10 @@
 #include "sim/yaml_check.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <sstream>
 
 #include "graph/diagnostics.hpp"
+#include "graph/parse.hpp"
 #include "sim/error.hpp"
 
 namespace lintel::sim {
@@ -74,10 +74,9 @@ double YamlCheck::number(const YAML::Node& node, const std::string& what, double
                          double hi) const {
   if (!node.IsScalar()) fail(node, what + " must be a number");
   const std::string& text = node.Scalar();
-  double value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-    fail(node, what + " must be a finite number, got '" + text + "'");
+  const auto parsed = parse_finite(text);
+  if (!parsed) fail(node, what + " must be a finite number, got '" + text + "'");
+  const double value = *parsed;
   if (value < lo || value > hi)
     fail(node, what + " must be in [" + format_number(lo) + ", " + format_number(hi) + "], got " + text);
   return value;

@@ -2,12 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "graph/parse.hpp"
 #include "nodes/common/types.hpp"
 
 namespace lintel::io {
@@ -74,22 +74,18 @@ class YamlChecker {
 
   double number(const YAML::Node& node, const std::string& what) const {
     if (!node.IsScalar()) fail(node, what + " must be a number");
-    double value = 0;
     const std::string& text = node.Scalar();
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-      fail(node, what + " must be a finite number, got '" + text + "'");
-    return value;
+    const auto value = parse_finite(text);
+    if (!value) fail(node, what + " must be a finite number, got '" + text + "'");
+    return *value;
   }
 
   int integer(const YAML::Node& node, const std::string& what) const {
     if (!node.IsScalar()) fail(node, what + " must be an integer");
-    int value = 0;
     const std::string& text = node.Scalar();
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size())
-      fail(node, what + " must be an integer, got '" + text + "'");
-    return value;
+    const auto value = parse_whole<int>(text);
+    if (!value) fail(node, what + " must be an integer, got '" + text + "'");
+    return *value;
   }
 
   std::vector<double> numbers(const YAML::Node& node, const std::string& what,
@@ -227,20 +223,15 @@ class CsvLine {
     throw DatasetError(where_ + ": " + message);
   }
   double number(const std::string& cell, const std::string& column) const {
-    double value = 0;
-    const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-    if (cell.empty() || ec != std::errc() || end != cell.data() + cell.size() ||
-        !std::isfinite(value))
-      fail("column '" + column + "' must be a finite number, got '" + cell + "'");
-    return value;
+    const auto value = parse_finite(cell);
+    if (!value) fail("column '" + column + "' must be a finite number, got '" + cell + "'");
+    return *value;
   }
   std::int64_t frame_number(const std::string& cell) const {
     if (cell.empty()) fail("frame number is missing");
-    std::int64_t value = 0;
-    const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-    if (ec != std::errc() || end != cell.data() + cell.size() || value < 0)
-      fail("frame number must be an integer >= 0, got '" + cell + "'");
-    return value;
+    const auto value = parse_whole<std::int64_t>(cell);
+    if (!value || *value < 0) fail("frame number must be an integer >= 0, got '" + cell + "'");
+    return *value;
   }
 
  private:
