@@ -42,7 +42,7 @@ find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(PCL REQUIRED COMPONENTS common io filters)
+find_package(PCL REQUIRED COMPONENTS common io filters search kdtree octree features sample_consensus segmentation surface)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(apriltag REQUIRED)
 

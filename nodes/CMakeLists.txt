@@ -1,7 +1,8 @@
 # Reusable nodes. PCL stays private: headers under nodes/ only forward-declare PCL types,
 # so code that links lintel_nodes does not pay for PCL's compile time.
 
-add_library(lintel_nodes
+# Each family lists its sources in <family>/sources.cmake (appending to LINTEL_NODE_SOURCES).
+set(LINTEL_NODE_SOURCES
   common/types.cpp
   register_all.cpp
   io/dataset.cpp
@@ -11,15 +12,15 @@ add_library(lintel_nodes
   io/dataset_source.cpp
   io/jsonl_writer.cpp
   io/jsonl_sink.cpp
-  io/register.cpp
-  cloud/crop_box.cpp
-  cloud/voxel_downsample.cpp
-  cloud/transform.cpp
-  cloud/register.cpp)
+  io/register.cpp)
+include(cloud/sources.cmake)
+include(laser/sources.cmake)
+include(doorway/sources.cmake)
+add_library(lintel_nodes ${LINTEL_NODE_SOURCES})
 target_include_directories(lintel_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 # PCL's include dirs are SYSTEM so its own warnings do not drown ours.
 target_include_directories(lintel_nodes SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(lintel_nodes PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(lintel_nodes
   PUBLIC lintel_graph Eigen3::Eigen
-  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_FILTERS_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp lintel_warnings)
+  PRIVATE ${PCL_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json yaml-cpp lintel_warnings)

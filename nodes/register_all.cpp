@@ -6,6 +6,8 @@ void register_all(graph::Registry& registry) {
   graph::register_probe(registry);
   register_io(registry);
   register_cloud(registry);
+  register_laser(registry);
+  register_doorway(registry);
 }
 
 }  // namespace lintel

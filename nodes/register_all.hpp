@@ -5,8 +5,10 @@
 
 namespace lintel {
 
-void register_io(graph::Registry& registry);     // nodes/io/register.cpp
-void register_cloud(graph::Registry& registry);  // nodes/cloud/register.cpp
+void register_io(graph::Registry& registry);       // nodes/io/register.cpp
+void register_cloud(graph::Registry& registry);    // nodes/cloud/register.cpp
+void register_laser(graph::Registry& registry);    // nodes/laser/register.cpp
+void register_doorway(graph::Registry& registry);  // nodes/doorway/register.cpp
 
 // Every family, plus the framework's probe nodes.
 void register_all(graph::Registry& registry);

@@ -17,5 +17,11 @@ add_dependencies(lintel_tests lintel)
 gtest_discover_tests(lintel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_subdirectory(nodes)
+# Families whose folders hold their own test programs.
+foreach(family laser doorway)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
+    add_subdirectory(${family})
+  endif()
+endforeach()
 add_subdirectory(sim)
 add_subdirectory(groundtruth)

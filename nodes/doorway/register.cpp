@@ -1,0 +1,8 @@
+// Registers the doorway family. Each spec function lives beside its node.
+#include "nodes/register_all.hpp"
+
+namespace lintel {
+
+void register_doorway(graph::Registry& registry) { (void)registry; }
+
+}  // namespace lintel
