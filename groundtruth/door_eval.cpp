@@ -1,6 +1,7 @@
 #include "groundtruth/door_eval.hpp"
 
 #include <map>
+#include <utility>
 
 #include "groundtruth/geometry.hpp"
 #include "groundtruth/report.hpp"
@@ -151,6 +152,35 @@ DoorResult evaluate_doors(const GroundTruth& truth, const std::vector<EvalFrame>
   for (const auto& [key, row] : rows) result.rows.push_back(row);
   result.total.scenario = "all";
   return result;
+}
+
+void merge_doors(DoorResult& into, DoorResult from, const std::string& door_prefix) {
+  std::map<std::pair<std::string, std::string>, DoorRow> rows;
+  for (const DoorResult* part : std::initializer_list<const DoorResult*>{&into, &from})
+    for (const DoorRow& row : part->rows) {
+      DoorRow& merged = rows[{row.scenario, row.state}];
+      merged.scenario = row.scenario;
+      merged.state = row.state;
+      merged.scans += row.scans;
+      merged.found += row.found;
+      merged.with_handle += row.with_handle;
+      merged.handle_found += row.handle_found;
+      merged.handle_within += row.handle_within;
+    }
+  into.rows.clear();
+  for (const auto& [key, row] : rows) into.rows.push_back(row);
+  for (DoorObservation& obs : from.observations) {
+    obs.door = door_prefix + obs.door;
+    into.observations.push_back(std::move(obs));
+  }
+  into.total.scans += from.total.scans;
+  into.total.found += from.total.found;
+  into.total.with_handle += from.total.with_handle;
+  into.total.handle_found += from.total.handle_found;
+  into.total.handle_within += from.total.handle_within;
+  into.total.scenario = "all";
+  into.predictions += from.predictions;
+  into.false_doors += from.false_doors;
 }
 
 nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,

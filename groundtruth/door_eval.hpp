@@ -45,6 +45,9 @@ struct DoorResult {
 
 DoorResult evaluate_doors(const GroundTruth& truth, const std::vector<EvalFrame>& frames,
                           const EvalOptions& options);
+// Adds another dataset's result (several scenarios scored as one table); `door_prefix` is put
+// before the door ids of `from` so doors of different datasets stay apart.
+void merge_doors(DoorResult& into, DoorResult from, const std::string& door_prefix);
 nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,
                           const EvalOptions& options);
 std::string doors_markdown(const DoorResult& result, const GroundTruth& truth,

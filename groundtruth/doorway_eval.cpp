@@ -157,6 +157,11 @@ DoorwayResult evaluate_doorways(const GroundTruth& truth, const std::vector<Eval
   }
   result.total.configuration = "all";
   result.by_configuration = values(rows);
+  summarize_doorway_bins(result);
+  return result;
+}
+
+void summarize_doorway_bins(DoorwayResult& result) {
   std::map<RowKey, DoorwayRow> by_offset, by_distance;
   for (const DoorwayRow& row : result.by_configuration) {
     for (auto [map, ob, db] : {std::tuple{&by_offset, row.offset_bin, row.offset_bin < 0 ? -1 : 0},
@@ -169,7 +174,27 @@ DoorwayResult evaluate_doorways(const GroundTruth& truth, const std::vector<Eval
   }
   result.by_offset = values(by_offset);
   result.by_distance = values(by_distance);
-  return result;
+}
+
+void merge_doorways(DoorwayResult& into, const DoorwayResult& from) {
+  std::map<RowKey, DoorwayRow> rows;
+  for (const DoorwayResult* part : std::initializer_list<const DoorwayResult*>{&into, &from})
+    for (const DoorwayRow& row : part->by_configuration) {
+      DoorwayRow& merged = row_for(rows, row.configuration, row.offset_bin, row.distance_bin);
+      merged.observations += row.observations;
+      merged.true_positives += row.true_positives;
+      merged.false_positives += row.false_positives;
+    }
+  into.by_configuration = values(rows);
+  into.observations.insert(into.observations.end(), from.observations.begin(),
+                           from.observations.end());
+  into.total.observations += from.total.observations;
+  into.total.true_positives += from.total.true_positives;
+  into.total.false_positives += from.total.false_positives;
+  into.total.configuration = "all";
+  into.predictions += from.predictions;
+  into.closed_door_positives += from.closed_door_positives;
+  summarize_doorway_bins(into);
 }
 
 nlohmann::json doorways_json(const DoorwayResult& result, const EvalOptions& options) {

@@ -39,6 +39,10 @@ struct DoorwayResult {
 
 DoorwayResult evaluate_doorways(const GroundTruth& truth, const std::vector<EvalFrame>& frames,
                                 const EvalOptions& options);
+// Recomputes by_offset and by_distance from by_configuration.
+void summarize_doorway_bins(DoorwayResult& result);
+// Adds another dataset's result (several scenarios scored as one Table I).
+void merge_doorways(DoorwayResult& into, const DoorwayResult& from);
 nlohmann::json doorways_json(const DoorwayResult& result, const EvalOptions& options);
 std::string doorways_markdown(const DoorwayResult& result, const EvalOptions& options);
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "groundtruth/box_eval.hpp"
@@ -209,56 +210,176 @@ void score_boxes(const BoxTruth& truth, const Predictions& predictions, const Ev
 
 }  // namespace
 
-EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const EvalOptions& options) {
-  check_options(options);
+namespace {
+
+fs::path ground_truth_folder(const std::string& gt_arg) {
   fs::path folder = gt_arg;
   if (!fs::exists(folder)) throw EvalError(gt_arg + ": no such ground-truth file or folder");
   if (fs::is_regular_file(folder)) folder = folder.parent_path();
+  return folder;
+}
+
+int failed_frames(const Predictions& predictions) {
+  int failed = 0;
+  for (const auto& f : predictions.frames) failed += f.error ? 1 : 0;
+  return failed;
+}
+
+void warn_unscored_boxes(const Predictions& predictions, std::vector<std::string>& warnings) {
+  int boxes = 0;
+  for (const auto& f : predictions.frames) boxes += static_cast<int>(f.boxes.size());
+  if (boxes > 0)
+    warnings.push_back(std::to_string(boxes) +
+                       " predicted boxes are not scored: the ground truth has no 2D labels "
+                       "(labels/ folder)");
+}
+
+// The 3D metrics of one run whose ground truth is a groundtruth.json.
+struct RunScore {
+  GroundTruth gt;
+  std::optional<DoorwayResult> doorways;
+  std::optional<DoorResult> doors;
+};
+
+RunScore score_run(const fs::path& folder, const Predictions& predictions,
+                   const EvalOptions& options, std::vector<std::string>& warnings) {
+  RunScore score;
+  score.gt = read_groundtruth(folder / "groundtruth.json");
+  const Paired paired = pair_frames(score.gt, folder, predictions, options, warnings);
+  if (!score.gt.doorways.empty())
+    score.doorways = evaluate_doorways(score.gt, paired.frames, options);
+  if (!score.gt.doors.empty()) score.doors = evaluate_doors(score.gt, paired.frames, options);
+  if (score.gt.doors.empty() && score.gt.doorways.empty())
+    warnings.push_back((folder / "groundtruth.json").string() + ": lists no doors and no doorways");
+  return score;
+}
+
+void finish(EvalResult& result, std::string markdown, const std::vector<NamedPlot>& plots,
+            const EvalOptions& options) {
+  if (!result.warnings.empty()) {
+    markdown += "## Warnings\n\n";
+    for (const auto& w : result.warnings) markdown += "- " + w + "\n";
+    markdown += "\n";
+  }
+  result.json["warnings"] = result.warnings;
+  result.markdown = markdown;
+  if (options.report_dir.empty()) return;
+  std::string report = markdown;
+  if (!plots.empty()) {
+    report += "## Plots\n\n";
+    for (const NamedPlot& p : plots) report += "![" + p.title + "](" + p.file + ")\n\n";
+  }
+  for (const NamedPlot& p : plots) write_file_atomically(options.report_dir, p.file, p.svg);
+  write_file_atomically(options.report_dir, "report.json", result.json.dump(2) + "\n");
+  write_file_atomically(options.report_dir, "report.md", report);
+}
+
+// Several (ground truth, results) pairs, e.g. one per scenario of a paper's grid, scored as
+// one set of tables: rows per scenario, totals over all of them.
+EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& options) {
+  EvalResult result;
+  result.json = {{"format", "lintel-eval"}, {"version", 1}, {"runs", nlohmann::json::array()}};
+  std::optional<DoorwayResult> doorways;
+  std::optional<DoorResult> doors;
+  GroundTruth all_doors;  // every run's doors, ids prefixed with the scenario
+  int lines = 0, failed = 0;
+  for (const EvalRun& run : runs) {
+    const fs::path folder = ground_truth_folder(run.gt);
+    if (!fs::is_regular_file(folder / "groundtruth.json"))
+      throw EvalError(run.gt + ": scoring several runs together needs a groundtruth.json in each "
+                               "ground truth (image labels are scored one run at a time)");
+    const Predictions predictions = read_predictions(run.pred);
+    warn_failed(predictions, result.warnings);
+    warn_unscored_boxes(predictions, result.warnings);
+    RunScore score = score_run(folder, predictions, options, result.warnings);
+    const std::string scenario =
+        score.gt.scenario.empty() ? folder.filename().string() : score.gt.scenario;
+    lines += static_cast<int>(predictions.frames.size());
+    failed += failed_frames(predictions);
+    result.json["runs"].push_back({{"ground_truth", run.gt}, {"results", run.pred},
+                                   {"scenario", scenario},
+                                   {"frames", {{"ground_truth", score.gt.frames.size()},
+                                               {"results", predictions.frames.size()},
+                                               {"failed", failed_frames(predictions)}}}});
+    if (score.doorways) {
+      if (doorways) merge_doorways(*doorways, *score.doorways);
+      else doorways = std::move(score.doorways);
+    }
+    if (score.doors) {
+      const std::string prefix = scenario + "/";
+      if (!doors) doors.emplace();
+      merge_doors(*doors, std::move(*score.doors), prefix);
+      for (TruthDoor door : score.gt.doors) {
+        door.id = prefix + door.id;
+        all_doors.doors.push_back(std::move(door));
+      }
+    }
+  }
+  std::string markdown = "# lintel eval\n\n" + std::to_string(runs.size()) + " runs, " +
+                         std::to_string(lines) + " results lines (" + std::to_string(failed) +
+                         " failed):\n\n";
+  for (const EvalRun& run : runs) markdown += "- `" + run.gt + "` ← `" + run.pred + "`\n";
+  markdown += "\n";
+  std::vector<NamedPlot> plots;
+  if (doorways) {
+    result.json["doorways"] = doorways_json(*doorways, options);
+    markdown += doorways_markdown(*doorways, options);
+    add_doorway_plots(*doorways, options, plots);
+  }
+  if (doors) {
+    result.json["doors"] = doors_json(*doors, all_doors, options);
+    markdown += doors_markdown(*doors, all_doors, options);
+    add_door_plots(*doors, plots);
+  }
+  finish(result, markdown, plots, options);
+  return result;
+}
+
+}  // namespace
+
+EvalResult evaluate(const std::vector<EvalRun>& runs, const EvalOptions& options) {
+  check_options(options);
+  if (runs.empty()) throw EvalError("nothing to score: give a ground truth and a results file");
+  if (runs.size() > 1) return evaluate_suite(runs, options);
+  return evaluate(runs.front().gt, runs.front().pred, options);
+}
+
+EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const EvalOptions& options) {
+  check_options(options);
+  const fs::path folder = ground_truth_folder(gt_arg);
   const Predictions predictions = read_predictions(pred);
 
   EvalResult result;
   result.json = {{"format", "lintel-eval"}, {"version", 1}, {"ground_truth", gt_arg},
                  {"results", pred}};
   warn_failed(predictions, result.warnings);
-  int failed = 0;
-  for (const auto& f : predictions.frames) failed += f.error ? 1 : 0;
+  const int failed = failed_frames(predictions);
   std::string markdown = "# lintel eval\n\nGround truth `" + gt_arg + "`, results `" + pred + "`: ";
   markdown += std::to_string(predictions.frames.size()) + " results lines (" +
               std::to_string(failed) + " failed).\n\n";
   std::vector<NamedPlot> plots;
 
-  const fs::path gt_file = folder / "groundtruth.json";
   const bool has_labels = fs::is_directory(folder / "labels") && io::is_dataset_folder(folder);
-  if (fs::is_regular_file(gt_file)) {
-    const GroundTruth gt = read_groundtruth(gt_file);
-    const Paired paired = pair_frames(gt, folder, predictions, options, result.warnings);
-    result.json["frames"] = {{"ground_truth", gt.frames.size()},
+  if (fs::is_regular_file(folder / "groundtruth.json")) {
+    const RunScore score = score_run(folder, predictions, options, result.warnings);
+    result.json["frames"] = {{"ground_truth", score.gt.frames.size()},
                              {"results", predictions.frames.size()},
                              {"failed", failed}};
-    result.json["scenario"] = gt.scenario;
-    if (!gt.doorways.empty()) {
-      const DoorwayResult doorways = evaluate_doorways(gt, paired.frames, options);
-      result.json["doorways"] = doorways_json(doorways, options);
-      markdown += doorways_markdown(doorways, options);
-      add_doorway_plots(doorways, options, plots);
+    result.json["scenario"] = score.gt.scenario;
+    if (score.doorways) {
+      result.json["doorways"] = doorways_json(*score.doorways, options);
+      markdown += doorways_markdown(*score.doorways, options);
+      add_doorway_plots(*score.doorways, options, plots);
     }
-    if (!gt.doors.empty()) {
-      const DoorResult doors = evaluate_doors(gt, paired.frames, options);
-      result.json["doors"] = doors_json(doors, gt, options);
-      markdown += doors_markdown(doors, gt, options);
-      add_door_plots(doors, plots);
+    if (score.doors) {
+      result.json["doors"] = doors_json(*score.doors, score.gt, options);
+      markdown += doors_markdown(*score.doors, score.gt, options);
+      add_door_plots(*score.doors, plots);
     }
-    if (gt.doors.empty() && gt.doorways.empty())
-      result.warnings.push_back(gt_file.string() + ": lists no doors and no doorways");
     if (has_labels) {
       score_boxes(read_dataset_labels(folder), predictions, options, true, result, markdown);
     } else {
-      int boxes = 0;
-      for (const auto& f : predictions.frames) boxes += static_cast<int>(f.boxes.size());
-      if (boxes > 0)
-        result.warnings.push_back(std::to_string(boxes) +
-                                  " predicted boxes are not scored: the ground truth has no 2D "
-                                  "labels (labels/ folder)");
+      warn_unscored_boxes(predictions, result.warnings);
     }
   } else if (has_labels) {
     score_boxes(read_dataset_labels(folder), predictions, options, false, result, markdown);
@@ -268,23 +389,7 @@ EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const Ev
   } else {
     score_boxes(read_yolo_folder(folder), predictions, options, false, result, markdown);
   }
-  if (!result.warnings.empty()) {
-    markdown += "## Warnings\n\n";
-    for (const auto& w : result.warnings) markdown += "- " + w + "\n";
-    markdown += "\n";
-  }
-  result.json["warnings"] = result.warnings;
-  result.markdown = markdown;
-  if (!options.report_dir.empty()) {
-    std::string report = markdown;
-    if (!plots.empty()) {
-      report += "## Plots\n\n";
-      for (const NamedPlot& p : plots) report += "![" + p.title + "](" + p.file + ")\n\n";
-    }
-    for (const NamedPlot& p : plots) write_file_atomically(options.report_dir, p.file, p.svg);
-    write_file_atomically(options.report_dir, "report.json", result.json.dump(2) + "\n");
-    write_file_atomically(options.report_dir, "report.md", report);
-  }
+  finish(result, markdown, plots, options);
   return result;
 }
 

@@ -59,4 +59,15 @@ struct EvalResult {
 // pred: results JSON Lines. Throws EvalError.
 EvalResult evaluate(const std::string& gt, const std::string& pred, const EvalOptions& options);
 
+// One ground truth with the results of a pipeline run on it.
+struct EvalRun {
+  std::string gt;
+  std::string pred;
+};
+
+// Several runs (e.g. every scenario of a paper's grid) scored as one set of tables: rows per
+// scenario and totals over all. Each ground truth must hold a groundtruth.json; door ids in
+// the per-door sections are prefixed with the scenario. One run: the same as above.
+EvalResult evaluate(const std::vector<EvalRun>& runs, const EvalOptions& options);
+
 }  // namespace lintel::groundtruth

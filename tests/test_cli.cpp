@@ -254,6 +254,10 @@ TEST(Cli, DataCommandsRejectBadInputWithExit2) {
   const auto eval = lintel(dir, "eval --gt examples/doorway_scan --pred /nonexistent.jsonl");
   EXPECT_EQ(eval.code, 2);
   EXPECT_NE(eval.err.find("/nonexistent.jsonl"), std::string::npos) << eval.err;
+  const auto unpaired = lintel(dir, "eval --gt examples/doorway_scan --gt examples/doorway_scan "
+                                    "--pred a.jsonl");
+  EXPECT_EQ(unpaired.code, 2);
+  EXPECT_NE(unpaired.err.find("2 --gt but 1 --pred"), std::string::npos) << unpaired.err;
   const auto convert = lintel(dir, "convert depth " + dir.path().string() + " --out " +
                                        (dir.path() / "y").string());
   EXPECT_EQ(convert.code, 2);

@@ -42,8 +42,8 @@ struct SimArgs {
 };
 
 struct EvalArgs {
-  std::string gt;
-  std::string pred;
+  std::vector<std::string> gt;    // one per run
+  std::vector<std::string> pred;  // the same count
   std::string report_dir;
   double iou = 0.5;
 };

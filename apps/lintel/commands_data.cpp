@@ -43,8 +43,15 @@ int eval(const EvalArgs& args) {
   groundtruth::EvalOptions options;
   options.report_dir = args.report_dir;
   options.iou_threshold = args.iou;
+  if (args.gt.size() != args.pred.size()) {
+    std::cerr << "lintel eval: error: " << args.gt.size() << " --gt but " << args.pred.size()
+              << " --pred; give one results file per ground truth, in the same order\n";
+    return kExitConfig;
+  }
+  std::vector<groundtruth::EvalRun> runs;
+  for (std::size_t i = 0; i < args.gt.size(); ++i) runs.push_back({args.gt[i], args.pred[i]});
   try {
-    const groundtruth::EvalResult result = groundtruth::evaluate(args.gt, args.pred, options);
+    const groundtruth::EvalResult result = groundtruth::evaluate(runs, options);
     constexpr std::size_t kShownWarnings = 5;
     for (std::size_t i = 0; i < std::min(result.warnings.size(), kShownWarnings); ++i)
       std::cerr << "lintel eval: warning: " << result.warnings[i] << "\n";

@@ -74,9 +74,10 @@ int main(int argc, char** argv) {
   cli::EvalArgs eval_args;
   CLI::App* eval = app.add_subcommand("eval", "score results against ground truth (the papers' tables)");
   eval->add_option("--gt", eval_args.gt,
-                   "dataset folder with groundtruth.json, or an image folder with YOLO labels")
+                   "dataset folder with groundtruth.json, or an image folder with YOLO labels; "
+                   "repeat --gt/--pred to score several runs (e.g. a scenario grid) as one table")
       ->required();
-  eval->add_option("--pred", eval_args.pred, "results file (JSON Lines)")->required();
+  eval->add_option("--pred", eval_args.pred, "results file (JSON Lines), one per --gt")->required();
   eval->add_option("--report", eval_args.report_dir, "write report.md, report.json and SVG plots here");
   eval->add_option("--iou", eval_args.iou, "IoU threshold for image boxes")->check(CLI::Range(0.05, 1.0));
 

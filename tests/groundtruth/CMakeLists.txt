@@ -6,6 +6,7 @@ add_executable(lintel_groundtruth_tests
   test_door_eval.cpp
   test_box_eval.cpp
   test_eval_errors.cpp
+  test_eval_suite.cpp
   test_convert.cpp
   test_report.cpp)
 target_include_directories(lintel_groundtruth_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
