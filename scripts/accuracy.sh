@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Regenerates docs/accuracy.md: for each suite (a pipeline and the simulator scenarios that
+# replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
+# score all runs as one set of the paper's tables with `lintel eval`.
+#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway (default: all)
+# Work files go to results/accuracy/ (datasets, results, eval reports). Needs a built tree
+# (bash scripts/setup.sh). Seeds are fixed, so the figures are reproducible.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+LINTEL=./build/lintel
+WORK=results/accuracy
+SEED=${LINTEL_ACCURACY_SEED:-1}
+
+# suite name | pipeline | scenario glob | title
+SUITES=(
+  "laser|pipelines/pr2_tilting_laser.yaml|sim/scenarios/laser_*.yaml|Laser door and handle identification (Rusu et al., section VI)"
+  "doorway|pipelines/wheelchair_kinect.yaml|sim/scenarios/wheelchair_*.yaml|Open-doorway detection (Derry & Argall, Table I)"
+)
+
+wanted=("$@")
+selected() {
+  [[ ${#wanted[@]} -eq 0 ]] && return 0
+  local w
+  for w in "${wanted[@]}"; do [[ "$w" == "$1" ]] && return 0; done
+  return 1
+}
+
+mkdir -p "$WORK"
+sections=()
+for entry in "${SUITES[@]}"; do
+  IFS='|' read -r suite pipeline glob title <<<"$entry"
+  selected "$suite" || continue
+  eval_args=()
+  for scenario in $glob; do
+    name=$(basename "$scenario" .yaml)
+    echo "accuracy: $suite: $name" >&2
+    "$LINTEL" sim "$scenario" --out "$WORK/$name" --seed "$SEED" --quiet >/dev/null
+    "$LINTEL" run "$pipeline" --input "$WORK/$name" --output "$WORK/$name.jsonl" --quiet
+    eval_args+=(--gt "$WORK/$name" --pred "$WORK/$name.jsonl")
+  done
+  "$LINTEL" eval "${eval_args[@]}" --report "$WORK/report_$suite" >"$WORK/$suite.md"
+  sections+=("$suite|$title")
+done
+
+# docs/accuracy.md keeps one section per suite; a run of some suites replaces only theirs.
+python3 - "$WORK" "${sections[@]}" <<'PY'
+import re, sys, pathlib
+work = pathlib.Path(sys.argv[1])
+doc = pathlib.Path("docs/accuracy.md")
+header = """# Accuracy
+
+Produced by `bash scripts/accuracy.sh` (all suites) or `bash scripts/accuracy.sh SUITE`: each
+scenario of the suite is simulated (`lintel sim SCENARIO --seed 1`), the suite's pipeline is run
+on it (`lintel run PIPELINE --input DATASET`), and all runs are scored together by
+`lintel eval --gt DATASET1 --pred RESULTS1 --gt DATASET2 --pred RESULTS2 ...`, which prints the
+papers' own tables (definitions and tolerances: docs/evaluation.md). The eval reports with
+plots are left in `results/accuracy/report_SUITE/`.
+"""
+text = doc.read_text() if doc.exists() else header
+if not text.startswith("# Accuracy"):
+    text = header
+for arg in sys.argv[2:]:
+    suite, title = arg.split("|", 1)
+    body = (work / f"{suite}.md").read_text()
+    body = body.replace("# lintel eval\n\n", "", 1)
+    body = re.sub(r"^## ", "### ", body, flags=re.M)
+    body = body.replace(str(work) + "/", "")
+    section = f"<!-- suite {suite} -->\n## {title}\n\nCommand: `bash scripts/accuracy.sh {suite}`\n\n{body.strip()}\n<!-- end {suite} -->\n"
+    pattern = re.compile(rf"<!-- suite {suite} -->.*?<!-- end {suite} -->\n", re.S)
+    if pattern.search(text):
+        text = pattern.sub(lambda m: section, text)
+    else:
+        text = text.rstrip("\n") + "\n\n" + section
+doc.write_text(text)
+print(f"accuracy: wrote {doc}", file=sys.stderr)
+PY
