@@ -1,0 +1,94 @@
+// The stripe gap scan: the sorted 1-D sweep against the paper's δ-sphere march (Algorithm 1
+// lines 9-33), and gaps with known answers.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "nodes/doorway/doorway_detector.hpp"
+
+namespace lintel::doorway {
+namespace {
+
+std::vector<StripePoint> line(double from, double to, double step, double dz = 0) {
+  std::vector<StripePoint> out;
+  for (double u = from; u <= to + 1e-9; u += step) out.push_back({u, dz});
+  return out;
+}
+
+TEST(StripeGaps, OneGapBoundedByItsPoints) {
+  auto stripe = line(0.0, 1.0, 0.01);
+  const auto right = line(1.9, 3.0, 0.01);
+  stripe.insert(stripe.end(), right.begin(), right.end());
+  const auto gaps = find_gaps_sweep(stripe, 0.02, 0.0, 3.0);
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_NEAR(gaps[0].left_u, 1.0, 1e-9);
+  EXPECT_NEAR(gaps[0].right_u, 1.9, 1e-9);
+  EXPECT_NEAR(gaps[0].width(), 0.9, 1e-9);
+  EXPECT_NEAR(gaps[0].empty_begin, 1.02, 1e-9);  // sphere centres are empty beyond δ
+  EXPECT_NEAR(gaps[0].empty_end, 1.88, 1e-9);
+}
+
+TEST(StripeGaps, PointsCloserThanTwoDeltaLeaveNoGap) {
+  EXPECT_TRUE(find_gaps_sweep(line(0.0, 2.0, 0.039), 0.02, 0.0, 2.0).empty());
+  EXPECT_EQ(find_gaps_sweep(line(0.0, 2.0, 0.041), 0.02, 0.0, 2.0).size(), 48u);
+}
+
+TEST(StripeGaps, PointsOffTheStripeCentreCoverLess) {
+  // At dz = δ a point covers only its own u: a gap opens between points 1 cm apart.
+  EXPECT_EQ(find_gaps_sweep(line(0.0, 0.1, 0.01, 0.02), 0.02, 0.0, 0.1).size(), 10u);
+  EXPECT_FALSE(find_gaps_sweep(line(0.0, 0.1, 0.01, 0.0199), 0.02, 0.0, 0.1).empty());
+  EXPECT_TRUE(find_gaps_sweep(line(0.0, 0.1, 0.01, 0.015), 0.02, 0.0, 0.1).empty());
+}
+
+TEST(StripeGaps, NoGapAtTheEndsOfTheWallOrInAnEmptyStripe) {
+  EXPECT_TRUE(find_gaps_sweep(line(1.0, 2.0, 0.01), 0.02, 0.0, 3.0).empty());
+  EXPECT_TRUE(find_gaps_sphere_march(line(1.0, 2.0, 0.01), 0.02, 0.01, 0.0, 3.0).empty());
+  EXPECT_TRUE(find_gaps_sweep({}, 0.02, 0.0, 3.0).empty());
+  EXPECT_TRUE(find_gaps_sphere_march({}, 0.02, 0.01, 0.0, 3.0).empty());
+}
+
+// The requirement: the sweep and the march find the same gaps. The march samples
+// centres every `step`, so each of its gap ends lies within one step after the sweep's exact
+// end, and it misses only gaps shorter than a step.
+TEST(StripeGaps, SweepEqualsSphereMarchOnRandomStripes) {
+  std::mt19937 rng(42);
+  const double delta = 0.02, step = 0.005;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<StripePoint> stripe;
+    // |dz| <= 0.8 δ: every point covers at least ±0.6 δ, more than a march step, so the march
+    // sees every covered stretch (narrower ones it steps over, merging two gaps).
+    std::uniform_real_distribution<double> dz(-0.8 * delta, 0.8 * delta), jitter(0.0, 0.03);
+    const bool centred = trial % 2 == 0;  // on the stripe centre line every point covers ±δ
+    double u = 0;
+    while (u < 6.0) {
+      stripe.push_back({u, centred ? 0.0 : dz(rng)});
+      u += jitter(rng);
+      if (std::uniform_real_distribution<double>(0, 1)(rng) < 0.01)
+        u += std::uniform_real_distribution<double>(0.1, 1.5)(rng);  // an opening
+    }
+    const double u_end = stripe.back().u;
+    const auto sweep = find_gaps_sweep(stripe, delta, 0.0, u_end);
+    const auto march = find_gaps_sphere_march(stripe, delta, step, 0.0, u_end);
+    std::vector<StripeGap> long_sweep;
+    for (const auto& g : sweep)
+      if (g.empty_end - g.empty_begin > step) long_sweep.push_back(g);
+    // The march may also catch some shorter ones; match each long sweep gap to a march gap.
+    std::size_t m = 0;
+    for (const auto& g : long_sweep) {
+      while (m < march.size() && march[m].empty_end < g.empty_begin) ++m;
+      ASSERT_LT(m, march.size()) << "trial " << trial;
+      EXPECT_GT(march[m].empty_begin, g.empty_begin - 1e-9) << "trial " << trial;
+      EXPECT_LE(march[m].empty_begin, g.empty_begin + step + 1e-9) << "trial " << trial;
+      EXPECT_GE(march[m].empty_end, g.empty_end - 1e-9) << "trial " << trial;
+      EXPECT_LE(march[m].empty_end, g.empty_end + step + 1e-9) << "trial " << trial;
+      if (centred) {  // bounding points are then exactly the same points
+        EXPECT_DOUBLE_EQ(march[m].left_u, g.left_u) << "trial " << trial;
+        EXPECT_DOUBLE_EQ(march[m].right_u, g.right_u) << "trial " << trial;
+      }
+    }
+    EXPECT_LE(march.size(), sweep.size()) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace lintel::doorway
