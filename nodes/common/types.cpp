@@ -13,6 +13,7 @@ const lintel::graph::PortType& lintel::graph::port_type<lintel::AnyCloud>() {
 LINTEL_DEFINE_PORT_TYPE(lintel::CloudXYZ, "CloudXYZ", &port_type<lintel::AnyCloud>())
 LINTEL_DEFINE_PORT_TYPE(lintel::CloudXYZI, "CloudXYZI", &port_type<lintel::AnyCloud>())
 LINTEL_DEFINE_PORT_TYPE(lintel::CloudXYZRGB, "CloudXYZRGB", &port_type<lintel::AnyCloud>())
+LINTEL_DEFINE_PORT_TYPE(lintel::CloudXYZINormal, "CloudXYZINormal", &port_type<lintel::AnyCloud>())
 LINTEL_DEFINE_PORT_TYPE(lintel::Pose, "Pose", nullptr)
 LINTEL_DEFINE_PORT_TYPE(lintel::Doors, "Doors", nullptr)
 LINTEL_DEFINE_PORT_TYPE(lintel::Doorways, "Doorways", nullptr)
