@@ -14,8 +14,9 @@
 //                                   line-of-sight test starts there; base origin when absent
 // Outputs: doorways       Doorways  centre on the floor, horizontal normal towards the sensor,
 //                                   clear width, score 1/(1 + points tolerated in the opening)
-// Params:  stripe_height_m 1.0, delta_m 0.02, door_height_m 1.95, min_height_m 0.1,
-//          min_width_m 0.82, max_width_m 1.64, alpha 0.05, wall_distance_m 0.04, max_walls 6,
+// Params:  stripe_height_m 1.0, delta_m 0.02, min_stripe_points 5, door_height_m 1.95, min_height_m 0.1,
+//          min_width_m 0.82, max_width_m 1.64, alpha 0.05, wall_distance_m 0.04,
+//          removal_distance_m 0.1, max_walls 8,
 //          min_wall_points 150, ransac_iterations 200, fit_stride 4, max_opening_points 10,
 //          clearance_depth_m 0.3, side_margin_m 0.1, check_line_of_sight true, seed 1
 // Example:
@@ -48,12 +49,14 @@ DoorwayParams read_params(const graph::Params& p) {
   DoorwayParams out;
   out.stripe_height_m = p.get_double("stripe_height_m");
   out.delta_m = p.get_double("delta_m");
+  out.min_stripe_points = static_cast<int>(p.get_int("min_stripe_points"));
   out.door_height_m = p.get_double("door_height_m");
   out.min_height_m = p.get_double("min_height_m");
   out.min_width_m = p.get_double("min_width_m");
   out.max_width_m = p.get_double("max_width_m");
   out.alpha = p.get_double("alpha");
   out.wall_distance_m = p.get_double("wall_distance_m");
+  out.removal_distance_m = p.get_double("removal_distance_m");
   out.max_walls = static_cast<int>(p.get_int("max_walls"));
   out.min_wall_points = static_cast<int>(p.get_int("min_wall_points"));
   out.ransac_iterations = static_cast<int>(p.get_int("ransac_iterations"));
@@ -109,6 +112,10 @@ graph::NodeSpec detect_spec() {
                     "h_s: height of the wall stripe scanned for gaps")
       .param_double("delta_m", d.delta_m, "m", 0.001, 0.5,
                     "δ: sphere radius of the gap scan and half height of the stripe")
+      .param_int("min_stripe_points", d.min_stripe_points, "points", 1, 1000,
+                 "a δ-sphere holding fewer stripe points counts as empty (paper 1). A Kinect "
+                 "wall at 4.2 m, 60° off its normal, puts ~10 points in a 2 cm sphere; 5 ignores "
+                 "the few noise points scattered into an opening. Use 1 for sparse clouds")
       .param_double("door_height_m", d.door_height_m, "m", 0.5, 4.0,
                     "h_d: the opening must be empty up to this height (paper 2.13)")
       .param_double("min_height_m", d.min_height_m, "m", 0.0, 1.0,
@@ -121,6 +128,9 @@ graph::NodeSpec detect_spec() {
                     "α: stop fitting walls when fewer than α·|P| fit points remain (paper 0.4)")
       .param_double("wall_distance_m", d.wall_distance_m, "m", 0.001, 0.5,
                     "half width of the wall band: RANSAC inlier distance and wall membership")
+      .param_double("removal_distance_m", d.removal_distance_m, "m", 0.0, 1.0,
+                    "fit points this close to a found wall are removed with it (noisy far walls "
+                    "go in one piece); at least wall_distance_m")
       .param_int("max_walls", d.max_walls, "walls", 1, 100, "walls fitted per frame at most")
       .param_int("min_wall_points", d.min_wall_points, "points", 2, 1'000'000,
                  "fit-subsample points a wall needs")

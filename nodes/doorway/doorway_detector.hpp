@@ -20,13 +20,15 @@ namespace lintel::doorway {
 struct DoorwayParams {
   double stripe_height_m = 1.0;     // h_s (paper: 1 m)
   double delta_m = 0.02;            // δ, sphere radius and stripe half height (paper: 0.02 m)
+  int min_stripe_points = 5;        // a δ-sphere with fewer stripe points is empty (paper: 1)
   double door_height_m = 1.95;      // h_d, top of the empty rectangle (paper: 2.13 m)
   double min_height_m = 0.1;        // floor margin: points below are ignored
   double min_width_m = 0.82;        // τ_wmin (paper: 0.82 m, ADA)
   double max_width_m = 1.64;        // τ_wmax (paper: 1.64 m)
   double alpha = 0.05;              // stop when fewer than α·|P| fit points remain (paper: 0.4)
   double wall_distance_m = 0.04;    // RANSAC inlier band half width
-  int max_walls = 6;                // walls tried per frame
+  double removal_distance_m = 0.1;  // fit points this close to a found wall are removed with it
+  int max_walls = 8;                // walls tried per frame
   int min_wall_points = 150;        // fit points a wall needs (on the fit subsample)
   int ransac_iterations = 200;      // 2-point vertical-plane hypotheses per wall
   int max_opening_points = 10;      // points tolerated inside an opening (sensor noise)
@@ -88,17 +90,19 @@ WallScan scan_wall(const std::vector<Eigen::Vector3f>& points, const WallPlane& 
                    const DoorwayParams& params);
 
 // Algorithm 1 lines 9-33 as a sorted 1-D sweep: point i covers sphere centres within
-// r_i = sqrt(δ² - dz_i²) of u_i; the gaps are the uncovered stretches of [u_begin, u_end]
-// bounded by stripe points on both sides. Exact, O(n log n).
+// r_i = sqrt(δ² - dz_i²) of u_i; the gaps are the stretches of [u_begin, u_end] covered by
+// fewer than min_points points (the paper: none), with covered stretches on both sides.
+// Exact, O(n log n).
 std::vector<StripeGap> find_gaps_sweep(std::vector<StripePoint> stripe, double delta_m,
-                                       double u_begin, double u_end);
+                                       double u_begin, double u_end, int min_points = 1);
 
 // The paper's march, for reference and tests: a δ-sphere stepped by `step_m` from u_begin to
-// u_end, counting stripe points in it (Algorithm 1 lines 12-18). Gap = (first empty centre,
-// first occupied centre after it); left_u / right_u are the nearest stripe points outside.
+// u_end, counting stripe points in it (Algorithm 1 lines 12-18; occupied from min_points).
+// Gap = (first empty centre, first occupied centre after it); left_u / right_u are the
+// outermost points of the last occupied sphere before and the first after.
 std::vector<StripeGap> find_gaps_sphere_march(const std::vector<StripePoint>& stripe,
                                               double delta_m, double step_m, double u_begin,
-                                              double u_end);
+                                              double u_end, int min_points = 1);
 
 // Lines 19-27 and the end of section III: what is inside a candidate opening [left_u, right_u].
 struct OpeningCounts {

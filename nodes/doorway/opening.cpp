@@ -1,7 +1,9 @@
 // Doorway test of a stripe gap and the wall loop (wheelchair paper, section III "Doorway
 // Detection", Algorithm 1 lines 1-4, 19-36, and the last paragraph of section III).
 // A gap of width [τ_wmin, τ_wmax] becomes a doorway when three volumes are (nearly) empty:
-//  1. the paper's rectangle in the wall plane between the gap's ends, floor to h_d (line 22);
+//  1. the paper's rectangle in the wall plane between the gap's ends, floor to h_d (line 22),
+//     kept side_margin_m inside the ends: seen obliquely, a jamb's edge points spread along the
+//     wall by the axial noise (Kinect σ ≈ 2 cm at 3.5 m, 60° off the normal: ~2 cm along it);
 //  2. the paper's proposed extension for partly open doors: the same rectangle extended
 //     clearance_depth_m behind the wall, kept side_margin_m inside the jambs so that a leaf
 //     opened fully against its jamb does not count;
@@ -10,10 +12,9 @@
 //     the front wall between two openings) has points there; a real opening does not.
 // Departures: the rectangle starts at min_height_m, not 0, because floor points near the wall
 // fall inside the wall band; walls are removed until fewer than α·|P| fit points remain or
-// max_walls were tried.
+// max_walls were tried, and a wall takes the fit points within removal_distance_m with it.
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 
 #include "nodes/doorway/doorway_detector.hpp"
 
@@ -29,7 +30,6 @@ OpeningCounts count_opening(const std::vector<Eigen::Vector3f>& points, const Wa
                             const DoorwayParams& params) {
   OpeningCounts counts;
   const double band = params.wall_distance_m;
-  const double rect_lo = left_u + params.delta_m, rect_hi = right_u - params.delta_m;
   const double inner_lo = left_u + params.side_margin_m, inner_hi = right_u - params.side_margin_m;
   // Wedge from the sensor to the inner part of the opening (floor points of its sides).
   const Eigen::Vector2d a = wall.floor_point(inner_lo).head<2>() - viewpoint;
@@ -42,7 +42,7 @@ OpeningCounts count_opening(const std::vector<Eigen::Vector3f>& points, const Wa
     const double d = wall.distance(p);
     if (std::abs(d) <= band) {
       const double u = wall.along(p);
-      counts.in_rectangle += u > rect_lo && u < rect_hi;
+      counts.in_rectangle += u > inner_lo && u < inner_hi;
     } else if (d < -band) {
       if (params.clearance_depth_m <= 0 || d < -band - params.clearance_depth_m) continue;
       const double u = wall.along(p);
@@ -93,18 +93,22 @@ Doorways detect_doorways(const std::vector<Eigen::Vector3f>& points,
     if (!wall) break;
     face_towards(*wall, viewpoint);
     const WallScan scan = scan_wall(points, *wall, params);
-    for (const StripeGap& gap : find_gaps_sweep(scan.stripe, params.delta_m, scan.u_min, scan.u_max)) {
+    for (const StripeGap& gap : find_gaps_sweep(scan.stripe, params.delta_m, scan.u_min, scan.u_max,
+                                                     params.min_stripe_points)) {
       const double width = gap.width();
       if (width < params.min_width_m || width > params.max_width_m) continue;  // line 19
       const OpeningCounts counts =
           count_opening(points, *wall, gap.left_u, gap.right_u, viewpoint, params);
       if (counts.accepted(params.max_opening_points)) doorways.push_back(make_doorway(*wall, gap, counts));
     }
-    // Line 34: P <- P \ P_wall (both sorted: inliers keep the order of `remaining`).
+    // Line 34: P <- P \ P_s, the points near the wall. Departure: "near" is removal_distance_m,
+    // wider than the inlier band, so a distant wall whose noise exceeds the band (Kinect σ = 8 cm
+    // at 6.8 m) goes in one piece instead of being found again and again.
     std::vector<int> rest;
-    rest.reserve(remaining.size() - inliers.size());
-    std::set_difference(remaining.begin(), remaining.end(), inliers.begin(), inliers.end(),
-                        std::back_inserter(rest));
+    rest.reserve(remaining.size());
+    const double removal = std::max(params.removal_distance_m, params.wall_distance_m);
+    for (const int i : remaining)
+      if (std::abs(wall->distance(points[static_cast<std::size_t>(i)])) > removal) rest.push_back(i);
     remaining.swap(rest);
   }
   // Two gaps closer than this are one opening seen in two nearly coincident planes (wall and

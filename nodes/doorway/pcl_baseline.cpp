@@ -17,7 +17,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <limits>
 
 namespace lintel::doorway {
@@ -36,7 +35,8 @@ std::vector<StripeGap> march_with_octree(const Cloud::Ptr& stripe, const WallPla
   octree.addPointsFromInputCloud();
   pcl::Indices found;
   std::vector<float> sq_distances;
-  int previous_count = 1;
+  const int needed = std::max(1, params.min_stripe_points);
+  int previous_count = needed;
   double previous_max_u = -std::numeric_limits<double>::infinity();
   bool open = false, bounded = false;
   StripeGap gap;
@@ -54,12 +54,12 @@ std::vector<StripeGap> march_with_octree(const Cloud::Ptr& stripe, const WallPla
       min_u = std::min(min_u, u);
       max_u = std::max(max_u, u);
     }
-    if (count == 0 && previous_count > 0) {
+    if (count < needed && previous_count >= needed) {
       open = true;
       bounded = k > 0;
       gap.empty_begin = p;
       gap.left_u = previous_max_u;
-    } else if (count > 0 && previous_count == 0 && open) {
+    } else if (count >= needed && previous_count < needed && open) {
       gap.empty_end = p;
       gap.right_u = min_u;
       if (bounded) gaps.push_back(gap);
@@ -175,10 +175,12 @@ Doorways detect_doorways_pcl_baseline(const CloudXYZ& input, const Eigen::Vector
         if (counts.accepted(params.max_opening_points)) doorways.push_back(make_doorway(wall, gap, counts));
       }
     }
+    // The same removal as the fast path (opening.cpp): the fit points near the wall.
     auto rest = std::make_shared<pcl::Indices>();
-    std::sort(inliers.indices.begin(), inliers.indices.end());
-    std::set_difference(remaining->begin(), remaining->end(), inliers.indices.begin(),
-                        inliers.indices.end(), std::back_inserter(*rest));
+    const double removal = std::max(params.removal_distance_m, params.wall_distance_m);
+    for (const auto i : *remaining)
+      if (std::abs(wall.distance((*sampled)[static_cast<std::size_t>(i)].getVector3fMap())) > removal)
+        rest->push_back(i);
     remaining = rest;
   }
   suppress_duplicates(doorways, 0.3);

@@ -6,9 +6,14 @@
 // Departures: a gap must be bounded by stripe points on both sides (the paper also opens a
 // gap at the start of the scan, where nothing says the opening ends), and its width is the
 // distance between the bounding points, i.e. the clear width, where the paper's ‖p_c − p_e‖
-// between sphere centres is 2δ narrower.
+// between sphere centres is 2δ narrower. And a sphere counts as occupied from min_points
+// points (paper: 1): seen obliquely from 4 m, Kinect noise along the rays (σ ≈ 3 cm, 5 cm
+// disparity steps) scatters a few points of the far jamb's reveal into the wall band inside
+// the opening, narrowing it by up to ~8 cm, while a wall at 4.2 m seen 60° off its normal still
+// puts ~10 points in a 2 cm sphere (8 mm rows, 1.6 cm columns along the wall).
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "nodes/doorway/doorway_detector.hpp"
@@ -34,7 +39,7 @@ WallScan scan_wall(const std::vector<Eigen::Vector3f>& points, const WallPlane& 
 }
 
 std::vector<StripeGap> find_gaps_sweep(std::vector<StripePoint> stripe, double delta_m,
-                                       double u_begin, double u_end) {
+                                       double u_begin, double u_end, int min_points) {
   struct Cover {
     double begin, end, u;
   };
@@ -46,31 +51,59 @@ std::vector<StripeGap> find_gaps_sweep(std::vector<StripePoint> stripe, double d
     const double r = std::sqrt(r2);
     covers.push_back({p.u - r, p.u + r, p.u});
   }
-  std::sort(covers.begin(), covers.end(),
-            [](const Cover& a, const Cover& b) { return a.begin < b.begin; });
-  // Nearest stripe point right of each position: suffix minimum of u.
-  std::vector<double> suffix_min_u(covers.size() + 1, std::numeric_limits<double>::infinity());
-  for (std::size_t k = covers.size(); k-- > 0;)
-    suffix_min_u[k] = std::min(suffix_min_u[k + 1], covers[k].u);
-
   std::vector<StripeGap> gaps;
-  double covered_to = -std::numeric_limits<double>::infinity();
-  double left_u = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < covers.size(); ++k) {
-    const Cover& c = covers[k];
-    if (k > 0 && c.begin > covered_to) {
-      StripeGap gap{covered_to, c.begin, left_u, suffix_min_u[k]};
-      if (gap.empty_begin >= u_begin && gap.empty_end <= u_end) gaps.push_back(gap);
+  if (covers.empty()) return gaps;
+  // Coverage depth along u: +1 where a point's interval begins, -1 after it ends. Intervals are
+  // closed, so at equal positions the begins come first.
+  std::vector<std::pair<double, int>> events;
+  events.reserve(2 * covers.size());
+  for (const Cover& c : covers) {
+    events.emplace_back(c.begin, +1);
+    events.emplace_back(c.end, -1);
+  }
+  std::sort(events.begin(), events.end(), [](const auto& a, const auto& b) {
+    return a.first < b.first || (a.first == b.first && a.second > b.second);
+  });
+  // Bounding points: the nearest stripe points at or outside the gap's ends (points strictly
+  // inside it, fewer than min_points at a time, bound nothing).
+  std::vector<double> us;
+  us.reserve(covers.size());
+  for (const Cover& c : covers) us.push_back(c.u);
+  std::sort(us.begin(), us.end());
+  auto left_of = [&](double a) {
+    const auto it = std::upper_bound(us.begin(), us.end(), a);
+    return it == us.begin() ? -std::numeric_limits<double>::infinity() : *std::prev(it);
+  };
+  auto right_of = [&](double b) {
+    const auto it = std::lower_bound(us.begin(), us.end(), b);
+    return it == us.end() ? std::numeric_limits<double>::infinity() : *it;
+  };
+
+  const int needed = std::max(1, min_points);
+  int depth = 0;
+  bool was_covered = false, open = false;
+  double gap_begin = 0;
+  for (const auto& [position, step] : events) {
+    const bool covered_before = depth >= needed;
+    depth += step;
+    const bool covered_after = depth >= needed;
+    if (covered_before && !covered_after) {
+      open = true;
+      gap_begin = position;
+    } else if (!covered_before && covered_after) {
+      if (open && was_covered && position > gap_begin && gap_begin >= u_begin && position <= u_end)
+        gaps.push_back({gap_begin, position, left_of(gap_begin), right_of(position)});
+      open = false;
     }
-    covered_to = std::max(covered_to, c.end);
-    left_u = std::max(left_u, c.u);
+    was_covered = was_covered || covered_after;
   }
   return gaps;
 }
 
 std::vector<StripeGap> find_gaps_sphere_march(const std::vector<StripePoint>& stripe,
                                               double delta_m, double step_m, double u_begin,
-                                              double u_end) {
+                                              double u_end, int min_points) {
+  const int needed = std::max(1, min_points);
   std::vector<StripePoint> sorted = stripe;
   std::sort(sorted.begin(), sorted.end(),
             [](const StripePoint& a, const StripePoint& b) { return a.u < b.u; });
@@ -96,19 +129,19 @@ std::vector<StripeGap> find_gaps_sphere_march(const std::vector<StripePoint>& st
   };
   std::vector<StripeGap> gaps;
   Sphere previous;
-  previous.count = 1;  // Algorithm 1 line 9: N_prev <- 1
+  previous.count = needed;  // Algorithm 1 line 9: N_prev <- 1
   bool open = false, bounded = false;
   StripeGap gap;
   const auto steps = static_cast<long>(std::floor((u_end - u_begin) / step_m));
   for (long k = 0; k <= steps; ++k) {
     const double p = u_begin + static_cast<double>(k) * step_m;
     const Sphere current = sphere_at(p);
-    if (current.count == 0 && previous.count > 0) {  // line 15: gap starts
+    if (current.count < needed && previous.count >= needed) {  // line 15: gap starts
       open = true;
       bounded = k > 0;  // the first sphere empty: no wall point bounds the gap on the left
       gap.empty_begin = p;
       gap.left_u = previous.max_u;
-    } else if (current.count > 0 && previous.count == 0 && open) {  // line 17: gap ends
+    } else if (current.count >= needed && previous.count < needed && open) {  // line 17: ends
       gap.empty_end = p;
       gap.right_u = current.min_u;
       if (bounded) gaps.push_back(gap);

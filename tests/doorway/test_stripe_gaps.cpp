@@ -2,6 +2,7 @@
 // lines 9-33), and gaps with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "nodes/doorway/doorway_detector.hpp"
@@ -67,8 +68,26 @@ TEST(StripeGaps, SweepEqualsSphereMarchOnRandomStripes) {
         u += std::uniform_real_distribution<double>(0.1, 1.5)(rng);  // an opening
     }
     const double u_end = stripe.back().u;
-    const auto sweep = find_gaps_sweep(stripe, delta, 0.0, u_end);
-    const auto march = find_gaps_sphere_march(stripe, delta, step, 0.0, u_end);
+    const int min_points = trial % 4 < 2 ? 1 : 3;  // the paper's rule, and ours
+    const auto sweep = find_gaps_sweep(stripe, delta, 0.0, u_end, min_points);
+    // Exactness: a sphere centre is occupied (>= min_points points within δ, brute force)
+    // iff it lies in no sweep gap, between the first and last occupied centre.
+    auto occupied = [&](double p) {
+      int n = 0;
+      for (const auto& q : stripe) n += (q.u - p) * (q.u - p) + q.dz * q.dz <= delta * delta;
+      return n >= min_points;
+    };
+    double first = -1, last = -1;
+    for (double p = 0; p <= u_end; p += 0.001)
+      if (occupied(p)) (first < 0 ? first : last) = p, last = p;
+    for (double p = first; p <= last; p += 0.001) {
+      const bool in_gap = std::any_of(sweep.begin(), sweep.end(), [&](const StripeGap& g) {
+        return p > g.empty_begin && p < g.empty_end;
+      });
+      ASSERT_NE(in_gap, occupied(p)) << "trial " << trial << " at u = " << p;
+    }
+    if (min_points > 1) continue;  // the march below steps over occupied stretches < a step
+    const auto march = find_gaps_sphere_march(stripe, delta, step, 0.0, u_end, min_points);
     std::vector<StripeGap> long_sweep;
     for (const auto& g : sweep)
       if (g.empty_end - g.empty_begin > step) long_sweep.push_back(g);
@@ -81,13 +100,30 @@ TEST(StripeGaps, SweepEqualsSphereMarchOnRandomStripes) {
       EXPECT_LE(march[m].empty_begin, g.empty_begin + step + 1e-9) << "trial " << trial;
       EXPECT_GE(march[m].empty_end, g.empty_end - 1e-9) << "trial " << trial;
       EXPECT_LE(march[m].empty_end, g.empty_end + step + 1e-9) << "trial " << trial;
-      if (centred) {  // bounding points are then exactly the same points
+      if (centred && min_points == 1) {  // bounding points are then exactly the same points
         EXPECT_DOUBLE_EQ(march[m].left_u, g.left_u) << "trial " << trial;
         EXPECT_DOUBLE_EQ(march[m].right_u, g.right_u) << "trial " << trial;
       }
     }
     EXPECT_LE(march.size(), sweep.size()) << "trial " << trial;
   }
+}
+
+TEST(StripeGaps, AFewPointsInsideAGapDoNotCloseItWhenSpheresNeedMore) {
+  auto stripe = line(0.0, 1.0, 0.005);  // 9 points per δ-sphere on the wall
+  const auto right = line(1.9, 3.0, 0.005);
+  stripe.insert(stripe.end(), right.begin(), right.end());
+  stripe.push_back({1.8, 0.0});  // two stray points in the opening, 4 cm apart
+  stripe.push_back({1.84, 0.0});
+  EXPECT_EQ(find_gaps_sweep(stripe, 0.02, 0.0, 3.0, 1).size(), 2u);  // the paper: split
+  const auto gaps = find_gaps_sweep(stripe, 0.02, 0.0, 3.0, 3);
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_NEAR(gaps[0].left_u, 1.0, 1e-9);   // the stray points bound nothing
+  EXPECT_NEAR(gaps[0].right_u, 1.9, 1e-9);
+  const auto march = find_gaps_sphere_march(stripe, 0.02, 0.005, 0.0, 3.0, 3);
+  ASSERT_EQ(march.size(), 1u);
+  EXPECT_NEAR(march[0].empty_begin, gaps[0].empty_begin, 0.005 + 1e-9);
+  EXPECT_NEAR(march[0].empty_end, gaps[0].empty_end, 0.005 + 1e-9);
 }
 
 }  // namespace
