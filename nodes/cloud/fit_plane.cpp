@@ -6,6 +6,8 @@
 // estimator, constraint and number of planes are parameters, and per-cluster fitting
 // replaces the paper's fitting on the whole filtered cloud when `clusters` is connected.
 // Several planes are found one after another, each on the points the previous ones left.
+// LMedS scores the median residual of all candidates, so it finds a plane only when that
+// plane holds more than half of them (e.g. per cluster, or the floor of a room scan).
 // NaN points are never used; fewer than 3 finite points give no plane.
 // Inputs:  cloud      Cloud      any point type (CloudXYZINormal: PROSAC samples flat points first)
 //          clusters   Clusters   optional: indices into cloud; fit per cluster

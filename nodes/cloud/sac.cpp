@@ -10,9 +10,6 @@
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/rmsac.h>
 #include <pcl/sample_consensus/sac_model_line.h>
-#include <pcl/sample_consensus/sac_model_parallel_line.h>
-#include <pcl/sample_consensus/sac_model_parallel_plane.h>
-#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
 
 #include <algorithm>
@@ -104,36 +101,40 @@ bool line_satisfies(const Eigen::VectorXf& c, const SacOptions& o) {
          angle_to_axis(c.segment<3>(3), o.axis) <= o.eps_angle_rad;
 }
 
+// PCL's SampleConsensusModelParallelPlane, ...PerpendicularPlane and ...ParallelLine reject a
+// sample that breaks the constraint only when distances are asked for (they return none);
+// MSAC, RMSAC and MLESAC score an empty distance list as a perfect model in their first
+// iteration and then fail ("Estimated distances (0) differs than the normal of indices").
+// Rejecting such a sample where its coefficients are computed makes the estimators skip it
+// like a degenerate sample, which works for all six.
+template <class Base>
+class Constrained final : public Base {
+ public:
+  using Satisfies = bool (*)(const Eigen::VectorXf&, const SacOptions&);
+  Constrained(const CloudXYZ::ConstPtr& cloud, const pcl::Indices& indices, const SacOptions& o,
+              Satisfies satisfies)
+      : Base(cloud, indices), options_(o), satisfies_(satisfies) {}
+  bool computeModelCoefficients(const pcl::Indices& samples, Eigen::VectorXf& c) const override {
+    return Base::computeModelCoefficients(samples, c) && satisfies_(c, options_);
+  }
+
+ private:
+  SacOptions options_;
+  Satisfies satisfies_;
+};
+
 Model::Ptr plane_model(const CloudXYZ::ConstPtr& cloud, const pcl::Indices& candidates,
                        const SacOptions& o) {
-  const Eigen::Vector3f axis = o.axis.cast<float>();
-  switch (o.constraint) {
-    case SacConstraint::Parallel: {
-      auto m = std::make_shared<pcl::SampleConsensusModelParallelPlane<pcl::PointXYZ>>(cloud, candidates);
-      m->setAxis(axis);
-      m->setEpsAngle(o.eps_angle_rad);
-      return m;
-    }
-    case SacConstraint::Perpendicular: {
-      auto m = std::make_shared<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(cloud, candidates);
-      m->setAxis(axis);
-      m->setEpsAngle(o.eps_angle_rad);
-      return m;
-    }
-    case SacConstraint::Free: break;
-  }
-  return std::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud, candidates);
+  using Plane = pcl::SampleConsensusModelPlane<pcl::PointXYZ>;
+  if (o.constraint == SacConstraint::Free) return std::make_shared<Plane>(cloud, candidates);
+  return std::make_shared<Constrained<Plane>>(cloud, candidates, o, plane_satisfies);
 }
 
 Model::Ptr line_model(const CloudXYZ::ConstPtr& cloud, const pcl::Indices& candidates,
                       const SacOptions& o) {
-  if (o.constraint == SacConstraint::Parallel) {
-    auto m = std::make_shared<pcl::SampleConsensusModelParallelLine<pcl::PointXYZ>>(cloud, candidates);
-    m->setAxis(o.axis.cast<float>());
-    m->setEpsAngle(o.eps_angle_rad);
-    return m;
-  }
-  return std::make_shared<pcl::SampleConsensusModelLine<pcl::PointXYZ>>(cloud, candidates);
+  using Line = pcl::SampleConsensusModelLine<pcl::PointXYZ>;
+  if (o.constraint == SacConstraint::Free) return std::make_shared<Line>(cloud, candidates);
+  return std::make_shared<Constrained<Line>>(cloud, candidates, o, line_satisfies);
 }
 
 double rms(const Model::Ptr& model, const Eigen::VectorXf& coefficients, const pcl::Indices& inliers) {
@@ -188,7 +189,8 @@ graph::SpecBuilder& add_sac_params(graph::SpecBuilder& builder, std::vector<std:
                     "allowed deviation from the constraint")
       .param_enum("estimator", "ransac", kEstimators,
                   "sample-consensus estimator (PROSAC samples best-first: low curvature first "
-                  "when the cloud has normals, input order otherwise)")
+                  "when the cloud has normals, input order otherwise; LMedS needs the model to "
+                  "hold more than half of the points)")
       .param_double("distance_threshold_m", 0.02, "m", 1e-6, 10.0,
                     "inlier distance to the model (about 2-3 sigma of the sensor noise)")
       .param_int("max_iterations", 1000, "", 1, 1'000'000, "sample-consensus iterations at most")

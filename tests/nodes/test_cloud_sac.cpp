@@ -103,6 +103,27 @@ CloudXYZ floor_and_wall() {
   return cloud;
 }
 
+// Every estimator under the axis constraints. MSAC, RMSAC and MLESAC once failed here: PCL's
+// constrained models report a constraint-breaking first sample as a perfect fit.
+TEST_P(EveryEstimator, FindsTheWallAndTheFloorUnderAxisConstraints) {
+  const auto cloud = share(floor_and_wall());
+  for (const char* model : {"parallel", "perpendicular"}) {
+    // LMedS minimises the median residual over all points, so its model must hold more than
+    // half of them (50 % breakdown point); the wall holds a third: only the floor applies.
+    if (GetParam() == "lmeds" && std::string(model) == "parallel") continue;
+    NodeHarness fit(node_registry(), "cloud.fit_plane",
+                    "{model: " + std::string(model) + ", estimator: " + GetParam() +
+                        ", distance_threshold_m: 0.006, max_iterations: 500}");
+    fit.feed("cloud", cloud);
+    fit.run();
+    const auto planes = fit.output<Planes>("planes");
+    ASSERT_EQ(planes->size(), 1u) << model;
+    const Eigen::Vector3d expected = std::string(model) == "parallel" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+    EXPECT_LT(angle_deg((*planes)[0].coefficients.head<3>(), expected), 0.5) << model;
+    EXPECT_GE((*planes)[0].inliers.size(), std::string(model) == "parallel" ? 590u : 1180u) << model;
+  }
+}
+
 TEST(CloudFitPlane, ConstraintsChooseWallOrFloor) {
   const auto cloud = share(floor_and_wall());
   NodeHarness free_fit(node_registry(), "cloud.fit_plane", "{distance_threshold_m: 0.006}");
