@@ -4,10 +4,11 @@
 # score all runs as one set of the paper's tables with `lintel eval`.
 #   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway (default: all)
 # Work files go to results/accuracy/ (datasets, results, eval reports). Needs a built tree
-# (bash scripts/setup.sh). Seeds are fixed, so the figures are reproducible.
+# (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
+# are reproducible.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-LINTEL=./build/lintel
+LINTEL=${LINTEL_BIN:-./build/lintel}
 WORK=results/accuracy
 SEED=${LINTEL_ACCURACY_SEED:-1}
 
