@@ -180,6 +180,8 @@ std::optional<HandleResult> detect_handle(const Scan& scan, const Door& door,
     result.candidate_points = static_cast<int>(candidates.size());
     result.line_inliers = inliers;
     const double u = u_sum / count, z = z_sum / count, offset = offset_sum / count;
+    // Outliers of a plain leaf (noise, texture) lie on it; a handle stands off it.
+    if (std::abs(offset) < params.min_standoff_m) continue;
     result.handle.position = u * u_axis + z * Eigen::Vector3d::UnitZ() + (offset - d) * normal;
     result.handle.axis = u_axis;
     const double quality = static_cast<double>(inliers) / (inliers + 10.0);

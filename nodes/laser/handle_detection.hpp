@@ -5,7 +5,8 @@
 // channel); P_f = P_c n P_h (eq. 3); Euclidean clusters of P_f; the best horizontal line
 // along the door axis on the points projected on the door plane. PCL-free header.
 // Departure: without intensity (depth cameras, or a laser that reports none) the second
-// channel is the offset from the door plane (a handle stands 4-8 cm proud of its leaf).
+// channel is the offset from the door plane (a handle stands 4-8 cm proud of its leaf), and a
+// cluster whose line inliers lie within min_standoff_m of the leaf is no handle (noise).
 #pragma once
 
 #include <optional>
@@ -20,12 +21,13 @@ struct HandleParams {
   double h_d = 0.1;                  // max distance of a handle from its door plane (ADA)
   double min_z = 0.75, max_z = 1.3;  // ADA handle band 0.86-1.22 m with 11 cm margin
   double edge_margin_m = 0.03;       // ignore the leaf's outer 3 cm (casing, gap edges)
-  double curvature_radius_m = 0.04;  // neighbourhood of eq. (2)
+  double curvature_radius_m = 0.1;   // eq. (2): spans handle and leaf (standoff 4-8 cm)
   double alpha_max = 7;              // Chebyshev: >= 98% of values within 7 sigma
   double alpha_step = 0.1;
   double cluster_tolerance_m = 0.04;
   int min_handle_points = 5;         // the paper rejects a 3-hit handle (Fig. 12)
   double line_tolerance_m = 0.015;   // horizontal line inlier distance (vertical)
+  double min_standoff_m = 0.025;     // a graspable handle stands this far off its leaf
 };
 
 // Result of the Chebyshev sweep over one distribution.

@@ -11,9 +11,9 @@
 //          doors    Doors    door candidates (laser.doors)
 // Outputs: doors    Doors    the same doors, `handle` filled where one was found
 //          handles  Handles  every handle found, in door order
-// Params:  h_d_m 0.1, band_m [0.75, 1.3], edge_margin_m 0.03, curvature_radius_m 0.04,
+// Params:  h_d_m 0.1, band_m [0.75, 1.3], edge_margin_m 0.03, curvature_radius_m 0.1,
 //          alpha_max 7, alpha_step 0.1, cluster_tolerance_m 0.04, min_handle_points 5,
-//          line_tolerance_m 0.015
+//          line_tolerance_m 0.015, min_standoff_m 0.025
 // Example:
 //   - id: handles
 //     type: laser.handles
@@ -52,6 +52,7 @@ class LaserHandles final : public graph::Node {
     params_.cluster_tolerance_m = p.get_double("cluster_tolerance_m");
     params_.min_handle_points = static_cast<int>(p.get_int("min_handle_points"));
     params_.line_tolerance_m = p.get_double("line_tolerance_m");
+    params_.min_standoff_m = p.get_double("min_standoff_m");
     if (params_.min_z >= params_.max_z)
       throw graph::NodeError("band_m must be [low, high] with low < high, e.g. [0.75, 1.3]");
   }
@@ -108,6 +109,8 @@ graph::NodeSpec handles_spec() {
                  "fewest line inliers for a handle (the paper rejects 3 hits)")
       .param_double("line_tolerance_m", d.line_tolerance_m, "m", 0.001, 0.2,
                     "vertical inlier distance of the horizontal handle line")
+      .param_double("min_standoff_m", d.min_standoff_m, "m", 0, 0.3,
+                    "a handle's mean distance from the leaf plane is at least this")
       .example(kExample)
       .make<LaserHandles>();
 }
