@@ -6,19 +6,20 @@
 // and it. Works on organised and unorganised clouds; walls are fitted on a subsample (every
 // fit_stride-th row and column), the stripe and the volumes use every point. The steps and
 // their departures from the paper are in doorway_detector.hpp, wall_fit.cpp, stripe_gaps.cpp
-// and opening.cpp. Paper defaults where they differ from ours: alpha 0.4, door_height_m 2.13
-// (above the 2.03-2.05 m of a common doorway's head, whose casing would then fill the
-// rectangle), wall_distance_m unstated.
+// and opening.cpp. Paper values where ours differ: alpha 0.4 (a glass wall leaves only its
+// frame, found after the room behind it), door_height_m 2.13 (above the 2.03-2.05 m head of
+// common doorways, whose casing would then fill the rectangle), min_stripe_points 1; the
+// paper does not give its RANSAC distance. docs/doorway.md has the evaluation.
 // Inputs:  cloud          Cloud     points in the base frame (z up, floor at z = 0)
 //          T_base_sensor  Pose      sensor pose (optional): doorway normals face it and the
 //                                   line-of-sight test starts there; base origin when absent
 // Outputs: doorways       Doorways  centre on the floor, horizontal normal towards the sensor,
 //                                   clear width, score 1/(1 + points tolerated in the opening)
-// Params:  stripe_height_m 1.0, delta_m 0.02, min_stripe_points 5, door_height_m 1.95, min_height_m 0.1,
-//          min_width_m 0.82, max_width_m 1.64, alpha 0.05, wall_distance_m 0.04,
-//          removal_distance_m 0.1, max_walls 8,
-//          min_wall_points 150, ransac_iterations 200, fit_stride 4, max_opening_points 10,
-//          clearance_depth_m 0.3, side_margin_m 0.1, check_line_of_sight true, seed 1
+// Params:  stripe_height_m 1.0, delta_m 0.02, min_stripe_points 5, door_height_m 1.95,
+//          min_height_m 0.1, min_width_m 0.82, max_width_m 1.64, alpha 0.05,
+//          wall_distance_m 0.04, removal_distance_m 0.1, max_walls 8, min_wall_points 150,
+//          ransac_iterations 200, fit_stride 4, max_opening_points 10, clearance_depth_m 0.3,
+//          side_margin_m 0.1, check_line_of_sight true, seed 1
 // Example:
 //   - id: doorways
 //     type: doorway.detect
