@@ -40,7 +40,9 @@ const graph::Registry& registry() {
 }
 
 constexpr double kWallX = 2.0;
-double kinect_sigma(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
+double kinect_sigma(double z) {
+  return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
+}
 
 // Wall x = 2 (normal -x towards the sensor at the origin), y, z in [-1, 1].
 std::shared_ptr<const CloudXYZ> wall_with_outliers() {
@@ -50,8 +52,8 @@ std::shared_ptr<const CloudXYZ> wall_with_outliers() {
     std::normal_distribution<double> noise(0, kinect_sigma(kWallX));
     auto out = std::make_shared<CloudXYZ>();
     for (int i = 0; i < 14000; ++i)
-      out->push_back(pcl::PointXYZ(static_cast<float>(kWallX + noise(rng)), static_cast<float>(side(rng)),
-                                   static_cast<float>(side(rng))));
+      out->push_back(pcl::PointXYZ(static_cast<float>(kWallX + noise(rng)),
+                                   static_cast<float>(side(rng)), static_cast<float>(side(rng))));
     std::uniform_real_distribution<double> depth(0.5, 3.5);
     for (int i = 0; i < 6000; ++i)
       out->push_back(pcl::PointXYZ(static_cast<float>(depth(rng)), static_cast<float>(side(rng)),
@@ -75,8 +77,8 @@ void BM_FitPlane(benchmark::State& state) {
   const std::string estimator = kEstimators[state.range(0)];
   state.SetLabel(estimator);
   graph::NodeHarness fit(registry(), "cloud.fit_plane",
-                         "{estimator: " + estimator + ", distance_threshold_m: " + std::to_string(kThreshold) +
-                             ", max_iterations: 1000}");
+                         "{estimator: " + estimator + ", distance_threshold_m: " +
+                             std::to_string(kThreshold) + ", max_iterations: 1000}");
   fit.feed("cloud", wall_with_outliers());
   for (auto _ : state) fit.run();
   const auto planes = fit.output<Planes>("planes");
@@ -114,8 +116,9 @@ std::shared_ptr<const CloudXYZ> organised_wall() {
     for (std::uint32_t r = 0; r < 240; ++r)
       for (std::uint32_t c = 0; c < 320; ++c) {
         const double depth = kWallX + noise(rng);
-        out->at(c, r) = pcl::PointXYZ(static_cast<float>(depth), static_cast<float>(-(c - 160.0) / f * depth),
-                                      static_cast<float>(-(r - 120.0) / f * depth));
+        out->at(c, r) =
+            pcl::PointXYZ(static_cast<float>(depth), static_cast<float>(-(c - 160.0) / f * depth),
+                          static_cast<float>(-(r - 120.0) / f * depth));
       }
     return std::shared_ptr<const CloudXYZ>(out);
   }();
@@ -133,7 +136,8 @@ const char* const kNormalMethods[] = {"{method: radius, radius_m: 0.05}", "{meth
 void BM_Normals(benchmark::State& state) {
   state.SetLabel(kNormalMethods[state.range(0)]);
   graph::NodeHarness normals(registry(), "cloud.normals", kNormalMethods[state.range(0)]);
-  normals.feed("cloud", organised_wall()).feed("sensor_pose", std::make_shared<const Pose>(camera_pose()));
+  normals.feed("cloud", organised_wall())
+      .feed("sensor_pose", std::make_shared<const Pose>(camera_pose()));
   for (auto _ : state) normals.run();
   // Mean angle between estimated normals and the true -x.
   double sum = 0;
@@ -163,7 +167,8 @@ std::shared_ptr<const CloudXYZ> tiles() {
   static const auto cloud = [] {
     auto out = std::make_shared<CloudXYZ>();
     for (const auto& p : *wall_with_outliers()) {
-      if (std::abs(p.x - kWallX) > 0.05f || std::abs(p.y) < 0.05f || std::abs(p.z) < 0.05f) continue;
+      if (std::abs(p.x - kWallX) > 0.05f || std::abs(p.y) < 0.05f || std::abs(p.z) < 0.05f)
+        continue;
       out->push_back(p);
     }
     return std::shared_ptr<const CloudXYZ>(out);
@@ -172,10 +177,12 @@ std::shared_ptr<const CloudXYZ> tiles() {
 }
 
 void BM_Clusters(benchmark::State& state) {
-  graph::NodeHarness clusters(registry(), "cloud.euclidean_clusters", "{tolerance_m: 0.04, min_points: 50}");
+  graph::NodeHarness clusters(registry(), "cloud.euclidean_clusters",
+                              "{tolerance_m: 0.04, min_points: 50}");
   clusters.feed("cloud", tiles());
   for (auto _ : state) clusters.run();
-  state.counters["clusters"] = static_cast<double>(clusters.output<Clusters>("clusters")->indices.size());
+  state.counters["clusters"] =
+      static_cast<double>(clusters.output<Clusters>("clusters")->indices.size());
 }
 BENCHMARK(BM_Clusters)->Unit(benchmark::kMillisecond);
 

@@ -48,7 +48,8 @@ class EuclideanClusters final : public graph::Node {
         max_normal_angle_deg_(params.get_double("max_normal_angle_deg")) {
     if (min_points_ > max_points_)
       throw graph::NodeError("min_points " + std::to_string(min_points_) + " exceeds max_points " +
-                             std::to_string(max_points_) + "; lower min_points or raise max_points");
+                             std::to_string(max_points_) +
+                             "; lower min_points or raise max_points");
   }
 
   void process(graph::ProcessContext& ctx) override {
@@ -81,7 +82,8 @@ class EuclideanClusters final : public graph::Node {
     std::vector<int> seeds;
     for (int i : finite_indices(cloud)) {
       if constexpr (kHasNormals) {
-        if (use_normals && !cloud[static_cast<std::size_t>(i)].getNormalVector3fMap().allFinite()) continue;
+        if (use_normals && !cloud[static_cast<std::size_t>(i)].getNormalVector3fMap().allFinite())
+          continue;
       }
       seeds.push_back(i);
     }
@@ -100,7 +102,8 @@ class EuclideanClusters final : public graph::Node {
       visited[static_cast<std::size_t>(seed)] = 1;
       for (std::size_t head = 0; head < group.size(); ++head) {
         const int current = group[head];
-        tree.radiusSearch((*xyz)[static_cast<std::size_t>(current)], tolerance_m_, neighbours, distances);
+        tree.radiusSearch((*xyz)[static_cast<std::size_t>(current)], tolerance_m_, neighbours,
+                          distances);
         for (int neighbour : neighbours) {
           const auto n = static_cast<std::size_t>(neighbour);
           if (visited[n]) continue;
@@ -137,7 +140,8 @@ graph::NodeSpec euclidean_clusters_spec() {
       .input(kIn)
       .output(kOut, std::string(kIn.name))
       .output(kClusters)
-      .param_double("tolerance_m", 0.05, "m", 1e-4, 10.0, "largest gap between neighbours of a cluster")
+      .param_double("tolerance_m", 0.05, "m", 1e-4, 10.0,
+                    "largest gap between neighbours of a cluster")
       .param_int("min_points", 10, "points", 1, 100'000'000, "smaller clusters are dropped")
       .param_int("max_points", 1'000'000, "points", 1, 100'000'000, "larger clusters are dropped")
       .param_double("max_normal_angle_deg", 0.0, "deg", 0.0, 90.0,

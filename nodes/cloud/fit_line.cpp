@@ -79,8 +79,11 @@ class FitLine final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec fit_line_spec() {
-  graph::SpecBuilder builder("cloud.fit_line", "Fits 3D lines by sample consensus (free or parallel to an axis).");
-  builder.input(kIn).input(kClusters, /*optional=*/true).output(kLines)
+  graph::SpecBuilder builder("cloud.fit_line",
+                             "Fits 3D lines by sample consensus (free or parallel to an axis).");
+  builder.input(kIn)
+      .input(kClusters, /*optional=*/true)
+      .output(kLines)
       .output(kInliers, std::string(kIn.name));
   add_sac_params(builder, {"free", "parallel"});
   return builder

@@ -69,14 +69,16 @@ class FitPlane final : public graph::Node {
       const auto xyz = xyz_copy(cloud);
       std::vector<std::vector<int>> groups;
       if (clusters) {
-        for (const auto& cluster : clusters->indices) groups.push_back(finite_members(cloud, cluster));
+        for (const auto& cluster : clusters->indices)
+          groups.push_back(finite_members(cloud, cluster));
       } else {
         groups.push_back(finite_indices(cloud));
       }
       Planes planes;
       for (auto& group : groups) {
         if (options_.estimator == SacEstimator::Prosac) sort_by_quality(cloud, group);
-        for (Plane& plane : fit_planes(*xyz, std::move(group), options_)) planes.push_back(std::move(plane));
+        for (Plane& plane : fit_planes(*xyz, std::move(group), options_))
+          planes.push_back(std::move(plane));
       }
       std::vector<int> in, out;
       std::vector<char> is_inlier(cloud.size(), 0);
@@ -115,9 +117,12 @@ class FitPlane final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec fit_plane_spec() {
-  graph::SpecBuilder builder("cloud.fit_plane",
-                             "Fits planes by sample consensus (free, parallel or perpendicular to an axis).");
-  builder.input(kIn).input(kClusters, /*optional=*/true).output(kPlanes)
+  graph::SpecBuilder builder(
+      "cloud.fit_plane",
+      "Fits planes by sample consensus (free, parallel or perpendicular to an axis).");
+  builder.input(kIn)
+      .input(kClusters, /*optional=*/true)
+      .output(kPlanes)
       .output(kInliers, std::string(kIn.name))
       .output(kOutliers, std::string(kIn.name));
   add_sac_params(builder, {"free", "parallel", "perpendicular"});

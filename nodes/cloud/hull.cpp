@@ -51,7 +51,8 @@ bool spans_a_plane(const CloudXYZ& xyz) {
     const Eigen::Vector3d d = p.getVector3fMap().cast<double>() - mean;
     covariance += d * d.transpose();
   }
-  const Eigen::Vector3d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues();
+  const Eigen::Vector3d eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues();
   return eigenvalues[1] > 1e-12 * std::max(1.0, eigenvalues[2]);  // ascending order
 }
 
@@ -107,10 +108,12 @@ class Hull final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec hull_spec() {
-  return graph::SpecBuilder("cloud.hull", "Convex or concave (alpha-shape) 2D hull polygon of planar points.")
+  return graph::SpecBuilder("cloud.hull",
+                            "Convex or concave (alpha-shape) 2D hull polygon of planar points.")
       .input(kIn)
       .output(kOut)
-      .param_enum("type", "convex", {"convex", "concave"}, "convex hull or alpha-shape concave hull")
+      .param_enum("type", "convex", {"convex", "concave"},
+                  "convex hull or alpha-shape concave hull")
       .param_double("alpha_m", 0.1, "m", 1e-4, 100.0,
                     "concave: largest alpha-disc radius kept (smaller follows the boundary closer)")
       .example(kExample)

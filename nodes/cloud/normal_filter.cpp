@@ -32,7 +32,8 @@ class NormalFilter final : public graph::Node {
  public:
   explicit NormalFilter(const graph::Params& params) {
     const auto& a = params.get_list("axis");
-    axis_ = Eigen::Vector3f(static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]));
+    axis_ = Eigen::Vector3f(static_cast<float>(a[0]), static_cast<float>(a[1]),
+                            static_cast<float>(a[2]));
     if (axis_.norm() < 1e-9f)
       throw graph::NodeError("axis must not be [0, 0, 0]; give a direction such as [0, 0, 1]");
     axis_.normalize();

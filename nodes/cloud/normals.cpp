@@ -69,7 +69,8 @@ class NormalsNode final : public graph::Node {
 
  private:
   template <class PointT>
-  std::shared_ptr<CloudXYZINormal> estimate(const pcl::PointCloud<PointT>& cloud, const Pose* pose) const {
+  std::shared_ptr<CloudXYZINormal> estimate(const pcl::PointCloud<PointT>& cloud,
+                                            const Pose* pose) const {
     auto out = std::make_shared<CloudXYZINormal>();
     out->header = cloud.header;
     out->resize(cloud.size());
@@ -79,8 +80,10 @@ class NormalsNode final : public graph::Node {
       p.x = cloud[i].x;
       p.y = cloud[i].y;
       p.z = cloud[i].z;
-      if constexpr (requires { cloud[i].intensity; }) p.intensity = cloud[i].intensity;
-      else p.intensity = 0;
+      if constexpr (requires { cloud[i].intensity; })
+        p.intensity = cloud[i].intensity;
+      else
+        p.intensity = 0;
       p.normal_x = p.normal_y = p.normal_z = p.curvature = nan;
     }
     out->width = cloud.width;
@@ -98,8 +101,10 @@ class NormalsNode final : public graph::Node {
       estimator.setInputCloud(xyz);
       estimator.setIndices(std::make_shared<pcl::Indices>(finite.begin(), finite.end()));
       estimator.setSearchMethod(std::make_shared<pcl::search::KdTree<PointXYZ>>());
-      if (method_ == "knn") estimator.setKSearch(k_);
-      else estimator.setRadiusSearch(radius_m_);
+      if (method_ == "knn")
+        estimator.setKSearch(k_);
+      else
+        estimator.setRadiusSearch(radius_m_);
       estimator.setViewPoint(static_cast<float>(viewpoint.x()), static_cast<float>(viewpoint.y()),
                              static_cast<float>(viewpoint.z()));
       estimator.compute(normals);
@@ -117,14 +122,17 @@ class NormalsNode final : public graph::Node {
     // Integral images take z as depth: estimate in the sensor frame.
     auto sensor = std::make_shared<CloudXYZ>();
     const Eigen::Isometry3d T_base_sensor = pose ? pose->T : Eigen::Isometry3d::Identity();
-    if (pose) pcl::transformPointCloud(xyz, *sensor, Eigen::Affine3d(T_base_sensor.inverse().matrix()), true);
-    else *sensor = xyz;
+    if (pose)
+      pcl::transformPointCloud(xyz, *sensor, Eigen::Affine3d(T_base_sensor.inverse().matrix()),
+                               true);
+    else
+      *sensor = xyz;
     pcl::IntegralImageNormalEstimation<PointXYZ, pcl::Normal> estimator;
     using Estimator = pcl::IntegralImageNormalEstimation<PointXYZ, pcl::Normal>;
-    estimator.setNormalEstimationMethod(integral_method_ == "average_3d_gradient" ? Estimator::AVERAGE_3D_GRADIENT
-                                        : integral_method_ == "average_depth_change"
-                                            ? Estimator::AVERAGE_DEPTH_CHANGE
-                                            : Estimator::COVARIANCE_MATRIX);
+    estimator.setNormalEstimationMethod(
+        integral_method_ == "average_3d_gradient"    ? Estimator::AVERAGE_3D_GRADIENT
+        : integral_method_ == "average_depth_change" ? Estimator::AVERAGE_DEPTH_CHANGE
+                                                     : Estimator::COVARIANCE_MATRIX);
     estimator.setNormalSmoothingSize(static_cast<float>(smoothing_size_px_));
     estimator.setMaxDepthChangeFactor(static_cast<float>(max_depth_change_factor_));
     const Eigen::Vector3d viewpoint = pose ? Eigen::Vector3d::Zero() : viewpoint_;  // sensor frame
@@ -143,7 +151,8 @@ class NormalsNode final : public graph::Node {
   }
 
   static void copy_normal(const pcl::Normal& n, pcl::PointXYZINormal& p) {
-    if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z)) return;
+    if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z))
+      return;
     p.normal_x = n.normal_x;
     p.normal_y = n.normal_y;
     p.normal_z = n.normal_z;
@@ -162,7 +171,9 @@ class NormalsNode final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec normals_spec() {
-  return graph::SpecBuilder("cloud.normals", "Estimates point normals and curvature (radius, k nearest or integral image).")
+  return graph::SpecBuilder(
+             "cloud.normals",
+             "Estimates point normals and curvature (radius, k nearest or integral image).")
       .input(kIn)
       .input(kSensorPose, /*optional=*/true)
       .output(kOut)

@@ -40,14 +40,16 @@ class OctreeDownsample final : public graph::Node {
         min_points_(static_cast<std::size_t>(params.get_int("min_points_per_leaf"))) {}
 
   void process(graph::ProcessContext& ctx) override {
-    ctx.set_packet(kOut.name, visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
+    ctx.set_packet(kOut.name,
+                   visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
                      return cloud_packet(downsample(cloud));
                    }));
   }
 
  private:
   // Per-leaf index lists, built on coordinates only (one octree instantiation).
-  std::vector<pcl::Indices> leaves(const CloudXYZ::ConstPtr& xyz, const std::vector<int>& finite) const {
+  std::vector<pcl::Indices> leaves(const CloudXYZ::ConstPtr& xyz,
+                                   const std::vector<int>& finite) const {
     pcl::octree::OctreePointCloudPointVector<pcl::PointXYZ> octree(resolution_m_);
     octree.setInputCloud(xyz, std::make_shared<const pcl::Indices>(finite.begin(), finite.end()));
     octree.addPointsFromInputCloud();
@@ -74,7 +76,9 @@ class OctreeDownsample final : public graph::Node {
         float best = std::numeric_limits<float>::max();
         int chosen = members.front();
         for (int i : members) {
-          const float d = (cloud[static_cast<std::size_t>(i)].getVector3fMap() - centroid.getVector3fMap()).squaredNorm();
+          const float d =
+              (cloud[static_cast<std::size_t>(i)].getVector3fMap() - centroid.getVector3fMap())
+                  .squaredNorm();
           if (d < best) best = d, chosen = i;
         }
         out->push_back(cloud[static_cast<std::size_t>(chosen)]);
@@ -104,7 +108,8 @@ graph::NodeSpec octree_downsample_spec() {
       .param_double("resolution_m", 0.02, "m", 1e-4, 10.0, "octree leaf side length")
       .param_enum("mode", "centroid", {"centroid", "nearest"},
                   "centroid: mean of the leaf's points; nearest: the input point closest to it")
-      .param_int("min_points_per_leaf", 1, "points", 1, 1'000'000, "leaves with fewer points are dropped")
+      .param_int("min_points_per_leaf", 1, "points", 1, 1'000'000,
+                 "leaves with fewer points are dropped")
       .example(kExample)
       .make<OctreeDownsample>();
 }

@@ -73,7 +73,8 @@ OrientedBox box_of(const std::vector<Eigen::Vector3d>& points, bool upright) {
 class OrientedBoxNode final : public graph::Node {
  public:
   explicit OrientedBoxNode(const graph::Params& params)
-      : upright_(params.get_bool("upright")), min_points_(static_cast<std::size_t>(params.get_int("min_points"))) {}
+      : upright_(params.get_bool("upright")),
+        min_points_(static_cast<std::size_t>(params.get_int("min_points"))) {}
 
   void process(graph::ProcessContext& ctx) override {
     const auto clusters = ctx.get(kClusters);
@@ -113,7 +114,8 @@ graph::NodeSpec oriented_box_spec() {
       .input(kClusters, /*optional=*/true)
       .output(kOut)
       .param_bool("upright", false, "keep the third axis on z (PCA in x, y only)")
-      .param_int("min_points", 3, "points", 1, 100'000'000, "clusters with fewer finite points give no box")
+      .param_int("min_points", 3, "points", 1, 100'000'000,
+                 "clusters with fewer finite points give no box")
       .example(kExample)
       .make<OrientedBoxNode>();
 }

@@ -42,7 +42,8 @@ class OutlierRemoval final : public graph::Node {
         min_neighbors_(static_cast<int>(params.get_int("min_neighbors"))) {}
 
   void process(graph::ProcessContext& ctx) override {
-    ctx.set_packet(kOut.name, visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
+    ctx.set_packet(kOut.name,
+                   visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
                      const std::vector<int> finite = finite_indices(cloud);
                      if (finite.size() < 2) return cloud_packet(empty_like(cloud));
                      return cloud_packet(subset(cloud, kept(xyz_copy(cloud), finite)));
@@ -90,7 +91,8 @@ graph::NodeSpec outlier_removal_spec() {
       .param_double("stddev_mul", 1.0, "", 0.0, 100.0,
                     "points beyond mean + stddev_mul * sigma are removed (statistical)")
       .param_double("radius_m", 0.05, "m", 1e-4, 10.0, "neighbourhood radius (radius)")
-      .param_int("min_neighbors", 2, "points", 1, 100000, "neighbours needed within radius_m (radius)")
+      .param_int("min_neighbors", 2, "points", 1, 100000,
+                 "neighbours needed within radius_m (radius)")
       .example(kExample)
       .make<OutlierRemoval>();
 }

@@ -34,7 +34,8 @@ class ProjectPlane final : public graph::Node {
     const auto& c = params.get_list("coefficients");
     coefficients_ = Eigen::Vector4d(c[0], c[1], c[2], c[3]);
     if (coefficients_.head<3>().norm() < 1e-9)
-      throw graph::NodeError("coefficients [a, b, c, d] need a non-zero normal (a, b, c), e.g. [0, 0, 1, 0]");
+      throw graph::NodeError(
+          "coefficients [a, b, c, d] need a non-zero normal (a, b, c), e.g. [0, 0, 1, 0]");
   }
 
   void process(graph::ProcessContext& ctx) override {

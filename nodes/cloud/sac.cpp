@@ -23,27 +23,40 @@ namespace {
 using Model = pcl::SampleConsensusModel<pcl::PointXYZ>;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-const std::vector<std::string> kEstimators = {"ransac", "msac", "rmsac", "mlesac", "lmeds", "prosac"};
+const std::vector<std::string> kEstimators = {"ransac", "msac",  "rmsac",
+                                              "mlesac", "lmeds", "prosac"};
 
 std::unique_ptr<pcl::SampleConsensus<pcl::PointXYZ>> make_estimator(const Model::Ptr& model,
                                                                     const SacOptions& o) {
   const double t = o.distance_threshold_m;
   std::unique_ptr<pcl::SampleConsensus<pcl::PointXYZ>> sac;
   switch (o.estimator) {
-    case SacEstimator::Ransac: sac = std::make_unique<pcl::RandomSampleConsensus<pcl::PointXYZ>>(model, t); break;
-    case SacEstimator::Msac: sac = std::make_unique<pcl::MEstimatorSampleConsensus<pcl::PointXYZ>>(model, t); break;
+    case SacEstimator::Ransac:
+      sac = std::make_unique<pcl::RandomSampleConsensus<pcl::PointXYZ>>(model, t);
+      break;
+    case SacEstimator::Msac:
+      sac = std::make_unique<pcl::MEstimatorSampleConsensus<pcl::PointXYZ>>(model, t);
+      break;
     case SacEstimator::Rmsac: {
       // Chum & Matas' T(1,1) pre-test: one random point must fit before all are scored.
       // PCL's default pre-tests 10 % of the points, all of which must fit, which with 30 %
       // outliers essentially never passes, so it never stops early and keeps poor models.
-      auto rmsac = std::make_unique<pcl::RandomizedMEstimatorSampleConsensus<pcl::PointXYZ>>(model, t);
-      rmsac->setFractionNrPretest(100.0 / static_cast<double>(std::max<std::size_t>(1, model->getIndices()->size())));
+      auto rmsac =
+          std::make_unique<pcl::RandomizedMEstimatorSampleConsensus<pcl::PointXYZ>>(model, t);
+      rmsac->setFractionNrPretest(
+          100.0 / static_cast<double>(std::max<std::size_t>(1, model->getIndices()->size())));
       sac = std::move(rmsac);
       break;
     }
-    case SacEstimator::Mlesac: sac = std::make_unique<pcl::MaximumLikelihoodSampleConsensus<pcl::PointXYZ>>(model, t); break;
-    case SacEstimator::Lmeds: sac = std::make_unique<pcl::LeastMedianSquares<pcl::PointXYZ>>(model, t); break;
-    case SacEstimator::Prosac: sac = std::make_unique<pcl::ProgressiveSampleConsensus<pcl::PointXYZ>>(model, t); break;
+    case SacEstimator::Mlesac:
+      sac = std::make_unique<pcl::MaximumLikelihoodSampleConsensus<pcl::PointXYZ>>(model, t);
+      break;
+    case SacEstimator::Lmeds:
+      sac = std::make_unique<pcl::LeastMedianSquares<pcl::PointXYZ>>(model, t);
+      break;
+    case SacEstimator::Prosac:
+      sac = std::make_unique<pcl::ProgressiveSampleConsensus<pcl::PointXYZ>>(model, t);
+      break;
   }
   sac->setMaxIterations(o.max_iterations);
   sac->setProbability(o.probability);
@@ -89,9 +102,12 @@ double angle_to_axis(const Eigen::Vector3f& direction, const Eigen::Vector3d& ax
 bool plane_satisfies(const Eigen::VectorXf& c, const SacOptions& o) {
   const double normal_to_axis = angle_to_axis(c.head<3>(), o.axis);
   switch (o.constraint) {
-    case SacConstraint::Free: return true;
-    case SacConstraint::Parallel: return std::abs(normal_to_axis - kDegToRad * 90.0) <= o.eps_angle_rad;
-    case SacConstraint::Perpendicular: return normal_to_axis <= o.eps_angle_rad;
+    case SacConstraint::Free:
+      return true;
+    case SacConstraint::Parallel:
+      return std::abs(normal_to_axis - kDegToRad * 90.0) <= o.eps_angle_rad;
+    case SacConstraint::Perpendicular:
+      return normal_to_axis <= o.eps_angle_rad;
   }
   return true;
 }
@@ -137,7 +153,8 @@ Model::Ptr line_model(const CloudXYZ::ConstPtr& cloud, const pcl::Indices& candi
   return std::make_shared<Constrained<Line>>(cloud, candidates, o, line_satisfies);
 }
 
-double rms(const Model::Ptr& model, const Eigen::VectorXf& coefficients, const pcl::Indices& inliers) {
+double rms(const Model::Ptr& model, const Eigen::VectorXf& coefficients,
+           const pcl::Indices& inliers) {
   std::vector<double> distances;
   model->setIndices(inliers);
   model->getDistancesToModel(coefficients, distances);
@@ -179,14 +196,14 @@ std::vector<Result> fit_repeatedly(const CloudXYZ& cloud, std::vector<int> candi
 
 }  // namespace
 
-graph::SpecBuilder& add_sac_params(graph::SpecBuilder& builder, std::vector<std::string> constraints) {
+graph::SpecBuilder& add_sac_params(graph::SpecBuilder& builder,
+                                   std::vector<std::string> constraints) {
   return builder
       .param_enum("model", "free", std::move(constraints),
                   "orientation constraint: free, parallel to `axis` (contains the axis "
                   "direction), or perpendicular to it (plane normal along the axis)")
       .param_list("axis", std::vector<double>{0, 0, 1}, 3, "", "axis of the model constraint")
-      .param_double("eps_angle_deg", 5.0, "deg", 0.0, 90.0,
-                    "allowed deviation from the constraint")
+      .param_double("eps_angle_deg", 5.0, "deg", 0.0, 90.0, "allowed deviation from the constraint")
       .param_enum("estimator", "ransac", kEstimators,
                   "sample-consensus estimator (PROSAC samples best-first: low curvature first "
                   "when the cloud has normals, input order otherwise; LMedS needs the model to "
@@ -211,7 +228,8 @@ SacOptions sac_options(const graph::Params& params) {
                                             : SacConstraint::Free;
   const std::vector<double>& axis = params.get_list("axis");
   o.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
-  if (o.axis.norm() < 1e-9) throw graph::NodeError("axis must not be [0, 0, 0]; give a direction such as [0, 0, 1]");
+  if (o.axis.norm() < 1e-9)
+    throw graph::NodeError("axis must not be [0, 0, 0]; give a direction such as [0, 0, 1]");
   o.axis.normalize();
   o.eps_angle_rad = params.get_double("eps_angle_deg") * kDegToRad;
   o.distance_threshold_m = params.get_double("distance_threshold_m");
@@ -223,19 +241,20 @@ SacOptions sac_options(const graph::Params& params) {
 }
 
 Planes fit_planes(const CloudXYZ& cloud, std::vector<int> candidates, const SacOptions& o) {
-  return fit_repeatedly<Plane>(cloud, std::move(candidates), o, 3, plane_model, plane_satisfies,
-                               [&](const Eigen::VectorXf& c) {
-                                 Plane plane;
-                                 Eigen::Vector4d coefficients = c.head<4>().cast<double>();
-                                 coefficients /= coefficients.head<3>().norm();
-                                 // Normal towards the frame origin; for planes through it
-                                 // (within the inlier band): along the axis.
-                                 const bool flip = std::abs(coefficients[3]) > o.distance_threshold_m
-                                                       ? coefficients[3] < 0
-                                                       : coefficients.head<3>().dot(o.axis) < 0;
-                                 plane.coefficients = flip ? Eigen::Vector4d(-coefficients) : coefficients;
-                                 return plane;
-                               });
+  return fit_repeatedly<Plane>(
+      cloud, std::move(candidates), o, 3, plane_model, plane_satisfies,
+      [&](const Eigen::VectorXf& c) {
+        Plane plane;
+        Eigen::Vector4d coefficients = c.head<4>().cast<double>();
+        coefficients /= coefficients.head<3>().norm();
+        // Normal towards the frame origin; for planes through it
+        // (within the inlier band): along the axis.
+        const bool flip = std::abs(coefficients[3]) > o.distance_threshold_m
+                              ? coefficients[3] < 0
+                              : coefficients.head<3>().dot(o.axis) < 0;
+        plane.coefficients = flip ? Eigen::Vector4d(-coefficients) : coefficients;
+        return plane;
+      });
 }
 
 Lines fit_lines(const CloudXYZ& cloud, std::vector<int> candidates, const SacOptions& o) {
@@ -244,7 +263,8 @@ Lines fit_lines(const CloudXYZ& cloud, std::vector<int> candidates, const SacOpt
                                 Line line;
                                 line.point = c.head<3>().cast<double>();
                                 line.direction = c.segment<3>(3).cast<double>().normalized();
-                                if (line.direction.dot(o.axis) < 0) line.direction = -line.direction;
+                                if (line.direction.dot(o.axis) < 0)
+                                  line.direction = -line.direction;
                                 return line;
                               });
 }

@@ -65,15 +65,15 @@ TEST(CloudOctreeDownsample, NearestModeKeepsMeasuredPointsAndColours) {
   cloud.push_back(pcl::PointXYZRGB());
   cloud.back().x = kNaN;
   cloud.is_dense = false;
-  NodeHarness octree(node_registry(), "cloud.octree_downsample", "{resolution_m: 0.04, mode: nearest}");
+  NodeHarness octree(node_registry(), "cloud.octree_downsample",
+                     "{resolution_m: 0.04, mode: nearest}");
   octree.feed("cloud", share(cloud));
   octree.run();
   const auto out = octree.output<CloudXYZRGB>("cloud");
   ASSERT_EQ(out->size(), 8u);  // 8 cm cube / 4 cm leaves
   for (const auto& p : *out) {
     bool found = false;
-    for (const auto& q : cloud)
-      found |= q.x == p.x && q.y == p.y && q.z == p.z && q.r == p.r;
+    for (const auto& q : cloud) found |= q.x == p.x && q.y == p.y && q.z == p.z && q.r == p.r;
     EXPECT_TRUE(found) << "nearest mode must return an input point";
   }
 
@@ -118,7 +118,8 @@ TEST(CloudProjectPlane, ProjectsOntoParameterOrFittedPlane) {
   cloud.push_back(p);
   p.x = kNaN;
   cloud.push_back(p);
-  NodeHarness project(node_registry(), "cloud.project_plane", "{coefficients: [0, 0, 2, -2]}");  // z = 1
+  NodeHarness project(node_registry(), "cloud.project_plane",
+                      "{coefficients: [0, 0, 2, -2]}");  // z = 1
   project.feed("cloud", share(cloud));
   project.run();
   auto out = project.output<CloudXYZI>("cloud");
@@ -234,7 +235,7 @@ TEST(CloudOrientedBox, RecoversARotatedBox) {
 }
 
 TEST(CloudOrientedBox, UprightBoxesPerCluster) {
-  CloudXYZ cloud = cube_grid(5);                                      // 4 cm cube
+  CloudXYZ cloud = cube_grid(5);  // 4 cm cube
   for (const auto& p : cube_grid(5, Eigen::Vector3f(1, 0, 0))) cloud.push_back(p);
   cloud.push_back(pcl::PointXYZ(kNaN, kNaN, kNaN));
   Clusters clusters;
@@ -256,10 +257,10 @@ TEST(CloudOrientedBox, UprightBoxesPerCluster) {
 }
 
 TEST(CloudNodes, NewNodesDeclareExamplesThatNameThem) {
-  for (const char* type : {"cloud.octree_downsample", "cloud.normals", "cloud.normal_filter",
-                           "cloud.euclidean_clusters", "cloud.fit_plane", "cloud.fit_line",
-                           "cloud.outlier_removal", "cloud.project_plane", "cloud.hull",
-                           "cloud.oriented_box"}) {
+  for (const char* type :
+       {"cloud.octree_downsample", "cloud.normals", "cloud.normal_filter",
+        "cloud.euclidean_clusters", "cloud.fit_plane", "cloud.fit_line", "cloud.outlier_removal",
+        "cloud.project_plane", "cloud.hull", "cloud.oriented_box"}) {
     const graph::NodeSpec* spec = node_registry().find(type);
     ASSERT_NE(spec, nullptr) << type;
     EXPECT_NE(spec->example.find(std::string("type: ") + type), std::string::npos) << type;

@@ -30,7 +30,8 @@ CloudXYZ flat_grid(float height, int size = 30) {
   CloudXYZ cloud;
   for (int i = 0; i < size; ++i)
     for (int j = 0; j < size; ++j)
-      cloud.push_back(pcl::PointXYZ(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), height));
+      cloud.push_back(
+          pcl::PointXYZ(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), height));
   return cloud;
 }
 
@@ -87,7 +88,8 @@ TEST(CloudNormals, SensorPoseGivesTheViewpointAndNaNPointsStayNaN) {
   cloud.is_dense = false;
   NodeHarness normals(node_registry(), "cloud.normals", "{radius_m: 0.03}");
   normals.feed("cloud", share(cloud))
-      .feed("sensor_pose", std::make_shared<const Pose>(Pose{pose_from_xyz_rpy_deg({0, 0, -2, 0, 0, 0})}));
+      .feed("sensor_pose",
+            std::make_shared<const Pose>(Pose{pose_from_xyz_rpy_deg({0, 0, -2, 0, 0, 0})}));
   normals.run();
   const auto out = normals.output<CloudXYZINormal>("cloud");
   ASSERT_EQ(out->size(), cloud.size());
@@ -107,12 +109,14 @@ CloudXYZ organised_wall() {
   CloudXYZ cloud(40, 30);
   for (std::uint32_t r = 0; r < 30; ++r)
     for (std::uint32_t c = 0; c < 40; ++c)
-      cloud.at(c, r) = pcl::PointXYZ((static_cast<float>(c) - 20) * 0.01f, (static_cast<float>(r) - 15) * 0.01f, 2.0f);
+      cloud.at(c, r) = pcl::PointXYZ((static_cast<float>(c) - 20) * 0.01f,
+                                     (static_cast<float>(r) - 15) * 0.01f, 2.0f);
   return cloud;
 }
 
 TEST(CloudNormals, IntegralImageOnAnOrganisedWall) {
-  NodeHarness normals(node_registry(), "cloud.normals", "{method: integral_image, smoothing_size_px: 5}");
+  NodeHarness normals(node_registry(), "cloud.normals",
+                      "{method: integral_image, smoothing_size_px: 5}");
   normals.feed("cloud", share(organised_wall()));
   normals.run();
   const auto out = normals.output<CloudXYZINormal>("cloud");
@@ -125,9 +129,12 @@ TEST(CloudNormals, IntegralImageOnAnOrganisedWall) {
   // (optical z -> base x, optical x -> base -y, optical y -> base -z).
   const Eigen::Isometry3d T_base_sensor = pose_from_xyz_rpy_deg({0, 0, 1, -90, 0, -90});
   CloudXYZ base = organised_wall();
-  for (auto& p : base) p.getVector3fMap() = (T_base_sensor * p.getVector3fMap().cast<double>()).cast<float>();
-  NodeHarness posed(node_registry(), "cloud.normals", "{method: integral_image, smoothing_size_px: 5}");
-  posed.feed("cloud", share(base)).feed("sensor_pose", std::make_shared<const Pose>(Pose{T_base_sensor}));
+  for (auto& p : base)
+    p.getVector3fMap() = (T_base_sensor * p.getVector3fMap().cast<double>()).cast<float>();
+  NodeHarness posed(node_registry(), "cloud.normals",
+                    "{method: integral_image, smoothing_size_px: 5}");
+  posed.feed("cloud", share(base))
+      .feed("sensor_pose", std::make_shared<const Pose>(Pose{T_base_sensor}));
   posed.run();
   const auto& p = posed.output<CloudXYZINormal>("cloud")->at(20, 15);
   EXPECT_NEAR(p.x, 2.0f, 1e-5f);
@@ -141,7 +148,8 @@ TEST(CloudNormals, IntegralImageOnAnOrganisedWall) {
 }
 
 TEST(CloudNormalFilter, KeepsTheSidesOrTheTopAndBottomOfABox) {
-  NodeHarness normals(node_registry(), "cloud.normals", "{radius_m: 0.03, viewpoint: [0.2, 0.2, 0.2]}");
+  NodeHarness normals(node_registry(), "cloud.normals",
+                      "{radius_m: 0.03, viewpoint: [0.2, 0.2, 0.2]}");
   normals.feed("cloud", share(box_surface()));
   normals.run();
   const auto with_normals = normals.output<CloudXYZINormal>("cloud");
@@ -151,7 +159,8 @@ TEST(CloudNormalFilter, KeepsTheSidesOrTheTopAndBottomOfABox) {
   sides.feed("cloud", with_normals);
   sides.run();
   const auto side_points = sides.output<CloudXYZINormal>("cloud");
-  NodeHarness caps(node_registry(), "cloud.normal_filter", "{axis: [0, 0, 1], mode: parallel, max_angle_deg: 10}");
+  NodeHarness caps(node_registry(), "cloud.normal_filter",
+                   "{axis: [0, 0, 1], mode: parallel, max_angle_deg: 10}");
   caps.feed("cloud", with_normals);
   caps.run();
   const auto cap_points = caps.output<CloudXYZINormal>("cloud");
@@ -161,7 +170,8 @@ TEST(CloudNormalFilter, KeepsTheSidesOrTheTopAndBottomOfABox) {
   EXPECT_LE(side_points->size(), 4u * 400u);
   EXPECT_GE(cap_points->size(), 2u * 256u);
   EXPECT_LE(cap_points->size(), 2u * 400u);
-  for (const auto& p : *side_points) EXPECT_LT(std::abs(p.normal_z), std::sin(10 * M_PI / 180) + 1e-6);
+  for (const auto& p : *side_points)
+    EXPECT_LT(std::abs(p.normal_z), std::sin(10 * M_PI / 180) + 1e-6);
   for (const auto& p : *cap_points) {
     EXPECT_GT(std::abs(p.normal_z), std::cos(10 * M_PI / 180) - 1e-6);
     EXPECT_TRUE(std::abs(p.z) < 1e-6f || std::abs(p.z - 0.4f) < 1e-6f);
@@ -177,12 +187,14 @@ TEST(CloudNormalFilter, KeepsTheSidesOrTheTopAndBottomOfABox) {
 // --- clusters --------------------------------------------------------------------------------
 
 TEST(CloudEuclideanClusters, SplitsTwoGroupsFartherApartThanTheTolerance) {
-  CloudXYZ cloud = flat_grid(0.0f, 10);                                   // 100 points
-  for (const auto& p : flat_grid(0.0f, 8)) cloud.push_back(pcl::PointXYZ(p.x + 0.2f, p.y, p.z));  // 64, gap 11 cm
+  CloudXYZ cloud = flat_grid(0.0f, 10);  // 100 points
+  for (const auto& p : flat_grid(0.0f, 8))
+    cloud.push_back(pcl::PointXYZ(p.x + 0.2f, p.y, p.z));  // 64, gap 11 cm
   cloud.push_back(pcl::PointXYZ(kNaN, kNaN, kNaN));
   cloud.push_back(pcl::PointXYZ(3, 3, 3));  // alone: below min_points
   cloud.is_dense = false;
-  NodeHarness clusters(node_registry(), "cloud.euclidean_clusters", "{tolerance_m: 0.05, min_points: 5}");
+  NodeHarness clusters(node_registry(), "cloud.euclidean_clusters",
+                       "{tolerance_m: 0.05, min_points: 5}");
   clusters.feed("cloud", share(cloud));
   clusters.run();
   const auto groups = clusters.output<Clusters>("clusters");
@@ -193,7 +205,8 @@ TEST(CloudEuclideanClusters, SplitsTwoGroupsFartherApartThanTheTolerance) {
   ASSERT_EQ(out->size(), 164u);
   for (int i : groups->indices[1]) EXPECT_GE((*out)[static_cast<std::size_t>(i)].x, 0.2f);
 
-  NodeHarness one(node_registry(), "cloud.euclidean_clusters", "{tolerance_m: 0.15, min_points: 5}");
+  NodeHarness one(node_registry(), "cloud.euclidean_clusters",
+                  "{tolerance_m: 0.15, min_points: 5}");
   one.feed("cloud", share(cloud));
   one.run();
   EXPECT_EQ(one.output<Clusters>("clusters")->indices.size(), 1u);
@@ -215,15 +228,18 @@ TEST(CloudEuclideanClusters, NormalAngleSplitsACrease) {
     cloud.push_back(p);
   };
   for (int i = 0; i < 30; ++i)
-    for (int j = 0; j < 10; ++j) add(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0, 0, 1);
+    for (int j = 0; j < 10; ++j)
+      add(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0, 0, 1);
   for (int k = 1; k <= 20; ++k)
-    for (int j = 0; j < 10; ++j) add(0.3f, 0.01f * static_cast<float>(j), 0.01f * static_cast<float>(k), -1, 0);
+    for (int j = 0; j < 10; ++j)
+      add(0.3f, 0.01f * static_cast<float>(j), 0.01f * static_cast<float>(k), -1, 0);
   NodeHarness plain(node_registry(), "cloud.euclidean_clusters", "{tolerance_m: 0.015}");
   plain.feed("cloud", share(cloud));
   plain.run();
   EXPECT_EQ(plain.output<Clusters>("clusters")->indices.size(), 1u);
 
-  NodeHarness smooth(node_registry(), "cloud.euclidean_clusters", "{tolerance_m: 0.015, max_normal_angle_deg: 20}");
+  NodeHarness smooth(node_registry(), "cloud.euclidean_clusters",
+                     "{tolerance_m: 0.015, max_normal_angle_deg: 20}");
   smooth.feed("cloud", share(cloud));
   smooth.run();
   const auto groups = smooth.output<Clusters>("clusters");

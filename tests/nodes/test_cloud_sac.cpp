@@ -46,7 +46,8 @@ void add_plane(CloudXYZ& cloud, const Eigen::Vector3d& n, double d, int count, d
 
 void add_outliers(CloudXYZ& cloud, int count, std::mt19937& rng) {
   std::uniform_real_distribution<float> box(-1.5f, 1.5f);
-  for (int i = 0; i < count; ++i) cloud.push_back(pcl::PointXYZ(box(rng) + 2.0f, box(rng), box(rng) + 1.0f));
+  for (int i = 0; i < count; ++i)
+    cloud.push_back(pcl::PointXYZ(box(rng) + 2.0f, box(rng), box(rng) + 1.0f));
 }
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -69,8 +70,9 @@ CloudXYZ noisy_plane_with_outliers() {
 class EveryEstimator : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryEstimator, RecoversANoisyPlaneAmongOutliers) {
-  NodeHarness fit(node_registry(), "cloud.fit_plane",
-                  "{estimator: " + GetParam() + ", distance_threshold_m: 0.006, max_iterations: 500}");
+  NodeHarness fit(
+      node_registry(), "cloud.fit_plane",
+      "{estimator: " + GetParam() + ", distance_threshold_m: 0.006, max_iterations: 500}");
   fit.feed("cloud", share(noisy_plane_with_outliers()));
   fit.run();
   const auto planes = fit.output<Planes>("planes");
@@ -80,7 +82,8 @@ TEST_P(EveryEstimator, RecoversANoisyPlaneAmongOutliers) {
   // sigma / (extent * sqrt(N)) = 0.002 / (1.2 * 26) rad = 0.004 deg and an offset error of
   // sigma / sqrt(N) = 0.08 mm; outliers that fall inside the +-3 sigma band (about 1 % of
   // them) add less than that. 0.3 deg and 1 mm leave room for all estimators.
-  EXPECT_LT(angle_deg(plane.coefficients.head<3>(), kNormal), 0.3) << plane.coefficients.transpose();
+  EXPECT_LT(angle_deg(plane.coefficients.head<3>(), kNormal), 0.3)
+      << plane.coefficients.transpose();
   EXPECT_GT(plane.coefficients.head<3>().dot(kNormal), 0.99);  // oriented towards the origin
   EXPECT_NEAR(plane.coefficients[3], kOffset, 0.001);
   // +-3 sigma keeps 99.7 % of the 700 plane points; up to a few outliers join.
@@ -118,9 +121,11 @@ TEST_P(EveryEstimator, FindsTheWallAndTheFloorUnderAxisConstraints) {
     fit.run();
     const auto planes = fit.output<Planes>("planes");
     ASSERT_EQ(planes->size(), 1u) << model;
-    const Eigen::Vector3d expected = std::string(model) == "parallel" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d expected =
+        std::string(model) == "parallel" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
     EXPECT_LT(angle_deg((*planes)[0].coefficients.head<3>(), expected), 0.5) << model;
-    EXPECT_GE((*planes)[0].inliers.size(), std::string(model) == "parallel" ? 590u : 1180u) << model;
+    EXPECT_GE((*planes)[0].inliers.size(), std::string(model) == "parallel" ? 590u : 1180u)
+        << model;
   }
 }
 
@@ -130,7 +135,9 @@ TEST(CloudFitPlane, ConstraintsChooseWallOrFloor) {
   free_fit.feed("cloud", cloud);
   free_fit.run();
   ASSERT_EQ(free_fit.output<Planes>("planes")->size(), 1u);
-  EXPECT_LT(angle_deg((*free_fit.output<Planes>("planes"))[0].coefficients.head<3>(), Eigen::Vector3d::UnitZ()), 0.5)
+  EXPECT_LT(angle_deg((*free_fit.output<Planes>("planes"))[0].coefficients.head<3>(),
+                      Eigen::Vector3d::UnitZ()),
+            0.5)
       << "the larger plane (floor) wins without a constraint";
 
   NodeHarness wall(node_registry(), "cloud.fit_plane",
@@ -155,8 +162,9 @@ TEST(CloudFitPlane, ConstraintsChooseWallOrFloor) {
 }
 
 TEST(CloudFitPlane, ExtractsSeveralPlanesOneAfterAnother) {
-  NodeHarness fit(node_registry(), "cloud.fit_plane",
-                  "{estimator: msac, distance_threshold_m: 0.006, max_planes: 3, min_inliers: 100}");
+  NodeHarness fit(
+      node_registry(), "cloud.fit_plane",
+      "{estimator: msac, distance_threshold_m: 0.006, max_planes: 3, min_inliers: 100}");
   fit.feed("cloud", share(floor_and_wall()));
   fit.run();
   const auto planes = fit.output<Planes>("planes");
@@ -200,7 +208,8 @@ TEST(CloudFitPlane, NaNEmptyAndTooSmallCloudsGiveNoPlane) {
     fit.run();
     EXPECT_TRUE(fit.output<Planes>("planes")->empty());
     EXPECT_TRUE(fit.output<CloudXYZ>("inliers")->empty());
-    EXPECT_EQ(fit.output<CloudXYZ>("outliers")->size(), nan_cloud.size() == cloud.size() ? 0u : cloud.size());
+    EXPECT_EQ(fit.output<CloudXYZ>("outliers")->size(),
+              nan_cloud.size() == cloud.size() ? 0u : cloud.size());
   }
 }
 
@@ -241,12 +250,14 @@ TEST(CloudFitLine, RecoversAVerticalEdgeAmongOutliers) {
   const Eigen::Vector3d foot(1.5, 0.4, 0.0);
   for (int i = 0; i < 300; ++i) {
     const Eigen::Vector3d p = foot + Eigen::Vector3d(noise(rng), noise(rng), height(rng));
-    cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                  static_cast<float>(p.z())));
   }
   add_outliers(cloud, 100, rng);
   for (const std::string estimator : {"ransac", "lmeds"}) {
     NodeHarness fit(node_registry(), "cloud.fit_line",
-                    "{model: parallel, axis: [0, 0, 1], distance_threshold_m: 0.008, estimator: " + estimator + "}");
+                    "{model: parallel, axis: [0, 0, 1], distance_threshold_m: 0.008, estimator: " +
+                        estimator + "}");
     fit.feed("cloud", share(cloud));
     fit.run();
     const auto lines = fit.output<Lines>("lines");
@@ -257,14 +268,16 @@ TEST(CloudFitLine, RecoversAVerticalEdgeAmongOutliers) {
     EXPECT_GT(line.direction.z(), 0) << "oriented along the axis";
     const Eigen::Vector3d offset = line.point - foot;
     EXPECT_LT((offset - offset.dot(line.direction) * line.direction).norm(), 0.002) << estimator;
-    // Radial distance of 2D Gaussian noise: sigma * sqrt(-2 ln(1 - 0.9997...)) ~ 4 sigma = 8 mm keeps ~98 %.
+    // Radial distance of 2D Gaussian noise: sigma * sqrt(-2 ln(1 - 0.9997...)) ~ 4 sigma = 8 mm
+    // keeps ~98 %.
     EXPECT_GE(line.inliers.size(), 290u) << estimator;
   }
 }
 
 TEST(CloudFitLine, ParallelModelIgnoresAHorizontalLine) {
   CloudXYZ cloud;
-  for (int i = 0; i < 200; ++i) cloud.push_back(pcl::PointXYZ(0.01f * static_cast<float>(i), 0, 0.5f));
+  for (int i = 0; i < 200; ++i)
+    cloud.push_back(pcl::PointXYZ(0.01f * static_cast<float>(i), 0, 0.5f));
   for (int i = 0; i < 50; ++i) cloud.push_back(pcl::PointXYZ(1, 1, 0.02f * static_cast<float>(i)));
   NodeHarness fit(node_registry(), "cloud.fit_line",
                   "{model: parallel, axis: [0, 0, 1], distance_threshold_m: 0.005}");
@@ -282,8 +295,10 @@ TEST(CloudFitLine, ParallelModelIgnoresAHorizontalLine) {
 }
 
 TEST(CloudFitPlane, RejectsAZeroAxis) {
-  EXPECT_THROW(NodeHarness(node_registry(), "cloud.fit_plane", "{axis: [0, 0, 0]}"), graph::NodeError);
-  EXPECT_THROW(NodeHarness(node_registry(), "cloud.fit_plane", "{estimator: magsac}"), graph::ConfigError);
+  EXPECT_THROW(NodeHarness(node_registry(), "cloud.fit_plane", "{axis: [0, 0, 0]}"),
+               graph::NodeError);
+  EXPECT_THROW(NodeHarness(node_registry(), "cloud.fit_plane", "{estimator: magsac}"),
+               graph::ConfigError);
 }
 
 }  // namespace
