@@ -45,10 +45,12 @@ const Input& input() {
     const auto dir = std::filesystem::temp_directory_path() / "lintel-bench-doorway";
     sim::SimOptions options;
     options.frames = 1;
-    sim::simulate(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/wheelchair_table1_two_doors_open.yaml",
-                  dir.string(), options);
+    sim::simulate(
+        std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/wheelchair_table1_two_doors_open.yaml",
+        dir.string(), options);
     CloudXYZ sensor_frame;
-    if (pcl::io::loadPCDFile((dir / "cloud" / "000000.pcd").string(), sensor_frame) != 0) std::abort();
+    if (pcl::io::loadPCDFile((dir / "cloud" / "000000.pcd").string(), sensor_frame) != 0)
+      std::abort();
     // The scenario's Kinect mount (sensor.yaml T_base_sensor).
     const Eigen::Isometry3d T_base_sensor = pose_from_xyz_rpy_deg({0.3, 0, 0.9, -95, 0, -90});
     pcl::transformPointCloud(sensor_frame, i.cloud, Eigen::Affine3d(T_base_sensor.matrix()));
@@ -59,7 +61,8 @@ const Input& input() {
 }
 
 Doorways fast(const Input& in) {
-  const doorway::DetectionPoints points = doorway::collect_points(in.cloud, in.params.min_height_m, 4);
+  const doorway::DetectionPoints points =
+      doorway::collect_points(in.cloud, in.params.min_height_m, 4);
   return doorway::detect_doorways(points.points, points.fit_points, in.viewpoint, in.params);
 }
 
@@ -75,18 +78,21 @@ constexpr double kSameCentre = 0.05, kSameWidth = 0.06;
 void check_same_doorways() {
   const Input& in = input();
   const Doorways a = fast(in), b = baseline(in);
-  std::fprintf(stderr, "cloud %u x %u; fast path: %zu doorways, PCL baseline: %zu\n", in.cloud.width,
-               in.cloud.height, a.size(), b.size());
+  std::fprintf(stderr, "cloud %u x %u; fast path: %zu doorways, PCL baseline: %zu\n",
+               in.cloud.width, in.cloud.height, a.size(), b.size());
   bool same = a.size() == b.size() && !a.empty();
   for (const Doorway& d : a) {
     bool matched = false;
     for (const Doorway& e : b)
-      matched = matched || ((d.center - e.center).norm() < kSameCentre && std::abs(d.width - e.width) < kSameWidth);
+      matched = matched || ((d.center - e.center).norm() < kSameCentre &&
+                            std::abs(d.width - e.width) < kSameWidth);
     same = same && matched;
-    std::fprintf(stderr, "  doorway at (%.3f, %.3f) width %.3f m\n", d.center.x(), d.center.y(), d.width);
+    std::fprintf(stderr, "  doorway at (%.3f, %.3f) width %.3f m\n", d.center.x(), d.center.y(),
+                 d.width);
   }
   for (const Doorway& e : b)
-    std::fprintf(stderr, "  baseline at (%.3f, %.3f) width %.3f m\n", e.center.x(), e.center.y(), e.width);
+    std::fprintf(stderr, "  baseline at (%.3f, %.3f) width %.3f m\n", e.center.x(), e.center.y(),
+                 e.width);
   if (!same) {
     std::fprintf(stderr, "the two implementations disagree; not timing them\n");
     std::exit(1);
@@ -96,14 +102,16 @@ void check_same_doorways() {
 void BM_DoorwayDetect(benchmark::State& state) {
   const Input& in = input();
   for (auto _ : state) benchmark::DoNotOptimize(fast(in));
-  state.counters["Hz"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DoorwayDetect)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_DoorwayPclBaseline(benchmark::State& state) {
   const Input& in = input();
   for (auto _ : state) benchmark::DoNotOptimize(baseline(in));
-  state.counters["Hz"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DoorwayPclBaseline)->Unit(benchmark::kMillisecond)->UseRealTime();
 

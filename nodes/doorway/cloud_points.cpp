@@ -23,7 +23,8 @@ DetectionPoints collect(const pcl::PointCloud<PointT>& cloud, double min_height_
     const PointT& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
     if (p.z < min_height_m) continue;
-    const bool sampled = organised ? ((i / width) % s == 0 && (i % width) % s == 0) : i % (s * s) == 0;
+    const bool sampled =
+        organised ? ((i / width) % s == 0 && (i % width) % s == 0) : i % (s * s) == 0;
     if (sampled) out.fit_points.push_back(static_cast<int>(out.points.size()));
     out.points.emplace_back(p.x, p.y, p.z);
   }

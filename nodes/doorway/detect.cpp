@@ -104,8 +104,9 @@ class Detect final : public graph::Node {
 
 graph::NodeSpec detect_spec() {
   const DoorwayParams d;
-  return graph::SpecBuilder("doorway.detect",
-                            "Open doorways: wall-stripe gaps with an empty opening (Derry & Argall).")
+  return graph::SpecBuilder(
+             "doorway.detect",
+             "Open doorways: wall-stripe gaps with an empty opening (Derry & Argall).")
       .input(kCloud)
       .input(kSensor, /*optional=*/true)
       .output(kDoorways)

@@ -106,9 +106,9 @@ std::vector<StripeGap> find_gaps_sphere_march(const std::vector<StripePoint>& st
 
 // Lines 19-27 and the end of section III: what is inside a candidate opening [left_u, right_u].
 struct OpeningCounts {
-  int in_rectangle = 0;     // wall points (|d| <= band) in the rectangle up to h_d (line 22)
-  int behind = 0;           // points up to clearance_depth_m behind the wall (partly open door)
-  int line_of_sight = 0;    // points between the sensor and the opening (gap is a shadow)
+  int in_rectangle = 0;   // wall points (|d| <= band) in the rectangle up to h_d (line 22)
+  int behind = 0;         // points up to clearance_depth_m behind the wall (partly open door)
+  int line_of_sight = 0;  // points between the sensor and the opening (gap is a shadow)
   bool accepted(int max_points) const {
     return in_rectangle <= max_points && behind <= max_points && line_of_sight <= max_points;
   }

@@ -21,7 +21,9 @@
 namespace lintel::doorway {
 namespace {
 
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 }  // namespace
 
@@ -94,12 +96,13 @@ Doorways detect_doorways(const std::vector<Eigen::Vector3f>& points,
     face_towards(*wall, viewpoint);
     const WallScan scan = scan_wall(points, *wall, params);
     for (const StripeGap& gap : find_gaps_sweep(scan.stripe, params.delta_m, scan.u_min, scan.u_max,
-                                                     params.min_stripe_points)) {
+                                                params.min_stripe_points)) {
       const double width = gap.width();
       if (width < params.min_width_m || width > params.max_width_m) continue;  // line 19
       const OpeningCounts counts =
           count_opening(points, *wall, gap.left_u, gap.right_u, viewpoint, params);
-      if (counts.accepted(params.max_opening_points)) doorways.push_back(make_doorway(*wall, gap, counts));
+      if (counts.accepted(params.max_opening_points))
+        doorways.push_back(make_doorway(*wall, gap, counts));
     }
     // Line 34: P <- P \ P_s, the points near the wall. Departure: "near" is removal_distance_m,
     // wider than the inlier band, so a distant wall whose noise exceeds the band (Kinect σ = 8 cm
@@ -108,7 +111,8 @@ Doorways detect_doorways(const std::vector<Eigen::Vector3f>& points,
     rest.reserve(remaining.size());
     const double removal = std::max(params.removal_distance_m, params.wall_distance_m);
     for (const int i : remaining)
-      if (std::abs(wall->distance(points[static_cast<std::size_t>(i)])) > removal) rest.push_back(i);
+      if (std::abs(wall->distance(points[static_cast<std::size_t>(i)])) > removal)
+        rest.push_back(i);
     remaining.swap(rest);
   }
   // Two gaps closer than this are one opening seen in two nearly coincident planes (wall and

@@ -74,8 +74,7 @@ std::vector<StripeGap> march_with_octree(const Cloud::Ptr& stripe, const WallPla
 }  // namespace
 
 Doorways detect_doorways_pcl_baseline(const CloudXYZ& input, const Eigen::Vector2d& viewpoint,
-                                      const DoorwayParams& params,
-                                      const BaselineOptions& options) {
+                                      const DoorwayParams& params, const BaselineOptions& options) {
   Doorways doorways;
   const Cloud::ConstPtr alias(&input, [](const Cloud*) {});
   // Everything above the floor (PassThrough also drops NaN points).
@@ -83,7 +82,8 @@ Doorways detect_doorways_pcl_baseline(const CloudXYZ& input, const Eigen::Vector
   pcl::PassThrough<pcl::PointXYZ> floor_cut;
   floor_cut.setInputCloud(alias);
   floor_cut.setFilterFieldName("z");
-  floor_cut.setFilterLimits(static_cast<float>(params.min_height_m), std::numeric_limits<float>::max());
+  floor_cut.setFilterLimits(static_cast<float>(params.min_height_m),
+                            std::numeric_limits<float>::max());
   floor_cut.filter(*above_floor);
   if (above_floor->empty()) return doorways;
   std::vector<Eigen::Vector3f> points;
@@ -148,8 +148,8 @@ Doorways detect_doorways_pcl_baseline(const CloudXYZ& input, const Eigen::Vector
     extract.filter(*wall_points);
     if (!wall_points->empty()) {
       auto plane = std::make_shared<pcl::ModelCoefficients>();
-      plane->values = {static_cast<float>(wall.normal.x()), static_cast<float>(wall.normal.y()), 0.0f,
-                       static_cast<float>(wall.offset)};
+      plane->values = {static_cast<float>(wall.normal.x()), static_cast<float>(wall.normal.y()),
+                       0.0f, static_cast<float>(wall.offset)};
       auto projected = std::make_shared<Cloud>();
       pcl::ProjectInliers<pcl::PointXYZ> project;
       project.setModelType(pcl::SACMODEL_PLANE);
@@ -172,14 +172,16 @@ Doorways detect_doorways_pcl_baseline(const CloudXYZ& input, const Eigen::Vector
         if (gap.width() < params.min_width_m || gap.width() > params.max_width_m) continue;
         const OpeningCounts counts =
             count_opening(points, wall, gap.left_u, gap.right_u, viewpoint, params);
-        if (counts.accepted(params.max_opening_points)) doorways.push_back(make_doorway(wall, gap, counts));
+        if (counts.accepted(params.max_opening_points))
+          doorways.push_back(make_doorway(wall, gap, counts));
       }
     }
     // The same removal as the fast path (opening.cpp): the fit points near the wall.
     auto rest = std::make_shared<pcl::Indices>();
     const double removal = std::max(params.removal_distance_m, params.wall_distance_m);
     for (const auto i : *remaining)
-      if (std::abs(wall.distance((*sampled)[static_cast<std::size_t>(i)].getVector3fMap())) > removal)
+      if (std::abs(wall.distance((*sampled)[static_cast<std::size_t>(i)].getVector3fMap())) >
+          removal)
         rest->push_back(i);
     remaining = rest;
   }

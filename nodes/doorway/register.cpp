@@ -6,6 +6,8 @@ namespace doorway {
 graph::NodeSpec detect_spec();  // detect.cpp
 }  // namespace doorway
 
-void register_doorway(graph::Registry& registry) { registry.add(doorway::detect_spec()); }
+void register_doorway(graph::Registry& registry) {
+  registry.add(doorway::detect_spec());
+}
 
 }  // namespace lintel

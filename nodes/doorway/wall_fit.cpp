@@ -20,7 +20,8 @@ constexpr double kMinBaseline = 0.2;  // m: closer point pairs give badly condit
 int count_inliers(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
                   const WallPlane& wall, double band_m) {
   int count = 0;
-  for (const int i : indices) count += std::abs(wall.distance(points[static_cast<std::size_t>(i)])) <= band_m;
+  for (const int i : indices)
+    count += std::abs(wall.distance(points[static_cast<std::size_t>(i)])) <= band_m;
   return count;
 }
 
@@ -50,7 +51,8 @@ std::optional<WallPlane> fit_vertical_wall(const std::vector<Eigen::Vector3f>& p
                                            int iterations, int min_inliers, std::uint32_t seed,
                                            std::vector<int>& inliers) {
   inliers.clear();
-  if (candidates.size() < 2 || static_cast<int>(candidates.size()) < min_inliers) return std::nullopt;
+  if (candidates.size() < 2 || static_cast<int>(candidates.size()) < min_inliers)
+    return std::nullopt;
   std::mt19937 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, candidates.size() - 1);
   std::vector<int> score_sample;
@@ -63,8 +65,10 @@ std::optional<WallPlane> fit_vertical_wall(const std::vector<Eigen::Vector3f>& p
   std::optional<WallPlane> best;
   int best_score = 0;
   for (int it = 0; it < iterations; ++it) {
-    const Eigen::Vector2d a = points[static_cast<std::size_t>(candidates[pick(rng)])].head<2>().cast<double>();
-    const Eigen::Vector2d b = points[static_cast<std::size_t>(candidates[pick(rng)])].head<2>().cast<double>();
+    const Eigen::Vector2d a =
+        points[static_cast<std::size_t>(candidates[pick(rng)])].head<2>().cast<double>();
+    const Eigen::Vector2d b =
+        points[static_cast<std::size_t>(candidates[pick(rng)])].head<2>().cast<double>();
     const Eigen::Vector2d along = b - a;
     const double length = along.norm();
     if (length < kMinBaseline) continue;

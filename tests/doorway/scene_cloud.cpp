@@ -14,8 +14,8 @@ namespace lintel::doorway::testing {
 std::vector<SceneBox> wall_with_opening(double wall_x, double y0, double y1) {
   const double t = 0.06, top = 2.6, head = 2.05, x = wall_x + t;
   return {
-      {{x, 0.5 * (y1 + 4.0), top / 2}, {t, 0.5 * (4.0 - y1), top / 2}},             // left of it
-      {{x, 0.5 * (y0 - 4.0), top / 2}, {t, 0.5 * (y0 + 4.0), top / 2}},             // right
+      {{x, 0.5 * (y1 + 4.0), top / 2}, {t, 0.5 * (4.0 - y1), top / 2}},  // left of it
+      {{x, 0.5 * (y0 - 4.0), top / 2}, {t, 0.5 * (y0 + 4.0), top / 2}},  // right
       {{x, 0.5 * (y0 + y1), 0.5 * (head + top)}, {t, 0.5 * (y1 - y0), 0.5 * (top - head)}},  // head
   };
 }
@@ -56,7 +56,8 @@ double hit(const SceneBox& box, const Eigen::Vector3d& origin, const Eigen::Vect
 }  // namespace
 
 CloudXYZ render(const std::vector<SceneBox>& boxes, const Camera& camera) {
-  CloudXYZ cloud(static_cast<std::uint32_t>(camera.width), static_cast<std::uint32_t>(camera.height));
+  CloudXYZ cloud(static_cast<std::uint32_t>(camera.width),
+                 static_cast<std::uint32_t>(camera.height));
   cloud.is_dense = false;
   std::mt19937 rng(camera.seed);
   std::normal_distribution<double> noise(0.0, camera.range_sigma_m);

@@ -50,7 +50,8 @@ TEST(WallFit, FindsTheWallPlane) {
   for (double y = -2; y <= 2; y += 0.02)
     for (double z = 0.2; z <= 2.4; z += 0.05) {
       all.push_back(static_cast<int>(points.size()));
-      points.emplace_back(2.0f + static_cast<float>(noise(rng)), static_cast<float>(y), static_cast<float>(z));
+      points.emplace_back(2.0f + static_cast<float>(noise(rng)), static_cast<float>(y),
+                          static_cast<float>(z));
     }
   for (int k = 0; k < 3000; ++k) {  // clutter: a third of the points
     all.push_back(static_cast<int>(points.size()));
@@ -96,8 +97,8 @@ TEST(Detector, ViewedAtAnAngle) {
   camera.position = {3.0 - 2.5 * std::cos(offset), -2.5 * std::sin(offset), 0.9};
   camera.yaw = offset;
   const DetectionPoints input = collect_points(testing::render(single_doorway(), camera), 0.1, 4);
-  const Doorways from_camera = detect_doorways(input.points, input.fit_points,
-                                               camera.position.head<2>(), DoorwayParams{});
+  const Doorways from_camera =
+      detect_doorways(input.points, input.fit_points, camera.position.head<2>(), DoorwayParams{});
   ASSERT_EQ(from_camera.size(), 1u);
   EXPECT_NEAR(from_camera[0].center.y(), 0.0, kTolerance);
   EXPECT_NEAR(from_camera[0].width, 0.9, kTolerance);
@@ -119,7 +120,8 @@ TEST(Detector, RejectsAnOpeningWithSomethingInIt) {
 
 TEST(Detector, RejectsAClosedDoorSetBackFromTheWall) {
   auto boxes = single_doorway();
-  boxes.push_back(testing::door_leaf(3.10, 0.45, 0.9, 0.0));  // front face 8 cm behind the wall face
+  boxes.push_back(
+      testing::door_leaf(3.10, 0.45, 0.9, 0.0));  // front face 8 cm behind the wall face
   EXPECT_TRUE(detect(testing::render(boxes, noisy_camera())).empty());
   DoorwayParams paper_only;  // the paper's rectangle alone: the leaf is outside the wall band
   paper_only.clearance_depth_m = 0;
@@ -139,7 +141,8 @@ TEST(Detector, RejectsAPartlyOpenDoorButNotAFullyOpenOne) {
 
 TEST(Detector, RejectsAShadowGapInTheBackWall) {
   // No opening in the front; a free-standing panel 1.5 m ahead shades 1.2 m of the wall at 3 m.
-  std::vector<SceneBox> boxes = {{{3.06, 0, 1.3}, {0.06, 6, 1.3}}, {{1.5, 0, 1.3}, {0.02, 0.3, 1.3}}};
+  std::vector<SceneBox> boxes = {{{3.06, 0, 1.3}, {0.06, 6, 1.3}},
+                                 {{1.5, 0, 1.3}, {0.02, 0.3, 1.3}}};
   EXPECT_TRUE(detect(testing::render(boxes, noisy_camera())).empty());
   DoorwayParams no_line_of_sight;
   no_line_of_sight.check_line_of_sight = false;
@@ -147,10 +150,10 @@ TEST(Detector, RejectsAShadowGapInTheBackWall) {
 }
 
 TEST(Detector, TwoDoorwaysInOneWall) {
-  auto boxes = testing::wall_with_opening(3.0, -1.5, -0.6);  // first opening
-  boxes.erase(boxes.begin());                                  // drop the wall left of it
-  boxes.push_back({{3.06, -0.15, 1.3}, {0.06, 0.45, 1.3}});    // wall between the openings
-  boxes.push_back({{3.06, 2.6, 1.3}, {0.06, 1.4, 1.3}});       // wall left of the second
+  auto boxes = testing::wall_with_opening(3.0, -1.5, -0.6);     // first opening
+  boxes.erase(boxes.begin());                                   // drop the wall left of it
+  boxes.push_back({{3.06, -0.15, 1.3}, {0.06, 0.45, 1.3}});     // wall between the openings
+  boxes.push_back({{3.06, 2.6, 1.3}, {0.06, 1.4, 1.3}});        // wall left of the second
   boxes.push_back({{3.06, 0.75, 2.325}, {0.06, 0.45, 0.275}});  // head of the second
   boxes.push_back({{6.5, 0, 1.3}, {0.06, 6, 1.3}});
   const Doorways found = detect(testing::render(boxes, noisy_camera()));
@@ -173,13 +176,15 @@ TEST(PclBaseline, FindsTheSameDoorways) {
   boxes.push_back(testing::door_leaf(3.14, 0.45, 0.88, 90 * M_PI / 180));
   const CloudXYZ cloud = testing::render(boxes, noisy_camera());
   const Doorways fast = detect(cloud);
-  const Doorways baseline = detect_doorways_pcl_baseline(cloud, Eigen::Vector2d::Zero(), DoorwayParams{});
+  const Doorways baseline =
+      detect_doorways_pcl_baseline(cloud, Eigen::Vector2d::Zero(), DoorwayParams{});
   ASSERT_EQ(fast.size(), 1u);
   ASSERT_EQ(baseline.size(), 1u);
   // The baseline marches in 1 cm steps: gap ends agree within a step plus δ.
   EXPECT_NEAR((fast[0].center - baseline[0].center).norm(), 0.0, 0.02);
   EXPECT_NEAR(fast[0].width, baseline[0].width, 0.03);
-  EXPECT_TRUE(detect_doorways_pcl_baseline(CloudXYZ(), Eigen::Vector2d::Zero(), DoorwayParams{}).empty());
+  EXPECT_TRUE(
+      detect_doorways_pcl_baseline(CloudXYZ(), Eigen::Vector2d::Zero(), DoorwayParams{}).empty());
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ TEST(WheelchairPipeline, OneResultsLinePerFrameOfAPcdFolder) {
   boxes.push_back({{6.5, 0, 1.3}, {0.06, 6, 1.3}});
   testing::Camera camera;
   camera.range_sigma_m = 0.003;
-  ASSERT_EQ(pcl::io::savePCDFileBinary((input / "a.pcd").string(), testing::render(boxes, camera)), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinary((input / "a.pcd").string(), testing::render(boxes, camera)),
+            0);
   CloudXYZ nan_cloud(64, 48);
   for (auto& p : nan_cloud) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
   nan_cloud.is_dense = false;

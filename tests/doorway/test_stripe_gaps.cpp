@@ -118,7 +118,7 @@ TEST(StripeGaps, AFewPointsInsideAGapDoNotCloseItWhenSpheresNeedMore) {
   EXPECT_EQ(find_gaps_sweep(stripe, 0.02, 0.0, 3.0, 1).size(), 2u);  // the paper: split
   const auto gaps = find_gaps_sweep(stripe, 0.02, 0.0, 3.0, 3);
   ASSERT_EQ(gaps.size(), 1u);
-  EXPECT_NEAR(gaps[0].left_u, 1.0, 1e-9);   // the stray points bound nothing
+  EXPECT_NEAR(gaps[0].left_u, 1.0, 1e-9);  // the stray points bound nothing
   EXPECT_NEAR(gaps[0].right_u, 1.9, 1e-9);
   const auto march = find_gaps_sphere_march(stripe, 0.02, 0.005, 0.0, 3.0, 3);
   ASSERT_EQ(march.size(), 1u);
