@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include "nodes/laser/surface.hpp"
 
@@ -95,31 +97,53 @@ std::vector<int> handle_search_points(const Scan& scan, const Door& door,
 }
 
 std::vector<double> surface_curvatures(const std::vector<Eigen::Vector3f>& points,
-                                       const std::vector<int>& subset, double radius_m) {
-  std::vector<double> out(subset.size(), 0.0);
+                                       const std::vector<int>& subset,
+                                       const std::vector<int>& queries, double radius_m) {
+  std::vector<double> out(queries.size(), 0.0);
   if (subset.size() < 3) return out;
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(subset.size());
+  // The neighbourhood is searched among centroids of cells of side radius / 6 (a dense scan
+  // has many points per such cell): the same surface, a bounded number of neighbours.
+  const double inverse_cell = 6.0 / radius_m;
+  std::unordered_map<std::uint64_t, std::size_t> cell_index;
+  std::vector<Eigen::Vector4d> sums;  // x, y, z, count
   for (const int i : subset) {
-    const Eigen::Vector3f& p = points[static_cast<std::size_t>(i)];
-    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    const Eigen::Vector3d p = points[static_cast<std::size_t>(i)].cast<double>();
+    const Eigen::Vector3i c((p * inverse_cell).array().floor().cast<int>());
+    constexpr int kBias = 1 << 20;
+    const std::uint64_t key = (static_cast<std::uint64_t>(c.x() + kBias) << 42) |
+                              (static_cast<std::uint64_t>(c.y() + kBias) << 21) |
+                              static_cast<std::uint64_t>(c.z() + kBias);
+    const auto [it, inserted] = cell_index.try_emplace(key, sums.size());
+    if (inserted) sums.emplace_back(Eigen::Vector4d::Zero());
+    sums[it->second] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  }
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->reserve(sums.size());
+  for (const Eigen::Vector4d& s : sums) {
+    const Eigen::Vector3d c = s.head<3>() / s.w();
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(c.x()), static_cast<float>(c.y()),
+                                   static_cast<float>(c.z())));
   }
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   pcl::Indices neighbours;
   std::vector<float> distances;
-  for (std::size_t k = 0; k < cloud->size(); ++k) {
-    if (tree.radiusSearch((*cloud)[k], radius_m, neighbours, distances) < 3) continue;
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const Eigen::Vector3f& p =
+        points[static_cast<std::size_t>(subset[static_cast<std::size_t>(queries[q])])];
+    if (tree.radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), radius_m, neighbours, distances) < 3)
+      continue;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto j : neighbours) mean += (*cloud)[static_cast<std::size_t>(j)].getVector3fMap().cast<double>();
+    for (const auto j : neighbours)
+      mean += (*cloud)[static_cast<std::size_t>(j)].getVector3fMap().cast<double>();
     mean /= static_cast<double>(neighbours.size());
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
     for (const auto j : neighbours) {
-      const Eigen::Vector3d q =
+      const Eigen::Vector3d delta =
           (*cloud)[static_cast<std::size_t>(j)].getVector3fMap().cast<double>() - mean;
-      covariance += q * q.transpose();
+      covariance += delta * delta.transpose();
     }
-    out[k] = plane_moments(covariance / static_cast<double>(neighbours.size())).curvature;
+    out[q] = plane_moments(covariance / static_cast<double>(neighbours.size())).curvature;
   }
   return out;
 }
@@ -133,20 +157,34 @@ std::optional<HandleResult> detect_handle(const Scan& scan, const Door& door,
   const Eigen::Vector3d u_axis = Eigen::Vector3d::UnitZ().cross(normal);
   const double d = -normal.dot(door.center);
 
-  const std::vector<double> curvature =
-      surface_curvatures(scan.points, search, params.curvature_radius_m);
   std::vector<double> second(search.size());  // intensity, or the plane offset without it
   const bool use_intensity = scan.has_intensity();
   for (std::size_t k = 0; k < search.size(); ++k) {
     const auto i = static_cast<std::size_t>(search[k]);
     second[k] = use_intensity ? scan.intensity[i] : normal.dot(scan.points[i].cast<double>()) + d;
   }
-  const ChebyshevCut cut_c = chebyshev_cut(curvature, params.alpha_max, params.alpha_step);
   const ChebyshevCut cut_h = chebyshev_cut(second, params.alpha_max, params.alpha_step);
-  std::vector<Eigen::Vector3f> candidates;  // P_f = P_c n P_h (eq. 3)
+  // Curvature statistics from an even subsample of P_s (at most max_curvature_samples
+  // points), curvature itself only where P_h already holds: P_c n P_h needs no more.
+  const std::size_t stride =
+      std::max<std::size_t>(1, search.size() / static_cast<std::size_t>(params.max_curvature_samples));
+  std::vector<int> queries;
+  for (std::size_t k = 0; k < search.size(); k += stride) queries.push_back(static_cast<int>(k));
+  const std::size_t samples = queries.size();
   for (std::size_t k = 0; k < search.size(); ++k)
-    if (cut_c.outside[k] && cut_h.outside[k])
-      candidates.push_back(scan.points[static_cast<std::size_t>(search[k])]);
+    if (cut_h.outside[k] && k % stride != 0) queries.push_back(static_cast<int>(k));
+  const std::vector<double> curvature =
+      surface_curvatures(scan.points, search, queries, params.curvature_radius_m);
+  const ChebyshevCut cut_c = chebyshev_cut(
+      std::vector<double>(curvature.begin(), curvature.begin() + static_cast<std::ptrdiff_t>(samples)),
+      params.alpha_max, params.alpha_step);
+  std::vector<Eigen::Vector3f> candidates;  // P_f = P_c n P_h (eq. 3)
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const auto k = static_cast<std::size_t>(queries[q]);
+    if (!cut_h.outside[k]) continue;
+    if (cut_c.sigma <= 0 || std::abs(curvature[q] - cut_c.mean) <= cut_c.alpha * cut_c.sigma) continue;
+    candidates.push_back(scan.points[static_cast<std::size_t>(search[k])]);
+  }
 
   std::optional<HandleResult> best;
   for (const auto& cluster :

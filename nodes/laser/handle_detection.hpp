@@ -7,6 +7,9 @@
 // Departure: without intensity (depth cameras, or a laser that reports none) the second
 // channel is the offset from the door plane (a handle stands 4-8 cm proud of its leaf), and a
 // cluster whose line inliers lie within min_standoff_m of the leaf is no handle (noise).
+// Speed: mu_c, sigma_c and the curvature cut come from an even subsample of P_s (at most
+// max_curvature_samples points) and curvature is evaluated only on P_h, since only P_c n P_h
+// is used; on a dense scan this saves most radius searches of eq. (2).
 #pragma once
 
 #include <optional>
@@ -28,6 +31,7 @@ struct HandleParams {
   int min_handle_points = 5;         // the paper rejects a 3-hit handle (Fig. 12)
   double line_tolerance_m = 0.015;   // horizontal line inlier distance (vertical)
   double min_standoff_m = 0.025;     // a graspable handle stands this far off its leaf
+  int max_curvature_samples = 1500;  // P_s points the curvature statistics are taken from
 };
 
 // Result of the Chebyshev sweep over one distribution.
@@ -48,9 +52,10 @@ double trimean(std::vector<double> values);
 std::vector<int> handle_search_points(const Scan& scan, const Door& door,
                                       const HandleParams& params);
 
-// Eq. (2) at each of `subset`'s points, from its neighbours within radius_m in the subset.
+// Eq. (2) at subset[queries[q]] for each q, from its neighbours within radius_m in `subset`.
 std::vector<double> surface_curvatures(const std::vector<Eigen::Vector3f>& points,
-                                       const std::vector<int>& subset, double radius_m);
+                                       const std::vector<int>& subset,
+                                       const std::vector<int>& queries, double radius_m);
 
 struct HandleResult {
   Handle handle;

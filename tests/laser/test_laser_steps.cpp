@@ -47,7 +47,7 @@ TEST(Curvature, PlaneIsFlatAndCornerIsNot) {
     for (int j = 0; j < 20; ++j) points.emplace_back(0.01f * i, 0.01f * j, 0.f);
   std::vector<int> all(points.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  for (const double c : surface_curvatures(points, all, 0.03)) EXPECT_NEAR(c, 0.0, 1e-6);
+  for (const double c : surface_curvatures(points, all, all, 0.03)) EXPECT_NEAR(c, 0.0, 1e-6);
   // An isotropic blob has lambda0 = lambda1 = lambda2: curvature 1/3 (eq. 2's maximum).
   const Eigen::Matrix3d isotropic = Eigen::Matrix3d::Identity();
   EXPECT_NEAR(plane_moments(isotropic).curvature, 1.0 / 3.0, 1e-12);
