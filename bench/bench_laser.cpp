@@ -146,6 +146,28 @@ void BM_LaserPclBaseline(benchmark::State& state) {
   state.counters["handles"] = static_cast<double>(handles);
 }
 
+// lintel's stages one by one, to see where the time goes.
+void BM_StageSurface(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(vertical_surface_points(input().scan, SurfaceParams{}));
+}
+void BM_StageClusters(benchmark::State& state) {
+  const auto surface = vertical_surface_points(input().scan, SurfaceParams{});
+  for (auto _ : state) benchmark::DoNotOptimize(euclidean_clusters(surface.points, 0.06, 60));
+}
+void BM_StagePlanesAndRegions(benchmark::State& state) {
+  const auto surface = vertical_surface_points(input().scan, SurfaceParams{});
+  const auto clusters = euclidean_clusters(surface.points, 0.06, 60);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(doors_from_clusters(input().scan, surface, clusters, DoorParams{}));
+}
+void BM_StageHandles(benchmark::State& state) {
+  const auto doors = lintel_doors(input().scan);
+  for (auto _ : state) benchmark::DoNotOptimize(handles_of(input().scan, doors));
+}
+BENCHMARK(BM_StageSurface)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StageClusters)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StagePlanesAndRegions)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StageHandles)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LaserLintel)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_LaserPclBaseline)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 

@@ -1,7 +1,7 @@
-# Laser paper (Rusu et al. 2009), section VII / Table I-II: benchmark scan: the closed door scene swept with 0.17 deg tilt steps (about 300k points).
+# Laser paper (Rusu et al. 2009), section VII / Table I-II: benchmark scan: the closed door scene swept with 0.085 deg tilt steps (about 300k points in front of the robot above the floor).
 # A PR2-style tilting laser views the door from several angles (one sweep per viewpoint).
 name: laser_bench_dense
-description: "benchmark scan: the closed door scene swept with 0.17 deg tilt steps (about 300k points)"
+description: "benchmark scan: the closed door scene swept with 0.085 deg tilt steps (about 300k points in front of the robot above the floor)"
 rate_hz: 0.1
 scene:
   walls:
@@ -23,7 +23,7 @@ sensors:
     mount: {xyz: [0.0, 0.0, 1.2], rpy_deg: [0, 0, 0]}
     tilt_min_deg: -30
     tilt_max_deg: 40
-    tilt_step_deg: 0.17
+    tilt_step_deg: 0.085
 trajectory:
   type: grid
   target: [-0.06, 0.0]
