@@ -1,7 +1,7 @@
 // Groups points into clusters whose members are chained by neighbours closer than
-// tolerance_m (Euclidean cluster extraction, Rusu 2009 thesis section 6.2, as used by the
-// laser paper, Rusu et al., section IV-A, to split door and wall candidates) and, with
-// max_normal_angle_deg > 0, whose neighbouring normals differ by at most that angle (a
+// tolerance_m (laser paper, Rusu et al., section IV and Algorithm 1: the vertical-normal
+// points are broken into Euclidean clusters by region growing, one door candidate each)
+// and, with max_normal_angle_deg > 0, whose neighbouring normals differ by at most that angle (a
 // conditional Euclidean clustering: smooth surfaces split at creases such as a wall meeting
 // a door frame). Normals are taken as unoriented. Departs from pcl::EuclideanClusterExtraction
 // in that one region growing with a k-d tree serves both cases and NaN normals are skipped.

@@ -1,9 +1,10 @@
 // Fits 3D lines by sample consensus, free or parallel to an axis (door frame edges, the
 // vertical edges of a leaf), with the same estimators and least-squares refinement as
-// cloud.fit_plane (laser paper, Rusu et al., section IV: the door's vertical edges bound the
-// leaf; here they are fitted as lines instead of being read off the plane's extent). Several
-// lines are found one after another on the points the previous ones left. NaN points are
-// never used; fewer than 2 finite points give no line.
+// cloud.fit_plane (laser paper, Rusu et al., section IV: "fit the two best vertical lines in
+// each 2D polygon" to get the two door edges; here on any points, e.g. hull vertices or a
+// leaf's plane outliers, and with the estimator a parameter). Several lines are found one
+// after another on the points the previous ones left. NaN points are never used; fewer than
+// 2 finite points give no line.
 // Inputs:  cloud      Cloud      any point type
 //          clusters   Clusters   optional: indices into cloud; fit per cluster
 // Outputs: lines      Lines      point, unit direction (along `axis` when not perpendicular

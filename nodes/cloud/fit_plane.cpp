@@ -1,10 +1,11 @@
 // Fits planes by sample consensus: free, parallel to an axis (walls, door leaves: planes that
 // contain z) or perpendicular to it (floor, table tops), with a selectable estimator (RANSAC,
 // MSAC, RMSAC, MLESAC, LMedS, PROSAC) and a least-squares refinement on the inliers. Follows
-// the laser paper (Rusu et al., section IV-A: "fit planes parallel to the z axis with
-// sample consensus on the points whose normals are horizontal"); departs from it in that the
-// estimator, constraint and number of planes are parameters, and per-cluster fitting
-// replaces the paper's fitting on the whole filtered cloud when `clusters` is connected.
+// the laser paper (Rusu et al., section IV and Algorithm 1: one plane per Euclidean cluster
+// of vertical-normal points, fitted with RMSAC; connect `clusters` for that); departs from it
+// in that the estimator (default RANSAC), the axis constraint and the number of planes are
+// parameters, and the clusters are fitted one after another (the paper spreads them over CPUs;
+// here frames run in parallel instead).
 // Several planes are found one after another, each on the points the previous ones left.
 // LMedS scores the median residual of all candidates, so it finds a plane only when that
 // plane holds more than half of them (e.g. per cluster, or the floor of a room scan).

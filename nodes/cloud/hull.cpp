@@ -1,11 +1,12 @@
 // Computes the 2D boundary polygon of roughly planar points: convex (pcl::ConvexHull) or
 // concave with alpha shapes (pcl::ConcaveHull, alpha_m = largest circumradius kept; smaller
 // follows indentations more closely). PCL projects the points onto their PCA plane first.
-// Follows the laser paper (Rusu et al., section IV-A: the door's extent is measured from the
-// polygonal hull of its projected plane inliers); departs from it in also offering the
-// convex hull. Area is the polygon's (shoelace in the polygon's plane). NaN points are
-// dropped; fewer than 3 finite points or collinear points give an empty polygon (qhull
-// would fail on them). For a concave hull with several rings the largest is returned.
+// Follows the laser paper (Rusu et al., section IV: the plane inliers are projected onto
+// their plane and "a set of bounding 2D polygonal structures is estimated"); departs from
+// it in offering both hull types and returning one polygon. Area is the polygon's (Newell
+// normal in the polygon's plane). NaN points are dropped; fewer than 3 finite points or
+// collinear points give an empty polygon (qhull would fail on them). For a concave hull
+// with several rings the largest is returned.
 // Inputs:  cloud     Cloud     any point type, roughly planar (e.g. cloud.project_plane)
 // Outputs: polygon   Polygon   boundary vertices in order, area
 // Params:  type convex|concave, alpha_m 0.1

@@ -1,8 +1,8 @@
 // Keeps the points whose normal is perpendicular to an axis (vertical surfaces such as walls
 // and door leaves, for axis z) or parallel to it (horizontal surfaces: floor, handles' tops),
 // within max_angle_deg. Normals are treated as unoriented (n and -n count the same). Follows
-// the laser paper (Rusu et al., section IV-A: keep points with normals roughly perpendicular
-// to z before fitting door planes); departs from it only in offering the parallel mode.
+// the laser paper (Rusu et al., section IV, Algorithm 1 line 3: keep the points with
+// n_i . Z ~ 0); departs from it only in offering the parallel mode and any axis.
 // Points with NaN coordinates or normals are dropped; the output is unorganised.
 // Inputs:  cloud   CloudXYZINormal   points with normals (cloud.normals)
 // Outputs: cloud   CloudXYZINormal   kept points

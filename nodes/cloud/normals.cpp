@@ -3,8 +3,10 @@
 // images (pcl::IntegralImageNormalEstimation, Holzer et al. 2012), which is what the design
 // prefers on organised depth data. Normals are flipped towards the sensor (the translation of
 // `sensor_pose` when connected, else `viewpoint`). Follows the laser paper (Rusu et al.,
-// section IV-A: normals from a fixed-radius neighbourhood, then oriented towards the
-// viewpoint); departs from it in offering k-nearest and integral-image neighbourhoods.
+// section IV: a least-squares plane to each point's neighbourhood, normals oriented so that
+// n . (v - p) > 0 for the viewpoint v); departs from it in taking the neighbours from the
+// cloud it is given (the paper estimates at the octree-downsampled points with neighbours
+// from the full cloud) and in offering k-nearest and integral-image neighbourhoods.
 // The output has the input's size and organisation; points without an estimable normal
 // (NaN, or too few neighbours) get NaN normal and curvature. Intensity is copied from XYZI
 // clouds (0 otherwise).

@@ -5,6 +5,8 @@
 // cube starts at the cloud's bounding-box corner, so leaves are aligned to the data rather
 // than to multiples of the leaf as in pcl::VoxelGrid, and its depth grows with the extent,
 // so there is no 32-bit voxel-count limit. NaN points are skipped; output is unorganised.
+// The laser paper (Rusu et al., section IV) downsamples "using a fast octree structure";
+// it does not say which point represents a leaf, so both choices are offered.
 // Inputs:  cloud   Cloud   any point type
 // Outputs: cloud   Cloud   same point type, one point per occupied leaf
 // Params:  resolution_m 0.02, mode centroid|nearest, min_points_per_leaf 1

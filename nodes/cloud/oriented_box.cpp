@@ -2,7 +2,7 @@
 // points' covariance (major first, right-handed), extents the full spread of the points along
 // them, centre the middle of that spread (not the centroid). With upright, the third axis is
 // fixed to z and PCA runs on x, y only, so boxes of doors and furniture stand on the floor.
-// Generic geometry (no paper section); the laser paper (Rusu et al., section IV-A) checks
+// Generic geometry (no paper section); the laser paper (Rusu et al., section IV) checks
 // door candidates by their width and height, which these extents give per cluster.
 // Clusters with fewer than min_points finite points give no box.
 // Inputs:  cloud      Cloud           any point type

@@ -1,7 +1,6 @@
-// Removes sparse outliers (Rusu et al. 2008, "Towards 3D point cloud based object maps for
-// household environments", section 4: statistical removal, as the laser paper's
-// preprocessing, Rusu et al. section IV-A): statistical drops points whose mean distance to
-// their mean_k nearest neighbours is above mean + stddev_mul * sigma of all such distances;
+// Removes sparse outliers (generic preprocessing; none of the five papers prescribes it):
+// statistical drops points whose mean distance to their mean_k nearest neighbours is above
+// mean + stddev_mul * sigma of all such distances;
 // radius drops points with fewer than min_neighbors others within radius_m
 // (pcl::StatisticalOutlierRemoval, pcl::RadiusOutlierRemoval, run on coordinates). NaN points
 // are dropped; fewer than 2 finite points give an empty cloud (nothing to compare with).

@@ -1,9 +1,10 @@
 // Projects every point orthogonally onto a plane: p' = p - (n.p + d) n, with n normalised,
 // e.g. door-leaf inliers onto their fitted plane before cloud.hull measures the leaf (laser
-// paper, Rusu et al., section IV-A: inliers are projected onto the model before the
-// polygonal hull is computed). The plane is planes[plane_index] when `planes` is connected
-// (no such plane: empty output), else the `coefficients` parameter. Other fields (intensity,
-// colour, normals) are copied. NaN points are dropped; the output is unorganised.
+// paper, Rusu et al., section IV: "the inliers of the models found are then projected onto
+// their respective planes" before the bounding polygons are estimated). The plane is
+// planes[plane_index] when `planes` is connected (no such plane: empty output), else the
+// `coefficients` parameter. Other fields (intensity, colour, normals) are copied. NaN
+// points are dropped; the output is unorganised.
 // Inputs:  cloud    Cloud    any point type
 //          planes   Planes   optional: plane to project onto (cloud.fit_plane)
 // Outputs: cloud    Cloud    same point type, projected points

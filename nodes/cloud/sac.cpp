@@ -1,6 +1,7 @@
 // Sample-consensus plane and line fitting with PCL's estimators (see sac.hpp). The laser
-// paper (Rusu et al., section IV) fits door planes with sample consensus on vertical-normal
-// points; this is the generic part of that step, with the estimator left to the pipeline.
+// paper (Rusu et al., section IV) fits a plane to each cluster of vertical-normal points with
+// RMSAC and then the two vertical door edges as lines; this is the generic part of those
+// steps, with the estimator left to the pipeline.
 #include "nodes/cloud/sac.hpp"
 
 #include <pcl/sample_consensus/lmeds.h>
