@@ -71,6 +71,8 @@ PlaneGrid build_plane_grid(const Scan& scan, const VerticalPlane& plane, double 
 std::vector<GridRegion> segment_plane_grid(const PlaneGrid& grid, bool use_reflectivity,
                                            const DoorParams& params) {
   std::vector<GridRegion> regions;
+  const int max_gap_rows = static_cast<int>(std::floor(params.max_gap_m / grid.cell_m + 1e-9));
+  const int max_gap_columns = std::min(1, max_gap_rows);
   std::vector<int> label(grid.cells.size(), -1);
   std::vector<int> frontier;
   for (std::size_t seed = 0; seed < grid.cells.size(); ++seed) {
@@ -93,15 +95,22 @@ std::vector<GridRegion> segment_plane_grid(const PlaneGrid& grid, bool use_refle
       const int index = frontier.back();
       frontier.pop_back();
       const int iu = index % grid.nu, iz = index / grid.nu;
-      const int neighbours[4][2] = {{iu - 1, iz}, {iu + 1, iz}, {iu, iz - 1}, {iu, iz + 1}};
-      for (const auto& [nu, nz] : neighbours) {
-        if (nu < 0 || nu >= grid.nu || nz < 0 || nz >= grid.nz) continue;
-        const int next = nz * grid.nu + nu;
-        const GridCell& cell = grid.cells[static_cast<std::size_t>(next)];
-        if (label[static_cast<std::size_t>(next)] >= 0 || cell.count < params.min_cell_points)
-          continue;
-        if (!similar(cell, region.offset, region.reflectivity, use_reflectivity, params)) continue;
-        join(next);
+      // 4-neighbours, looking across up to max_gap empty cells (sparse tilt steps, grazing
+      // views): the nearest occupied cell in each direction.
+      const int steps[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+      for (const auto& [du, dz] : steps) {
+        const int max_gap = dz != 0 ? max_gap_rows : max_gap_columns;
+        for (int k = 1; k <= max_gap + 1; ++k) {
+          const int nu = iu + k * du, nz = iz + k * dz;
+          if (nu < 0 || nu >= grid.nu || nz < 0 || nz >= grid.nz) break;
+          const int next = nz * grid.nu + nu;
+          const GridCell& cell = grid.cells[static_cast<std::size_t>(next)];
+          if (cell.count == 0) continue;  // empty: look further
+          if (label[static_cast<std::size_t>(next)] < 0 && cell.count >= params.min_cell_points &&
+              similar(cell, region.offset, region.reflectivity, use_reflectivity, params))
+            join(next);
+          break;
+        }
       }
     }
     regions.push_back(std::move(region));
@@ -160,15 +169,19 @@ std::vector<DoorCandidate> plane_door_candidates(const PlaneGrid& grid,
     candidate.z_min = grid.z0 + iz_min * grid.cell_m;
     candidate.z_max = grid.z0 + (iz_max + 1) * grid.cell_m;
     if (candidate.z_min <= params.max_bottom_m) candidate.z_min = 0;  // leaf reaches the floor
-    candidate.left_edge_height = left_rows * grid.cell_m;
-    candidate.right_edge_height = right_rows * grid.cell_m;
+    const double height_span = (iz_max + 1 - iz_min) * grid.cell_m;
+    const double rows = static_cast<double>(lefts.size());  // occupied rows
+    candidate.left_edge_height = left_rows / rows * height_span;
+    candidate.right_edge_height = right_rows / rows * height_span;
     candidate.area = static_cast<double>(region.cells.size()) * grid.cell_m * grid.cell_m;
     candidate.inliers = region.points;
     candidate.offset_m = region.offset;
     candidate.reflectivity = region.reflectivity;
     const double width = candidate.u_max - candidate.u_min;
     const double height = candidate.z_max - candidate.z_min;
-    const double fill = candidate.area / std::max(1e-9, width * height);
+    // Fill over the occupied rows: a sparse tilt sweep leaves whole rows empty.
+    const double fill = static_cast<double>(region.cells.size()) /
+                        std::max(1.0, (right_edge - left_edge + 1) * rows);
     // F(c_i, A, b_ADA, b_r): ADA width, robot height, both edges, a leaf reaching the floor.
     if (width < params.min_width_m || width > params.max_width_m) continue;
     if (height < params.min_height_m || candidate.z_min > 0) continue;

@@ -32,7 +32,8 @@ struct DoorParams {
   int min_plane_points = 60;
   double band_m = 0.05;              // full-resolution points within this of a plane
   double cell_m = 0.04;
-  int min_cell_points = 3;
+  int min_cell_points = 2;
+  double max_gap_m = 0.2;            // regions grow across empty rows up to this (one column)
   double offset_step_m = 0.012;      // cells further from a region's mean offset start another
   double reflectivity_step = 0.03;   // relative reflectivity step that starts another region
   double min_height_m = 1.5;         // h_min (robot height)
@@ -40,7 +41,7 @@ struct DoorParams {
   double min_width_m = 0.75;         // ADA clear width 0.81 m less one cell of quantisation
   double max_width_m = 1.4;          // the paper's heuristic maximum
   double max_bottom_m = 0.2;         // a leaf reaches down to the floor (z = 0) within this
-  double min_fill = 0.6;             // region cells / cells of its bounding rectangle
+  double min_fill = 0.5;             // region cells / cells of its rectangle's occupied rows
   double closed_max_deg = 5;         // leaf within this of its wall: closed
   double open_min_deg = 45;          // more than this: open (else ajar)
   double wall_search_m = 1.5;        // a leaf's wall lies within this of the leaf centre

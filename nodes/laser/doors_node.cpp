@@ -59,6 +59,8 @@ class LaserDoors final : public graph::Node {
     params_.max_width_m = p.get_double("max_width_m");
     params_.max_bottom_m = p.get_double("max_bottom_m");
     params_.min_fill = p.get_double("min_fill");
+    params_.min_cell_points = static_cast<int>(p.get_int("min_cell_points"));
+    params_.max_gap_m = p.get_double("max_gap_m");
     params_.closed_max_deg = p.get_double("closed_max_deg");
     params_.open_min_deg = p.get_double("open_min_deg");
     const auto v = p.get_list("viewpoint");
@@ -121,7 +123,11 @@ graph::NodeSpec doors_spec() {
       .param_double("max_bottom_m", d.max_bottom_m, "m", 0, 1,
                     "the leaf must reach down to within this of the floor")
       .param_double("min_fill", d.min_fill, "ratio", 0, 1,
-                    "occupied cells / cells of the door rectangle")
+                    "occupied cells / cells of the door rectangle's occupied rows")
+      .param_int("min_cell_points", d.min_cell_points, "points", 1, 10000,
+                 "cells with fewer full-resolution points are empty")
+      .param_double("max_gap_m", d.max_gap_m, "m", 0, 1,
+                    "regions grow across empty rows up to this (sparse tilt steps)")
       .param_double("closed_max_deg", d.closed_max_deg, "deg", 0, 90,
                     "leaf-to-wall angle below which a door is closed")
       .param_double("open_min_deg", d.open_min_deg, "deg", 0, 90,
