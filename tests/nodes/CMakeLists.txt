@@ -7,7 +7,8 @@ add_executable(lintel_node_tests
   test_cloud_nodes.cpp
   test_cloud_sac.cpp
   test_cloud_normals.cpp
-  test_cloud_geometry.cpp)
+  test_cloud_geometry.cpp
+  test_cloud_pipeline.cpp)
 target_include_directories(lintel_node_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(lintel_node_tests PRIVATE ${PCL_DEFINITIONS}
                                                      LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
