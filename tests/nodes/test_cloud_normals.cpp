@@ -255,3 +255,29 @@ TEST(CloudEuclideanClusters, NormalAngleSplitsACrease) {
 
 }  // namespace
 }  // namespace lintel
+
+namespace lintel {
+namespace {
+
+// CloudXYZINormal is in the Cloud family, but nodes that dispatch with visit_cloud (and so
+// would drop or mis-rotate normals) refuse it with a message naming what to do.
+TEST(CloudNormals, OlderCloudNodesRejectCloudsWithNormalsWithAMessage) {
+  CloudXYZINormal cloud(2, 1);
+  for (auto& p : cloud) p.x = p.y = p.z = 0.5f;
+  NodeHarness crop(node_registry(), "cloud.crop_box", "{min: [0, 0, 0], max: [1, 1, 1]}");
+  crop.feed("cloud", std::make_shared<const CloudXYZINormal>(cloud));
+  try {
+    crop.run();
+    FAIL() << "crop_box accepted a cloud with normals";
+  } catch (const graph::NodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("put it before cloud.normals"), std::string::npos)
+        << e.what();
+  }
+  NodeHarness octree(node_registry(), "cloud.octree_downsample", "{resolution_m: 1.0}");
+  octree.feed("cloud", std::make_shared<const CloudXYZINormal>(cloud));
+  octree.run();  // the new nodes take it
+  EXPECT_EQ(octree.output<CloudXYZINormal>("cloud")->size(), 1u);
+}
+
+}  // namespace
+}  // namespace lintel
