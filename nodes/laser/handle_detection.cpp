@@ -148,8 +148,11 @@ std::vector<double> surface_curvatures(const std::vector<Eigen::Vector3f>& point
   return out;
 }
 
-std::optional<HandleResult> detect_handle(const Scan& scan, const Door& door,
-                                          const HandleParams& params) {
+namespace {
+
+// Algorithm 2 with intensity (use_intensity) or the plane offset as the second channel.
+std::optional<HandleResult> detect_handle_with(const Scan& scan, const Door& door,
+                                               const HandleParams& params, bool use_intensity) {
   const std::vector<int> search = handle_search_points(scan, door, params);
   if (static_cast<int>(search.size()) < params.min_handle_points) return std::nullopt;
   Eigen::Vector3d normal(door.normal.x(), door.normal.y(), 0);
@@ -158,7 +161,6 @@ std::optional<HandleResult> detect_handle(const Scan& scan, const Door& door,
   const double d = -normal.dot(door.center);
 
   std::vector<double> second(search.size());  // intensity, or the plane offset without it
-  const bool use_intensity = scan.has_intensity();
   for (std::size_t k = 0; k < search.size(); ++k) {
     const auto i = static_cast<std::size_t>(search[k]);
     second[k] = use_intensity ? scan.intensity[i] : normal.dot(scan.points[i].cast<double>()) + d;
@@ -227,6 +229,18 @@ std::optional<HandleResult> detect_handle(const Scan& scan, const Door& door,
     best = result;
   }
   return best;
+}
+
+}  // namespace
+
+std::optional<HandleResult> detect_handle(const Scan& scan, const Door& door,
+                                          const HandleParams& params) {
+  if (scan.has_intensity()) {
+    if (auto found = detect_handle_with(scan, door, params, true)) return found;
+    // The paper's condition (section VII) is a distinguishable intensity: a metal lever on a
+    // white leaf can reflect as much as the leaf, so fall back to the geometry channel.
+  }
+  return detect_handle_with(scan, door, params, false);
 }
 
 }  // namespace lintel::laser

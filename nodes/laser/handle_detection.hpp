@@ -63,9 +63,10 @@ struct HandleResult {
   int candidate_points = 0;  // |P_f|
   int line_inliers = 0;
 };
-// The handle of one door, or nothing. Handle::score = 0.5 + 0.5 q with intensity and 0.5 q
-// without (curvature + plane offset), q = inliers / (inliers + 10): score < 0.5 says that
-// intensity was missing.
+// The handle of one door, or nothing. Intensity first; when the scan has none, or no handle
+// stands out in it (a metal lever on a white leaf reflects as much as the leaf), the plane
+// offset replaces it. Handle::score = 0.5 + 0.5 q with intensity and 0.5 q with curvature +
+// plane offset, q = inliers / (inliers + 10): score < 0.5 says intensity was not used.
 std::optional<HandleResult> detect_handle(const Scan& scan, const Door& door,
                                           const HandleParams& params);
 

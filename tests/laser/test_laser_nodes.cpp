@@ -130,6 +130,16 @@ TEST(LaserHandles, FallsBackToPlaneOffsetWithoutIntensity) {
   EXPECT_NEAR(handles[0].position.y(), 0.445 - 0.76, 0.035);
 }
 
+TEST(LaserHandles, FallsBackToPlaneOffsetWhenIntensityDoesNotStandOut) {
+  // Leaf as reflective as the lever (0.95): intensity cannot separate them (section VII).
+  const CloudXYZI cloud = door_scene(2.0, 0.03, 0.95, 0, true);
+  const Handles handles = run_handles(cloud, run_doors(cloud));
+  ASSERT_EQ(handles.size(), 1u);
+  EXPECT_LT(handles[0].score, 0.5);
+  EXPECT_NEAR(handles[0].position.z(), 0.95, 0.03);
+  EXPECT_NEAR(handles[0].position.y(), 0.445 - 0.76, 0.035);
+}
+
 TEST(LaserHandles, DoorWithoutHandleGivesNone) {
   const CloudXYZI cloud = door_scene(2.0, 0.03, 0.5, 0, false);
   EXPECT_TRUE(run_handles(cloud, run_doors(cloud)).empty());
