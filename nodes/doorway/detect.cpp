@@ -19,7 +19,7 @@
 //          min_height_m 0.1, min_width_m 0.82, max_width_m 1.64, alpha 0.05,
 //          wall_distance_m 0.04, removal_distance_m 0.1, max_walls 8, min_wall_points 150,
 //          ransac_iterations 200, fit_stride 4, max_opening_points 10, clearance_depth_m 0.3,
-//          side_margin_m 0.1, check_line_of_sight true, seed 1
+//          side_margin_m 0.1, check_line_of_sight true, end_gaps true, seed 1
 // Example:
 //   - id: doorways
 //     type: doorway.detect
@@ -65,6 +65,7 @@ DoorwayParams read_params(const graph::Params& p) {
   out.clearance_depth_m = p.get_double("clearance_depth_m");
   out.side_margin_m = p.get_double("side_margin_m");
   out.check_line_of_sight = p.get_bool("check_line_of_sight");
+  out.end_gaps = p.get_bool("end_gaps");
   out.seed = static_cast<std::uint32_t>(p.get_int("seed"));
   auto require = [](bool ok, const char* what) {
     if (!ok) throw graph::NodeError(what);
@@ -150,6 +151,9 @@ graph::NodeSpec detect_spec() {
                     "the extended volume and line-of-sight wedge stay this far inside the jambs")
       .param_bool("check_line_of_sight", d.check_line_of_sight,
                   "reject gaps with points between the sensor and the opening (shadows)")
+      .param_bool("end_gaps", d.end_gaps,
+                  "also accept a gap at an end of the stripe whose far jamb is seen only at other "
+                  "heights (it leaves the view at stripe height)")
       .param_int("seed", d.seed, "", 0, 4'294'967'295.0, "RANSAC seed")
       .example(kExample)
       .make<Detect>();

@@ -35,6 +35,7 @@ struct DoorwayParams {
   double clearance_depth_m = 0.3;   // extended volume behind the wall (partly open doors); 0 = off
   double side_margin_m = 0.1;       // the extended volume stays this far inside the jambs
   bool check_line_of_sight = true;  // reject gaps that are shadows of something in front
+  bool end_gaps = true;             // also try gaps at the stripe's ends (find_end_gaps)
   std::uint32_t seed = 1;           // RANSAC seed (same seed, same cloud -> same result)
 };
 
@@ -83,7 +84,8 @@ void face_towards(WallPlane& wall, const Eigen::Vector2d& viewpoint);
 // Algorithm 1 lines 5-8: wall points (|d| <= band) and their stripe (|z - h_s| <= δ).
 struct WallScan {
   std::vector<StripePoint> stripe;
-  double u_min = 0, u_max = 0;  // extent of the wall points along the wall
+  std::vector<double> opening_u;  // u of wall points at the opening's heights [min_h, h_d]
+  double u_min = 0, u_max = 0;    // extent of the wall points along the wall
   int wall_points = 0;
 };
 WallScan scan_wall(const std::vector<Eigen::Vector3f>& points, const WallPlane& wall,
@@ -103,6 +105,12 @@ std::vector<StripeGap> find_gaps_sweep(std::vector<StripePoint> stripe, double d
 std::vector<StripeGap> find_gaps_sphere_march(const std::vector<StripePoint>& stripe,
                                               double delta_m, double step_m, double u_begin,
                                               double u_end, int min_points = 1);
+
+// Departure: a gap at an end of the stripe, closed by the wall seen at other heights of the
+// opening (scan.opening_u): the stripe ends (the far jamb leaves the view at
+// stripe height) but at least min_stripe_points wall points within 2δ of each other lie
+// beyond. Opening tests still apply: wall points anywhere in between reject it.
+std::vector<StripeGap> find_end_gaps(const WallScan& scan, const DoorwayParams& params);
 
 // Lines 19-27 and the end of section III: what is inside a candidate opening [left_u, right_u].
 struct OpeningCounts {

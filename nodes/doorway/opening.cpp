@@ -95,8 +95,13 @@ Doorways detect_doorways(const std::vector<Eigen::Vector3f>& points,
     if (!wall) break;
     face_towards(*wall, viewpoint);
     const WallScan scan = scan_wall(points, *wall, params);
-    for (const StripeGap& gap : find_gaps_sweep(scan.stripe, params.delta_m, scan.u_min, scan.u_max,
-                                                params.min_stripe_points)) {
+    std::vector<StripeGap> gaps = find_gaps_sweep(scan.stripe, params.delta_m, scan.u_min,
+                                                  scan.u_max, params.min_stripe_points);
+    if (params.end_gaps) {
+      const std::vector<StripeGap> ends = find_end_gaps(scan, params);
+      gaps.insert(gaps.end(), ends.begin(), ends.end());
+    }
+    for (const StripeGap& gap : gaps) {
       const double width = gap.width();
       if (width < params.min_width_m || width > params.max_width_m) continue;  // line 19
       const OpeningCounts counts =

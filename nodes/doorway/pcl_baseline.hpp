@@ -23,7 +23,8 @@ struct BaselineOptions {
 // cloud: base frame. Walls: VoxelGrid -> NormalEstimation (vertical-surface points) ->
 // SACSegmentation(SACMODEL_PARALLEL_PLANE, axis z) repeatedly; stripe: ProjectInliers +
 // PassThrough; gaps: octree radiusSearch stepped along the wall; the opening tests are
-// count_opening (doorway_detector.hpp), shared with the fast path.
+// count_opening (doorway_detector.hpp), shared with the fast path. No find_end_gaps: a gap
+// still open at the end of the march is dropped, as in the paper.
 Doorways detect_doorways_pcl_baseline(const CloudXYZ& cloud, const Eigen::Vector2d& viewpoint,
                                       const DoorwayParams& params,
                                       const BaselineOptions& options = {});

@@ -11,6 +11,8 @@
 // disparity steps) scatters a few points of the far jamb's reveal into the wall band inside
 // the opening, narrowing it by up to ~8 cm, while a wall at 4.2 m seen 60° off its normal still
 // puts ~10 points in a 2 cm sphere (8 mm rows, 1.6 cm columns along the wall).
+// find_end_gaps (departure) handles a doorway whose far jamb is outside the view at stripe
+// height but visible lower down: the stripe just ends, and the paper's march never closes it.
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -30,6 +32,7 @@ WallScan scan_wall(const std::vector<Eigen::Vector3f>& points, const WallPlane& 
     if (std::abs(wall.distance(p)) > band) continue;
     const double u = wall.along(p);
     ++scan.wall_points;
+    if (p.z() >= params.min_height_m && p.z() <= params.door_height_m) scan.opening_u.push_back(u);
     scan.u_min = std::min(scan.u_min, u);
     scan.u_max = std::max(scan.u_max, u);
     const double dz = p.z() - params.stripe_height_m;
@@ -149,6 +152,37 @@ std::vector<StripeGap> find_gaps_sphere_march(const std::vector<StripePoint>& st
     }
     previous = current;
   }
+  return gaps;
+}
+
+std::vector<StripeGap> find_end_gaps(const WallScan& scan, const DoorwayParams& params) {
+  std::vector<StripeGap> gaps;
+  const auto k = static_cast<std::size_t>(std::max(1, params.min_stripe_points));
+  if (scan.stripe.size() < k) return gaps;
+  std::vector<double> stripe_u;
+  stripe_u.reserve(scan.stripe.size());
+  for (const StripePoint& p : scan.stripe) stripe_u.push_back(p.u);
+  std::sort(stripe_u.begin(), stripe_u.end());
+  // The stripe's ends, ignoring fewer than k stray points beyond them.
+  const double low = stripe_u[k - 1], high = stripe_u[stripe_u.size() - k];
+  std::vector<double> above, below;  // wall points of the opening's heights beyond the ends
+  for (const double u : scan.opening_u) {
+    if (u > high + params.delta_m) above.push_back(u);
+    if (u < low - params.delta_m) below.push_back(-u);
+  }
+  // The first place beyond an end where k wall points lie within 2δ: the far jamb.
+  auto first_cluster = [&](std::vector<double>& us) {
+    std::sort(us.begin(), us.end());
+    for (std::size_t j = 0; j + k <= us.size(); ++j)
+      if (us[j + k - 1] - us[j] <= 2 * params.delta_m) return us[j];
+    return std::numeric_limits<double>::infinity();
+  };
+  const double far_above = first_cluster(above);
+  if (std::isfinite(far_above))
+    gaps.push_back({high + params.delta_m, far_above - params.delta_m, high, far_above});
+  const double far_below = -first_cluster(below);
+  if (std::isfinite(far_below))
+    gaps.push_back({far_below + params.delta_m, low - params.delta_m, far_below, low});
   return gaps;
 }
 

@@ -126,5 +126,31 @@ TEST(StripeGaps, AFewPointsInsideAGapDoNotCloseItWhenSpheresNeedMore) {
   EXPECT_NEAR(march[0].empty_end, gaps[0].empty_end, 0.005 + 1e-9);
 }
 
+// A doorway whose far jamb is out of view at stripe height but seen lower down: the stripe
+// simply ends; find_end_gaps closes the gap at the jamb. A wall continuing lower down closes
+// it at once instead (no wide gap).
+TEST(EndGaps, TheWallSeenAtOtherHeightsClosesAGapAtTheStripeEnd) {
+  WallPlane wall;  // x = 3 facing the origin: d = 3 - x, u = -y
+  wall.normal = {-1, 0};
+  wall.offset = 3;
+  DoorwayParams params;
+  std::vector<Eigen::Vector3f> points;
+  auto add = [&](double u, double z) {
+    points.emplace_back(3.0f, static_cast<float>(-u), static_cast<float>(z));
+  };
+  for (double u = 0; u <= 1.0 + 1e-9; u += 0.005)
+    for (double z = 0.2; z <= 2.4; z += 0.01) add(u, z);
+  for (double u = 1.9; u <= 2.0; u += 0.005) add(u, 0.3);  // the jamb, low in the view only
+  auto gaps = find_end_gaps(scan_wall(points, wall, params), params);
+  ASSERT_EQ(gaps.size(), 1u);
+  // The stripe's end is its min_stripe_points-th point from the end: within one 5 mm column.
+  EXPECT_NEAR(gaps[0].left_u, 1.0, 0.0051);
+  EXPECT_NEAR(gaps[0].right_u, 1.9, 1e-6);
+  for (double u = 1.0; u <= 1.9; u += 0.005) add(u, 0.5);  // wall continues lower down
+  gaps = find_end_gaps(scan_wall(points, wall, params), params);
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_LT(gaps[0].width(), 0.05);
+}
+
 }  // namespace
 }  // namespace lintel::doorway
