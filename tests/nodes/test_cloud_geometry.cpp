@@ -87,6 +87,7 @@ TEST(CloudOctreeDownsample, NearestModeKeepsMeasuredPointsAndColours) {
 
 TEST(CloudOutlierRemoval, StatisticalAndRadiusDropIsolatedPoints) {
   CloudXYZ cloud = cube_grid(10);  // 1000 points, 1 cm apart
+  cloud.insert(cloud.begin(), pcl::PointXYZ(kNaN, kNaN, kNaN));  // indices must map back
   cloud.push_back(pcl::PointXYZ(1, 1, 1));
   cloud.push_back(pcl::PointXYZ(-1, 0.5f, 0));
   cloud.push_back(pcl::PointXYZ(kNaN, kNaN, kNaN));
@@ -99,7 +100,7 @@ TEST(CloudOutlierRemoval, StatisticalAndRadiusDropIsolatedPoints) {
     const auto out = filter.output<CloudXYZ>("cloud");
     // Grid points are 1 cm from 3-6 neighbours; the two far points are 1 m from anything.
     EXPECT_EQ(out->size(), 1000u) << params;
-    for (const auto& p : *out) EXPECT_LT(p.x, 0.2f) << params;
+    for (const auto& p : *out) EXPECT_TRUE(std::isfinite(p.x) && p.x < 0.2f) << params;
   }
   NodeHarness filter(node_registry(), "cloud.outlier_removal");
   CloudXYZ single;

@@ -188,6 +188,9 @@ TEST(CloudNormalFilter, KeepsTheSidesOrTheTopAndBottomOfABox) {
 
 TEST(CloudEuclideanClusters, SplitsTwoGroupsFartherApartThanTheTolerance) {
   CloudXYZ cloud = flat_grid(0.0f, 10);  // 100 points
+  // A NaN point first: the k-d tree is built on the finite points only, so its results must
+  // map back to cloud indices.
+  cloud.insert(cloud.begin(), pcl::PointXYZ(kNaN, kNaN, kNaN));
   for (const auto& p : flat_grid(0.0f, 8))
     cloud.push_back(pcl::PointXYZ(p.x + 0.2f, p.y, p.z));  // 64, gap 11 cm
   cloud.push_back(pcl::PointXYZ(kNaN, kNaN, kNaN));
@@ -203,6 +206,8 @@ TEST(CloudEuclideanClusters, SplitsTwoGroupsFartherApartThanTheTolerance) {
   EXPECT_EQ(groups->indices[1].size(), 64u);
   const auto out = clusters.output<CloudXYZ>("cloud");
   ASSERT_EQ(out->size(), 164u);
+  for (const auto& p : *out) EXPECT_TRUE(std::isfinite(p.x));
+  for (int i : groups->indices[0]) EXPECT_LT((*out)[static_cast<std::size_t>(i)].x, 0.1f);
   for (int i : groups->indices[1]) EXPECT_GE((*out)[static_cast<std::size_t>(i)].x, 0.2f);
 
   NodeHarness one(node_registry(), "cloud.euclidean_clusters",
