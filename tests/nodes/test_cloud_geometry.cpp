@@ -86,7 +86,7 @@ TEST(CloudOctreeDownsample, NearestModeKeepsMeasuredPointsAndColours) {
 // --- outlier removal ---------------------------------------------------------------------------
 
 TEST(CloudOutlierRemoval, StatisticalAndRadiusDropIsolatedPoints) {
-  CloudXYZ cloud = cube_grid(10);  // 1000 points, 1 cm apart
+  CloudXYZ cloud = cube_grid(10);                                // 1000 points, 1 cm apart
   cloud.insert(cloud.begin(), pcl::PointXYZ(kNaN, kNaN, kNaN));  // indices must map back
   cloud.push_back(pcl::PointXYZ(1, 1, 1));
   cloud.push_back(pcl::PointXYZ(-1, 0.5f, 0));
