@@ -257,12 +257,32 @@ std::vector<DoorCandidate> doors_from_clusters(const Scan& scan, const SurfacePo
       u_hi = std::max(u_hi, u_axis.dot(p));
       z_hi = std::max(z_hi, p.z());
     }
-    const double margin = params.surface.leaf_m;
-    const PlaneGrid grid =
-        build_plane_grid(scan, plane, u_lo - margin, u_hi + margin, z_hi + margin, params);
-    const auto regions = segment_plane_grid(grid, scan.has_intensity(), params);
+    // Seen at grazing incidence (median cos below min_grazing_cos), a leaf's far part is too
+    // sparse for normals and clusters but its points still lie on the plane, at a few per
+    // cell, and intensity / cos is no stable reflectivity: such a plane's grid reaches one
+    // door width beyond its inliers, counts single-point cells, and ignores reflectivity.
+    std::vector<double> cosines;
+    for (std::size_t i = 0; i < plane.inliers.size(); i += 5) {
+      const Eigen::Vector3d p =
+          surface.points[static_cast<std::size_t>(plane.inliers[i])].cast<double>();
+      cosines.push_back(
+          std::abs((scan.viewpoint.cast<double>() - p).normalized().dot(plane.normal)));
+    }
+    const auto mid = cosines.begin() + static_cast<std::ptrdiff_t>(cosines.size() / 2);
+    std::nth_element(cosines.begin(), mid, cosines.end());
+    const bool grazing = !cosines.empty() && *mid < params.min_grazing_cos;
+    DoorParams local = params;
+    double margin = params.surface.leaf_m;
+    if (grazing) {
+      margin = params.max_width_m;
+      local.min_cell_points = 1;
+    }
+    const bool use_reflectivity = scan.has_intensity() && !grazing;
+    const PlaneGrid grid = build_plane_grid(scan, plane, u_lo - margin, u_hi + margin,
+                                            z_hi + params.surface.leaf_m, local);
+    const auto regions = segment_plane_grid(grid, use_reflectivity, local);
     per_plane[k] = plane_door_candidates(grid, regions, plane, static_cast<int>(k),
-                                         scan.has_intensity(), params);
+                                         use_reflectivity, local);
   });
   std::vector<DoorCandidate> all;
   for (auto& list : per_plane)

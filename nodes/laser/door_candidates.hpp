@@ -36,6 +36,7 @@ struct DoorParams {
   double max_gap_m = 0.2;            // regions grow across empty rows up to this (one column)
   double offset_step_m = 0.012;      // cells further from a region's mean offset start another
   double reflectivity_step = 0.03;   // relative reflectivity step that starts another region
+  double min_grazing_cos = 0.4;      // planes seen more obliquely (median cos) are "grazing"
   double min_height_m = 1.5;         // h_min (robot height)
   double min_edge_height_m = 1.2;    // each vertical edge at least this long
   double min_width_m = 0.75;         // ADA clear width 0.81 m less one cell of quantisation
