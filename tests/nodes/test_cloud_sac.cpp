@@ -6,6 +6,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -238,6 +239,47 @@ TEST(CloudFitPlane, SkipsNaNPointsAndKeepsThePointType) {
   // z = 1 with the origin below: the normal faces down, (0, 0, -1, 1).
   EXPECT_LT((*planes)[0].coefficients[2], -0.9999);
   EXPECT_NEAR((*planes)[0].coefficients[3], 1.0, 0.001);
+}
+
+// PROSAC draws its samples best-first. With normals, "best" is low curvature: 200 plane
+// points (curvature 0) stored after 800 outliers (curvature 1) are found in 20 iterations,
+// where RANSAC would need log(0.01) / log(1 - 0.2^3) = 573. Without normals the order is the
+// input order, outliers first, and 20 iterations find no 200-point plane.
+TEST(CloudFitPlane, ProsacSamplesFlatPointsFirstWhenTheCloudHasNormals) {
+  std::mt19937 rng(21);
+  CloudXYZ outliers, plane;
+  add_outliers(outliers, 800, rng);
+  add_plane(plane, Eigen::Vector3d::UnitZ(), 0.0, 200, kSigma, rng);
+  CloudXYZINormal cloud;
+  CloudXYZ xyz;
+  auto append = [&](const pcl::PointXYZ& p, float curvature) {
+    pcl::PointXYZINormal q;
+    q.x = p.x, q.y = p.y, q.z = p.z, q.intensity = 0;
+    q.normal_x = q.normal_y = 0, q.normal_z = 1, q.curvature = curvature;
+    cloud.push_back(q);
+    xyz.push_back(p);
+  };
+  for (const auto& p : outliers) append(p, 1.0f);
+  for (const auto& p : plane) append(p, 0.0f);
+  const std::string params =
+      "{estimator: prosac, max_iterations: 20, distance_threshold_m: 0.006, min_inliers: 150}";
+  NodeHarness with_normals(node_registry(), "cloud.fit_plane", params);
+  with_normals.feed("cloud", share(cloud));
+  with_normals.run();
+  const auto planes = with_normals.output<Planes>("planes");
+  ASSERT_EQ(planes->size(), 1u);
+  EXPECT_LT(angle_deg((*planes)[0].coefficients.head<3>(), Eigen::Vector3d::UnitZ()), 0.5);
+  // The plane points (+-3 sigma keeps 99.7 %: about 0.5 of 200 miss, 5 or more with
+  // probability 3e-4), and the few outliers that fall inside the +-6 mm band of z = 0
+  // (12 mm / 3 m of the outlier box = 0.4 %, about 3 of 800).
+  const auto& inliers = (*planes)[0].inliers;
+  EXPECT_GE(std::count_if(inliers.begin(), inliers.end(), [](int i) { return i >= 800; }), 195);
+  EXPECT_LE(std::count_if(inliers.begin(), inliers.end(), [](int i) { return i < 800; }), 10);
+
+  NodeHarness input_order(node_registry(), "cloud.fit_plane", params);
+  input_order.feed("cloud", share(xyz));
+  input_order.run();
+  EXPECT_TRUE(input_order.output<Planes>("planes")->empty());
 }
 
 // --- lines -----------------------------------------------------------------------------------
