@@ -4,8 +4,7 @@
 // the laser paper (Rusu et al., section IV and Algorithm 1: one plane per Euclidean cluster
 // of vertical-normal points, fitted with RMSAC; connect `clusters` for that); departs from it
 // in that the estimator (default RANSAC), the axis constraint and the number of planes are
-// parameters, and the clusters are fitted one after another (the paper spreads them over CPUs;
-// here frames run in parallel instead).
+// parameters. As in the paper, clusters are fitted concurrently (tbb::parallel_for).
 // Several planes are found one after another, each on the points the previous ones left.
 // LMedS scores the median residual of all candidates, so it finds a plane only when that
 // plane holds more than half of them (e.g. per cluster, or the floor of a room scan).
@@ -25,6 +24,8 @@
 //     params: {model: parallel, axis: [0, 0, 1], estimator: msac, distance_threshold_m: 0.02,
 //              max_planes: 3}
 //     inputs: {cloud: voxel.cloud}
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 
 #include "nodes/cloud/dispatch.hpp"
@@ -75,12 +76,16 @@ class FitPlane final : public graph::Node {
       } else {
         groups.push_back(finite_indices(cloud));
       }
+      // Clusters are independent: fit them side by side (the paper's concurrent clusters),
+      // then concatenate in cluster order so the result does not depend on scheduling.
+      std::vector<Planes> per_group(groups.size());
+      tbb::parallel_for(std::size_t{0}, groups.size(), [&](std::size_t g) {
+        if (options_.estimator == SacEstimator::Prosac) sort_by_quality(cloud, groups[g]);
+        per_group[g] = fit_planes(*xyz, std::move(groups[g]), options_);
+      });
       Planes planes;
-      for (auto& group : groups) {
-        if (options_.estimator == SacEstimator::Prosac) sort_by_quality(cloud, group);
-        for (Plane& plane : fit_planes(*xyz, std::move(group), options_))
-          planes.push_back(std::move(plane));
-      }
+      for (Planes& group_planes : per_group)
+        for (Plane& plane : group_planes) planes.push_back(std::move(plane));
       std::vector<int> in, out;
       std::vector<char> is_inlier(cloud.size(), 0);
       for (const Plane& plane : planes)
