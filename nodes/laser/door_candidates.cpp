@@ -127,8 +127,8 @@ std::vector<DoorCandidate> plane_door_candidates(const PlaneGrid& grid,
   std::vector<DoorCandidate> out;
   if (regions.empty()) return out;
   const GridRegion& dominant = regions.front();
-  const int min_cells = static_cast<int>(params.min_width_m * params.min_height_m /
-                                         (params.cell_m * params.cell_m) * params.min_fill);
+  // A door has at least a leaf width of cells in some row (rows may be empty: sparse sweeps).
+  const int min_cells = static_cast<int>(params.min_width_m / params.cell_m);
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const GridRegion& region = regions[r];
     if (static_cast<int>(region.cells.size()) < min_cells) continue;
@@ -310,10 +310,23 @@ std::vector<DoorCandidate> doors_from_clusters(const Scan& scan, const SurfacePo
 }
 
 std::vector<DoorCandidate> detect_doors(const Scan& scan, const DoorParams& params) {
-  const SurfacePoints surface = vertical_surface_points(scan, params.surface);
+  DoorParams local = params;
+  SurfacePoints surface = vertical_surface_points(scan, local.surface);
+  // A sparse sweep (e.g. 3 deg tilt steps at 3.5 m: 18 cm between scan lines) leaves one scan
+  // line per 3x3x3 voxel neighbourhood, so no normal is defined: retry with a doubled leaf
+  // (and clustering distance) while that gives almost no vertical surface.
+  for (int retry = 0; retry < params.sparse_retries && !scan.points.empty() &&
+                      static_cast<int>(surface.points.size()) < params.min_cluster_points;
+       ++retry) {
+    local.surface.leaf_m *= 2;
+    local.cluster_tolerance_m *= 2;
+    local.min_cluster_points = std::max(10, local.min_cluster_points / 4);
+    local.min_plane_points = std::max(10, local.min_plane_points / 4);
+    surface = vertical_surface_points(scan, local.surface);
+  }
   const auto clusters =
-      euclidean_clusters(surface.points, params.cluster_tolerance_m, params.min_cluster_points);
-  return doors_from_clusters(scan, surface, clusters, params);
+      euclidean_clusters(surface.points, local.cluster_tolerance_m, local.min_cluster_points);
+  return doors_from_clusters(scan, surface, clusters, local);
 }
 
 }  // namespace lintel::laser

@@ -30,6 +30,7 @@ struct DoorParams {
   double plane_threshold_m = 0.02;   // RMSAC inlier distance (paper: 4 cm)
   int max_planes_per_cluster = 3;
   int min_plane_points = 60;
+  int sparse_retries = 3;            // doublings of leaf_m when a sparse sweep gives no normals
   double band_m = 0.05;              // full-resolution points within this of a plane
   double cell_m = 0.04;
   int min_cell_points = 2;

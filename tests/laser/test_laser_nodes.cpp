@@ -80,6 +80,19 @@ TEST(LaserDoors, FindsLeafAjarTwentyDegreesWithItsAngle) {
   EXPECT_NEAR(door.center.y(), 0.445 - 0.445 * std::cos(a), 0.05);
 }
 
+TEST(LaserDoors, FindsDoorInASparseSweep) {
+  // One scan line every 18 cm (3 deg tilt steps at 3.5 m, laser_sparse_handle): no 9 cm voxel
+  // neighbourhood holds two lines, so the voxel pass must coarsen itself.
+  CloudXYZI sparse;
+  for (const auto& p : door_scene(2.0, 0.03, 0.5, 0, false))
+    if (std::fmod(p.z, 0.18f) < 0.012f) sparse.push_back(p);
+  const Doors doors = run_doors(sparse);
+  ASSERT_EQ(doors.size(), 1u);
+  EXPECT_NEAR(doors.front().width, 0.89, 0.08);
+  EXPECT_NEAR(doors.front().center.y(), 0.0, 0.04);
+  EXPECT_NEAR(doors.front().center.x(), 2.03, 0.03);
+}
+
 TEST(LaserDoors, NaNAndEmptyCloudsGiveNoDoors) {
   EXPECT_TRUE(run_doors(CloudXYZI{}).empty());
   CloudXYZI nan_cloud;
