@@ -1,10 +1,10 @@
 // Replaces the points in each cubic voxel of side leaf_m by their centroid (pcl::VoxelGrid;
 // intensity and colour are averaged too). NaN points are skipped; the output is
 // unorganised. Voxels with fewer than min_points_per_voxel points are dropped (a cheap
-// outlier filter). pcl::VoxelGrid silently returns its input unchanged when the voxel
-// count of the extent overflows its 32-bit index; this node detects that case and fails
-// the frame instead, naming extent and leaf, so a too-small leaf is never mistaken for a
-// downsampled cloud.
+// outlier filter). Normals (CloudXYZINormal) are averaged and renormalised.
+// pcl::VoxelGrid silently returns its input unchanged when the voxel count of the extent
+// overflows its 32-bit index; this node detects that case and fails the frame instead,
+// naming extent and leaf, so a too-small leaf is never mistaken for a downsampled cloud.
 // Inputs:  cloud   Cloud   any point type
 // Outputs: cloud   Cloud   same point type, one point per occupied voxel
 // Params:  leaf_m 0.02 m, min_points_per_voxel 1
@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "nodes/cloud/dispatch.hpp"
 
@@ -40,7 +41,7 @@ class VoxelDownsample final : public graph::Node {
         min_points_per_voxel_(static_cast<unsigned>(params.get_int("min_points_per_voxel"))) {}
 
   void process(graph::ProcessContext& ctx) override {
-    ctx.set_packet(kOut.name, visit_cloud(*ctx.packet(kIn.name), [this](const auto& cloud) {
+    ctx.set_packet(kOut.name, visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
                      return cloud_packet(downsample(cloud));
                    }));
   }
@@ -72,6 +73,13 @@ class VoxelDownsample final : public graph::Node {
     grid.setMinimumPointsNumberPerVoxel(min_points_per_voxel_);
     auto out = empty_like(cloud);
     grid.filter(*out);
+    if constexpr (std::is_same_v<PointT, pcl::PointXYZINormal>) {
+      // The centroid of unit normals is shorter than 1 (and ~0 where they disagree).
+      for (PointT& p : out->points) {
+        const float length = p.getNormalVector3fMap().norm();
+        if (length > 1e-6f) p.getNormalVector3fMap() /= length;
+      }
+    }
     return out;
   }
 

@@ -99,7 +99,7 @@ ordered_json point_json(const std::optional<std::array<double, 3>>& p) {
 }  // namespace
 
 CloudSummary summarize_cloud(const graph::Packet& packet) {
-  return cloud::visit_cloud(packet, [](const auto& cloud) {
+  return cloud::visit_cloud_or_normals(packet, [](const auto& cloud) {
     CloudSummary summary;
     summary.points = cloud.size();
     summary.width = cloud.width;

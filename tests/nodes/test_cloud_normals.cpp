@@ -264,23 +264,42 @@ TEST(CloudEuclideanClusters, NormalAngleSplitsACrease) {
 namespace lintel {
 namespace {
 
-// CloudXYZINormal is in the Cloud family, but nodes that dispatch with visit_cloud (and so
-// would drop or mis-rotate normals) refuse it with a message naming what to do.
-TEST(CloudNormals, OlderCloudNodesRejectCloudsWithNormalsWithAMessage) {
+// CloudXYZINormal is in the Cloud family: crop, transform, voxel grid and octree take it and
+// keep the normals meaningful (rotated with the points, renormalised after averaging).
+TEST(CloudNormals, FrontEndNodesKeepNormalsMeaningful) {
   CloudXYZINormal cloud(2, 1);
-  for (auto& p : cloud) p.x = p.y = p.z = 0.5f;
-  NodeHarness crop(node_registry(), "cloud.crop_box", "{min: [0, 0, 0], max: [1, 1, 1]}");
-  crop.feed("cloud", std::make_shared<const CloudXYZINormal>(cloud));
-  try {
-    crop.run();
-    FAIL() << "crop_box accepted a cloud with normals";
-  } catch (const graph::NodeError& e) {
-    EXPECT_NE(std::string(e.what()).find("put it before cloud.normals"), std::string::npos)
-        << e.what();
+  for (auto& p : cloud) {
+    p.x = p.y = p.z = 0.5f;
+    p.normal_x = 1.0f;
+    p.normal_y = p.normal_z = 0.0f;
   }
+  cloud[1].normal_x = 0.0f;  // the two normals of one voxel disagree by 90 deg
+  cloud[1].normal_y = 1.0f;
+  const auto shared = std::make_shared<const CloudXYZINormal>(cloud);
+
+  NodeHarness crop(node_registry(), "cloud.crop_box", "{min: [0, 0, 0], max: [1, 1, 1]}");
+  crop.feed("cloud", shared).run();
+  EXPECT_EQ(crop.output<CloudXYZINormal>("cloud")->size(), 2u);
+
+  // A quarter turn about z maps normal x to y and the point (0.5, 0.5, 0.5) to (-0.5, 0.5, 0.5).
+  Pose quarter_turn;
+  quarter_turn.T = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  NodeHarness transform(node_registry(), "cloud.transform");
+  transform.feed("cloud", shared).feed("transform", std::make_shared<const Pose>(quarter_turn));
+  transform.run();
+  const auto& turned = (*transform.output<CloudXYZINormal>("cloud"))[0];
+  EXPECT_NEAR(turned.x, -0.5f, 1e-6f);
+  EXPECT_NEAR(turned.normal_x, 0.0f, 1e-6f);
+  EXPECT_NEAR(turned.normal_y, 1.0f, 1e-6f);
+
+  NodeHarness voxel(node_registry(), "cloud.voxel_downsample", "{leaf_m: 1.0}");
+  voxel.feed("cloud", shared).run();
+  const auto& mean = (*voxel.output<CloudXYZINormal>("cloud"))[0];
+  EXPECT_NEAR(mean.getNormalVector3fMap().norm(), 1.0f, 1e-5f);
+  EXPECT_NEAR(mean.normal_x, std::sqrt(0.5f), 1e-5f);
+
   NodeHarness octree(node_registry(), "cloud.octree_downsample", "{resolution_m: 1.0}");
-  octree.feed("cloud", std::make_shared<const CloudXYZINormal>(cloud));
-  octree.run();  // the new nodes take it
+  octree.feed("cloud", shared).run();
   EXPECT_EQ(octree.output<CloudXYZINormal>("cloud")->size(), 1u);
 }
 
