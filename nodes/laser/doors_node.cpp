@@ -6,8 +6,9 @@
 // Departures: each plane is decomposed into regions of equal offset and reflectivity so that
 // a leaf a few cm behind, in front of or flush with its wall in a casing is separated from it
 // (the paper's Table I c/d failure), planes are refitted on the outliers so a leaf ajar by
-// 10-30 deg gets its own plane, a region that matches its wall is no door (Table I a), and no
-// prior door is needed. Steps: nodes/laser/surface.hpp, nodes/laser/door_candidates.hpp.
+// 10-30 deg gets its own plane, a region that matches its wall is no door (Table I a), planes
+// seen at grazing incidence and sparse sweeps are handled (min_grazing_cos, sparse_retries),
+// and no prior door is needed. Steps: nodes/laser/surface.hpp, nodes/laser/door_candidates.hpp.
 // state/angle_deg: closed (angle 0) for a leaf inside its wall's plane; for a leaf on its own
 // plane the angle to the largest plane within wall_search_m (closed < closed_max_deg <= ajar
 // <= open_min_deg < open); with no wall in view the state stays closed, angle 0.
@@ -61,6 +62,8 @@ class LaserDoors final : public graph::Node {
     params_.min_fill = p.get_double("min_fill");
     params_.min_cell_points = static_cast<int>(p.get_int("min_cell_points"));
     params_.max_gap_m = p.get_double("max_gap_m");
+    params_.min_grazing_cos = p.get_double("min_grazing_cos");
+    params_.sparse_retries = static_cast<int>(p.get_int("sparse_retries"));
     params_.closed_max_deg = p.get_double("closed_max_deg");
     params_.open_min_deg = p.get_double("open_min_deg");
     const auto v = p.get_list("viewpoint");
@@ -128,6 +131,10 @@ graph::NodeSpec doors_spec() {
                  "cells with fewer full-resolution points are empty")
       .param_double("max_gap_m", d.max_gap_m, "m", 0, 1,
                     "regions grow across empty rows up to this (sparse tilt steps)")
+      .param_double("min_grazing_cos", d.min_grazing_cos, "cos", 0, 1,
+                    "planes seen more obliquely get a wider grid, 1-point cells, no reflectivity")
+      .param_int("sparse_retries", d.sparse_retries, "doublings", 0, 5,
+                 "times leaf_m is doubled while a sparse sweep gives no vertical surface")
       .param_double("closed_max_deg", d.closed_max_deg, "deg", 0, 90,
                     "leaf-to-wall angle below which a door is closed")
       .param_double("open_min_deg", d.open_min_deg, "deg", 0, 90,
