@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 
 #include "nodes/laser/surface.hpp"
@@ -205,12 +206,14 @@ std::optional<HandleResult> detect_handle_with(const Scan& scan, const Door& doo
       }
     }
     if (inliers < params.min_handle_points || (best && inliers <= best->line_inliers)) continue;
-    double u_sum = 0, z_sum = 0, offset_sum = 0;
+    double u_lo = std::numeric_limits<double>::max(), u_hi = std::numeric_limits<double>::lowest();
+    double z_sum = 0, offset_sum = 0;
     int count = 0;
     for (const int j : cluster) {
       const Eigen::Vector3d p = candidates[static_cast<std::size_t>(j)].cast<double>();
       if (std::abs(p.z() - line_z) > params.line_tolerance_m) continue;
-      u_sum += u_axis.dot(p);
+      u_lo = std::min(u_lo, u_axis.dot(p));
+      u_hi = std::max(u_hi, u_axis.dot(p));
       z_sum += p.z();
       offset_sum += normal.dot(p) + d;
       ++count;
@@ -219,7 +222,9 @@ std::optional<HandleResult> detect_handle_with(const Scan& scan, const Door& doo
     result.used_intensity = use_intensity;
     result.candidate_points = static_cast<int>(candidates.size());
     result.line_inliers = inliers;
-    const double u = u_sum / count, z = z_sum / count, offset = offset_sum / count;
+    // Middle of the line's extent: an oblique view samples a lever's near end more densely,
+    // which would pull a mean towards it.
+    const double u = 0.5 * (u_lo + u_hi), z = z_sum / count, offset = offset_sum / count;
     // Outliers of a plain leaf (noise, texture) lie on it; a handle stands off it.
     if (std::abs(offset) < params.min_standoff_m) continue;
     result.handle.position = u * u_axis + z * Eigen::Vector3d::UnitZ() + (offset - d) * normal;
