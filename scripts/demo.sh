@@ -1,15 +1,29 @@
 #!/usr/bin/env bash
-# Sets up lintel and runs the main job on the bundled default: simulate the default
-# scenario (a corridor with an open doorway and a closed door, seen by a depth camera on an
-# approaching robot), run a pipeline over it, and score the results against the simulator's
-# ground truth.
+# Sets up lintel and runs the main job on the bundled defaults, scoring each run against the
+# simulator's ground truth:
+#  1. the default scenario (a corridor with an open doorway and a closed door with a lever
+#     handle, seen by a Kinect-class depth camera on an approaching robot) through the
+#     wheelchair open-doorway pipeline (Derry & Argall): the paper's Table I for 20 frames;
+#  2. a closed door with a lever handle scanned by a PR2-style tilting laser from four
+#     viewpoints through the door and handle pipeline (Rusu et al.): door found and handle
+#     within the caging-grasp tolerance.
+# Everything is written under results/ (datasets, results JSON Lines, reports with plots).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 mkdir -p results
-rm -rf results/default_scene
-./build/lintel sim sim/scenarios/default.yaml --out results/default_scene --seed 1
-./build/lintel run pipelines/cloud_preprocess.yaml --input results/default_scene \
-  --output results/default_scene.jsonl --profile
-./build/lintel eval --gt results/default_scene --pred results/default_scene.jsonl \
-  --report results/default_scene_report
+
+run_case() {  # scenario pipeline name
+  local scenario=$1 pipeline=$2 name=$3
+  echo "== $name: $scenario through $pipeline"
+  rm -rf "results/$name"
+  ./build/lintel sim "$scenario" --out "results/$name" --seed 1
+  ./build/lintel run "$pipeline" --input "results/$name" --output "results/$name.jsonl" --profile
+  echo "-- first results line:"
+  head -n 1 "results/$name.jsonl" | cut -c1-400
+  ./build/lintel eval --gt "results/$name" --pred "results/$name.jsonl" \
+    --report "results/${name}_report"
+}
+
+run_case sim/scenarios/default.yaml pipelines/wheelchair_kinect.yaml default_scene
+run_case sim/scenarios/laser_closed_door.yaml pipelines/pr2_tilting_laser.yaml laser_closed_door
