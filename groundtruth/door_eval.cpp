@@ -122,6 +122,10 @@ DoorResult evaluate_doors(const GroundTruth& truth, const std::vector<EvalFrame>
       obs.state = gt.state;
       obs.distance_m = (gt.center - frame.viewpoint).norm();
       obs.has_handle = gt.handle.has_value();
+      if (const auto hits = frame.truth->handle_hits.find(gt.id);
+          hits != frame.truth->handle_hits.end())
+        obs.handle_hits = hits->second;
+      const bool well_hit = obs.has_handle && obs.handle_hits >= options.min_handle_hits;
       if (door_of_truth[j] >= 0) {
         const PredictedDoor& p = doors[door_of_truth[j]];
         obs.found = true;
@@ -142,6 +146,8 @@ DoorResult evaluate_doors(const GroundTruth& truth, const std::vector<EvalFrame>
         r->with_handle += obs.has_handle ? 1 : 0;
         r->handle_found += obs.handle_found ? 1 : 0;
         r->handle_within += obs.handle_within ? 1 : 0;
+        r->hit_handle += well_hit ? 1 : 0;
+        r->hit_handle_within += well_hit && obs.handle_within ? 1 : 0;
       }
       result.observations.push_back(obs);
     }
@@ -166,6 +172,8 @@ void merge_doors(DoorResult& into, DoorResult from, const std::string& door_pref
       merged.with_handle += row.with_handle;
       merged.handle_found += row.handle_found;
       merged.handle_within += row.handle_within;
+      merged.hit_handle += row.hit_handle;
+      merged.hit_handle_within += row.hit_handle_within;
     }
   into.rows.clear();
   for (const auto& [key, row] : rows) into.rows.push_back(row);
@@ -178,6 +186,8 @@ void merge_doors(DoorResult& into, DoorResult from, const std::string& door_pref
   into.total.with_handle += from.total.with_handle;
   into.total.handle_found += from.total.handle_found;
   into.total.handle_within += from.total.handle_within;
+  into.total.hit_handle += from.total.hit_handle;
+  into.total.hit_handle_within += from.total.hit_handle_within;
   into.total.scenario = "all";
   into.predictions += from.predictions;
   into.false_doors += from.false_doors;
@@ -203,7 +213,11 @@ nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,
                           {"handle_found", r.handle_found},
                           {"handle_found_rate", rate(r.handle_found, r.with_handle)},
                           {"handle_within_tolerance", r.handle_within},
-                          {"handle_within_tolerance_rate", rate(r.handle_within, r.with_handle)}};
+                          {"handle_within_tolerance_rate", rate(r.handle_within, r.with_handle)},
+                          {"well_hit_handle", r.hit_handle},
+                          {"well_hit_handle_within_tolerance", r.hit_handle_within},
+                          {"well_hit_handle_within_tolerance_rate",
+                           rate(r.hit_handle_within, r.hit_handle)}};
   };
   j["rows"] = nlohmann::json::array();
   for (const auto& row : result.rows) j["rows"].push_back(row_json(row));
@@ -227,6 +241,7 @@ nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,
     nlohmann::json r{{"frame", o.frame}, {"door", o.door}, {"state", o.state},
                      {"distance_m", o.distance_m}, {"found", o.found}, {"has_handle", o.has_handle},
                      {"handle_found", o.handle_found}, {"handle_within_tolerance", o.handle_within}};
+    if (o.handle_hits >= 0) r["handle_hits"] = o.handle_hits;
     if (o.found) {
       r["width_error_m"] = o.width_error;
       r["height_error_m"] = o.height_error;
@@ -252,17 +267,23 @@ std::string doors_markdown(const DoorResult& result, const GroundTruth& truth,
          fixed(options.door_normal_tolerance_deg, 0) + "°. Handle within tolerance (caging grasp): ";
   out += "vertical error <= " + fixed(100 * options.handle_vertical_tolerance_m, 1) +
          " cm and lateral error <= " + fixed(100 * options.handle_lateral_tolerance_m, 1) +
-         " cm. Percentages of handles are of the scans whose door has a handle.\n\n";
+         " cm. Percentages of handles are of the scans whose door has a handle; the last two "
+         "columns count only scans whose handle got at least " +
+         std::to_string(options.min_handle_hits) +
+         " sensor returns (`handle_hits` in groundtruth.json; the simulator counts laser "
+         "returns), as the laser paper's target does (section VII).\n\n";
   if (result.predictions == 0)
     out += "_The results hold no door predictions (the pipeline may not produce doors)._\n\n";
+  const std::string hits = "≥ " + std::to_string(options.min_handle_hits) + " hits";
   MarkdownTable table({"Scenario", "Door state", "Scans", "Door found #", "Door found %",
                        "With handle", "Handle found #", "Handle found %", "Within tolerance #",
-                       "Within tolerance %"});
+                       "Within tolerance %", "Handle " + hits, "Within tolerance (" + hits + ") %"});
   auto add = [&](const DoorRow& r, const std::string& scenario) {
     table.row({scenario, r.state, std::to_string(r.scans), std::to_string(r.found),
                percent(r.found, r.scans), std::to_string(r.with_handle),
                std::to_string(r.handle_found), percent(r.handle_found, r.with_handle),
-               std::to_string(r.handle_within), percent(r.handle_within, r.with_handle)});
+               std::to_string(r.handle_within), percent(r.handle_within, r.with_handle),
+               std::to_string(r.hit_handle), percent(r.hit_handle_within, r.hit_handle)});
   };
   for (const auto& row : result.rows) add(row, row.scenario);
   add(result.total, "**all**");

@@ -24,6 +24,7 @@ struct DoorObservation {
   double distance_m = 0;  // sensor origin to the leaf centre
   bool found = false;
   bool has_handle = false, handle_found = false, handle_within = false;
+  int handle_hits = -1;  // sensor returns on the handle (groundtruth.json), -1 when not given
   // Errors, prediction minus truth; valid when found (handle_* when handle_found).
   double width_error = 0, height_error = 0, center_error = 0, normal_error_deg = 0;
   Eigen::Vector3d handle_error = Eigen::Vector3d::Zero();  // world x, y, z
@@ -33,6 +34,9 @@ struct DoorObservation {
 struct DoorRow {
   std::string scenario, state;
   int scans = 0, found = 0, with_handle = 0, handle_found = 0, handle_within = 0;
+  // Scans whose handle got >= min_handle_hits returns, and those with the handle within
+  // tolerance (laser paper, section VII: a handle hit by too few returns cannot be found).
+  int hit_handle = 0, hit_handle_within = 0;
 };
 
 struct DoorResult {

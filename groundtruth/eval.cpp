@@ -38,6 +38,9 @@ void check_options(const EvalOptions& o) {
   positive(o.distance_bin_m, "distance_bin_m");
   if (!(o.min_visible >= 0 && o.min_visible <= 1))
     throw EvalError("option min_visible must be within 0..1");
+  for (const std::string& m : o.metrics)
+    if (m != "doorways" && m != "doors" && m != "boxes")
+      throw EvalError("unknown metrics section '" + m + "' (doorways, doors or boxes)");
 }
 
 std::string list_some(const std::vector<std::int64_t>& frames) {
@@ -246,9 +249,10 @@ RunScore score_run(const fs::path& folder, const Predictions& predictions,
   RunScore score;
   score.gt = read_groundtruth(folder / "groundtruth.json");
   const Paired paired = pair_frames(score.gt, folder, predictions, options, warnings);
-  if (!score.gt.doorways.empty())
+  if (!score.gt.doorways.empty() && options.wants("doorways"))
     score.doorways = evaluate_doorways(score.gt, paired.frames, options);
-  if (!score.gt.doors.empty()) score.doors = evaluate_doors(score.gt, paired.frames, options);
+  if (!score.gt.doors.empty() && options.wants("doors"))
+    score.doors = evaluate_doors(score.gt, paired.frames, options);
   if (score.gt.doors.empty() && score.gt.doorways.empty())
     warnings.push_back((folder / "groundtruth.json").string() + ": lists no doors and no doorways");
   return score;
@@ -290,7 +294,7 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
                                "ground truth (image labels are scored one run at a time)");
     const Predictions predictions = read_predictions(run.pred);
     warn_failed(predictions, result.warnings);
-    warn_unscored_boxes(predictions, result.warnings);
+    if (options.wants("boxes")) warn_unscored_boxes(predictions, result.warnings);
     RunScore score = score_run(folder, predictions, options, result.warnings);
     const std::string scenario =
         score.gt.scenario.empty() ? folder.filename().string() : score.gt.scenario;
@@ -337,6 +341,10 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
 
 }  // namespace
 
+bool EvalOptions::wants(const std::string& section) const {
+  return metrics.empty() || std::find(metrics.begin(), metrics.end(), section) != metrics.end();
+}
+
 EvalResult evaluate(const std::vector<EvalRun>& runs, const EvalOptions& options) {
   check_options(options);
   if (runs.empty()) throw EvalError("nothing to score: give a ground truth and a results file");
@@ -376,9 +384,9 @@ EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const Ev
       markdown += doors_markdown(*score.doors, score.gt, options);
       add_door_plots(*score.doors, plots);
     }
-    if (has_labels) {
+    if (has_labels && options.wants("boxes")) {
       score_boxes(read_dataset_labels(folder), predictions, options, true, result, markdown);
-    } else {
+    } else if (options.wants("boxes")) {
       warn_unscored_boxes(predictions, result.warnings);
     }
   } else if (has_labels) {

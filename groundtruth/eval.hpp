@@ -37,6 +37,9 @@ struct EvalOptions {
   double handle_lateral_tolerance_m = 0.035;
   // A handle reported on its own (results `handles`) counts for a ground-truth handle this close.
   double handle_search_radius_m = 0.3;
+  // Handles hit by fewer sensor returns are left out of the "well hit" columns (laser paper,
+  // section VII: ~10 returns are needed to find a handle).
+  int min_handle_hits = 10;
   // An object counts in a frame when frames[].visible says at least this fraction is in view.
   double min_visible = 0.5;
   // Table I bins: offset angles rounded to multiples of this, distances in bins this wide.
@@ -45,6 +48,11 @@ struct EvalOptions {
   // Sensor whose pose gives viewing distance and angle; empty: the sensor whose files the
   // results' `source` names, else the first of cloud, depth, color, left, right.
   std::string sensor;
+  // Sections to score: any of "doorways", "doors", "boxes"; empty: every section the ground
+  // truth has objects for (a doorway pipeline run on a scene with doors need not print an
+  // all-zero doors table).
+  std::vector<std::string> metrics;
+  bool wants(const std::string& section) const;
 };
 
 struct EvalResult {

@@ -1,5 +1,6 @@
 #include "groundtruth/truth.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -86,6 +87,15 @@ TruthFrame read_frame(const JsonFields& f, const nlohmann::json& d, const std::s
       const double v = f.number(it.value(), path + ".visible." + it.key());
       if (v < 0 || v > 1) f.fail(path + ".visible." + it.key(), "must be within 0..1");
       frame.visible[it.key()] = v;
+    }
+  }
+  if (const auto* hits = f.optional(d, "handle_hits")) {
+    if (!hits->is_object()) f.fail(path + ".handle_hits", "must be an object of door id: count");
+    for (auto it = hits->begin(); it != hits->end(); ++it) {
+      const double n = f.number(it.value(), path + ".handle_hits." + it.key());
+      if (n < 0 || n != std::floor(n))
+        f.fail(path + ".handle_hits." + it.key(), "must be a whole number >= 0");
+      frame.handle_hits[it.key()] = static_cast<int>(n);
     }
   }
   return frame;

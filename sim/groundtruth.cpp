@@ -137,6 +137,11 @@ std::string groundtruth_json(const std::string& scenario, const Scene& scene,
     json visible = json::object();
     for (const auto& [id, fraction] : f.visible) visible[id] = std::round(fraction * 1e4) / 1e4;
     frame["visible"] = visible;
+    if (!f.handle_hits.empty()) {
+      json hits = json::object();
+      for (const auto& [id, count] : f.handle_hits) hits[id] = count;
+      frame["handle_hits"] = hits;
+    }
     out_frames.push_back(frame);
   }
   root["frames"] = out_frames;

@@ -30,6 +30,7 @@ struct GroundTruthFrame {
   Eigen::Isometry3d T_world_base;
   std::vector<std::pair<std::string, Eigen::Isometry3d>> T_world_sensor;  // dataset sensor names
   std::vector<std::pair<std::string, double>> visible;                    // door/doorway id
+  std::vector<std::pair<std::string, int>> handle_hits;  // door id -> laser returns on its handle
 };
 
 // groundtruth.json text. Scene-frame truth is mapped into the world with T_world_scene.

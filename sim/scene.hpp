@@ -153,6 +153,7 @@ struct DoorTruth {
   std::optional<Handle> handle;
   std::string double_door;  // other leaf, "" for a single door
   int object = -1;
+  int handle_object = -1;  // the handle's primitives (both faces); -1 without a handle
 };
 
 struct DoorwayTruth {

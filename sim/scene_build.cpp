@@ -197,6 +197,21 @@ void Builder::door(const WallFrame& f, double thickness, const OpeningDesc& op,
   leaf(f, thickness, op, d, d.id, d.hinge, d.angle_deg, left ? a1 : a0, mid, w, second, doorway);
   leaf(f, thickness, op, d, second, left ? "right" : "left", d.second_angle_deg, left ? a0 : a1,
        mid, w, d.id, doorway);
+  // One leaf open, the other shut (the wheelchair paper's "double door with one door shut"):
+  // the passable doorway is the open leaf's half of the opening, not the whole opening,
+  // whose centre lies on the shut leaf's edge.
+  const bool first_open = door_state(d.angle_deg) == "open";
+  const bool second_open = door_state(d.second_angle_deg) == "open";
+  if (first_open == second_open) return;
+  if (door_state(first_open ? d.second_angle_deg : d.angle_deg) != "closed") return;
+  const double h0 = first_open ? (left ? a1 : a0) : (left ? a0 : a1);  // the open half's jamb
+  const double t = thickness / 2;
+  const double zb = op.sill, zt = op.sill + op.height;
+  doorway.center = f.at(0.5 * (h0 + mid), t, 0);
+  doorway.width = std::abs(mid - h0);
+  doorway.corners = {f.at(std::min(h0, mid), t, zb), f.at(std::max(h0, mid), t, zb),
+                     f.at(std::max(h0, mid), t, zt), f.at(std::min(h0, mid), t, zt)};
+  doorway.door = first_open ? d.id : second;
 }
 
 void Builder::leaf(const WallFrame& f, double thickness, const OpeningDesc& op, const DoorDesc& d,
@@ -270,6 +285,9 @@ void Builder::handle(const HandleDesc& h, const DoorDesc& d, const Vector3d& spi
                      bool front) {
   const int mat = material(h.material);
   auto& prims = scene_.primitives;
+  // The handle is an object of its own so sensors can count the returns it gets.
+  if (truth.handle_object < 0) truth.handle_object = object(truth.id + "/handle");
+  obj = truth.handle_object;
   prims.push_back(make_cylinder(spindle, spindle + 0.012 * out, h.rose_diameter / 2, mat, obj));
   const double r = h.diameter / 2;
   const Vector3d tip = spindle + h.standoff * out;

@@ -17,13 +17,14 @@ namespace lintel::sim {
 
 std::vector<LaserPoint> render_laser(const World& world, const LaserSpec& spec,
                                      const Eigen::Isometry3d& T_scene_sensor, std::uint64_t seed,
-                                     int frame) {
+                                     int frame, std::vector<int>* hits_per_object) {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   const int beams = static_cast<int>(std::lround(spec.fov_deg / spec.step_deg)) + 1;
   const int lines =
       static_cast<int>(std::floor((spec.tilt_max_deg - spec.tilt_min_deg) / spec.tilt_step_deg +
                                   1e-9)) + 1;
   std::vector<std::vector<LaserPoint>> per_line(static_cast<std::size_t>(lines));
+  std::vector<std::vector<int>> objects_per_line(static_cast<std::size_t>(lines));
   const Eigen::Matrix3d R = T_scene_sensor.linear();
   const Eigen::Vector3d origin = T_scene_sensor.translation();
 
@@ -52,11 +53,21 @@ std::vector<LaserPoint> render_laser(const World& world, const LaserSpec& spec,
         const Eigen::Vector3d p = range_m * dir;
         out.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
                        static_cast<float>(p.z()), static_cast<float>(intensity)});
+        objects_per_line[static_cast<std::size_t>(i)].push_back(world.primitive(hit.primitive).object);
       }
     }
   });
   std::vector<LaserPoint> points;
   for (const auto& line : per_line) points.insert(points.end(), line.begin(), line.end());
+  if (hits_per_object != nullptr) {
+    for (const auto& line : objects_per_line)
+      for (const int object : line) {
+        if (object < 0) continue;
+        if (static_cast<std::size_t>(object) >= hits_per_object->size())
+          hits_per_object->resize(static_cast<std::size_t>(object) + 1, 0);
+        ++(*hits_per_object)[static_cast<std::size_t>(object)];
+      }
+  }
   return points;
 }
 

@@ -92,9 +92,10 @@ struct ColorImage {
 DepthImage render_depth(const World& world, const DepthSpec& spec,
                         const Eigen::Isometry3d& T_scene_sensor, std::uint64_t seed, int frame);
 
+// hits_per_object (optional): returns per Scene::object_names entry, resized to fit.
 std::vector<LaserPoint> render_laser(const World& world, const LaserSpec& spec,
                                      const Eigen::Isometry3d& T_scene_sensor, std::uint64_t seed,
-                                     int frame);
+                                     int frame, std::vector<int>* hits_per_object = nullptr);
 
 // `poses` are the camera poses over the exposure (one pose: no blur); the image is their mean.
 ColorImage render_color(const World& world, const CameraSpec& spec,

@@ -181,9 +181,15 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     }
     if (s.laser) {
       files["cloud"] = frame_file("cloud", k, "pcd");
+      std::vector<int> hits;
       write_laser_cloud(out.partial() / files["cloud"],
                         render_laser(world, *s.laser, base * in_base(s, "laser", s.laser->mount, k, frames),
-                                     options.seed, k));
+                                     options.seed, k, &hits));
+      for (const DoorTruth& d : scene.doors)
+        if (d.handle_object >= 0)
+          gt.handle_hits.emplace_back(d.id, static_cast<std::size_t>(d.handle_object) < hits.size()
+                                                ? hits[static_cast<std::size_t>(d.handle_object)]
+                                                : 0);
     }
     if (s.color) {
       files["color"] = frame_file("color", k, "png");

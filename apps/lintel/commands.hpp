@@ -44,6 +44,7 @@ struct SimArgs {
 struct EvalArgs {
   std::vector<std::string> gt;    // one per run
   std::vector<std::string> pred;  // the same count
+  std::vector<std::string> metrics;
   std::string report_dir;
   double iou = 0.5;
 };

@@ -43,6 +43,7 @@ int eval(const EvalArgs& args) {
   groundtruth::EvalOptions options;
   options.report_dir = args.report_dir;
   options.iou_threshold = args.iou;
+  options.metrics = args.metrics;
   if (args.gt.size() != args.pred.size()) {
     std::cerr << "lintel eval: error: " << args.gt.size() << " --gt but " << args.pred.size()
               << " --pred; give one results file per ground truth, in the same order\n";

@@ -79,6 +79,10 @@ int main(int argc, char** argv) {
       ->required();
   eval->add_option("--pred", eval_args.pred, "results file (JSON Lines), one per --gt")->required();
   eval->add_option("--report", eval_args.report_dir, "write report.md, report.json and SVG plots here");
+  eval->add_option("--metrics", eval_args.metrics,
+                   "score only these sections: doorways, doors, boxes (default: all that apply)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"doorways", "doors", "boxes"}));
   eval->add_option("--iou", eval_args.iou, "IoU threshold for image boxes")->check(CLI::Range(0.05, 1.0));
 
   cli::ConvertArgs convert_args;

@@ -60,6 +60,31 @@ TEST(DoorEval, HandleWithinCagingToleranceVerticalThreeLateralThreeAndAHalfCm) {
       << result.markdown;
 }
 
+// The laser paper's handle target counts scans whose handle got >= 10 returns; the simulator
+// writes the count as frames[].handle_hits.
+TEST(DoorEval, WellHitHandleColumnsCountOnlyScansWithEnoughReturns) {
+  TempDir dir;
+  GtScene scene = door_scene(4);
+  const std::vector<int> hits = {3, 10, 25, 40};
+  for (int f = 0; f < 4; ++f) scene.frames[f]["handle_hits"] = {{"door0", hits[f]}};
+  const auto gt = scene.write(dir.path() / "gt");
+  std::vector<nlohmann::json> lines;
+  for (int f = 0; f < 4; ++f) {
+    auto line = result_line(f);
+    // Frame 0 (3 returns) misses; frame 3 is 5 cm off laterally.
+    const Vector3d error = f == 3 ? Vector3d(0, 0.05, 0) : Vector3d::Zero();
+    line["doors"].push_back(door(kDoor, kFacing, 0.9, 2.0, f == 0 ? nullptr : handle(kHandle + error)));
+    lines.push_back(line);
+  }
+  const auto result = evaluate(gt.string(), write_results(dir.path(), lines).string(), {});
+  const auto& total = result.json["doors"]["total"];
+  EXPECT_EQ(total["handle_within_tolerance"], 2);
+  EXPECT_EQ(total["well_hit_handle"], 3);
+  EXPECT_EQ(total["well_hit_handle_within_tolerance"], 2);
+  EXPECT_EQ(result.json["doors"]["observations"][0]["handle_hits"], 3);
+  EXPECT_NE(result.markdown.find("| 3 | 66.7 |"), std::string::npos) << result.markdown;
+}
+
 TEST(DoorEval, BaseFramePredictionsAreMovedByTheTrueBasePose) {
   TempDir dir;
   GtScene scene;

@@ -76,6 +76,24 @@ TEST(EvalSuite, DoorIdsArePrefixedWithTheScenario) {
       << result.markdown;
 }
 
+TEST(EvalSuite, MetricsSelectTheSections) {
+  TempDir dir;
+  GtScene scene;
+  scene.add_door("door0", kCentre, kNormal, 0.9, 2.0, "open");
+  scene.add_doorway("doorway0", kCentre, kNormal, 0.9, "door0");
+  scene.add_frame(0, Vector3d::Zero(), 0, {{"door0", 1.0}, {"doorway0", 1.0}});
+  const auto gt = scene.write(dir.path() / "scene");
+  const auto pred = write_results(dir.path(), {result_line(0, cloud_file(0))});
+  groundtruth::EvalOptions options;
+  options.metrics = {"doorways"};
+  const auto only_doorways = groundtruth::evaluate(gt.string(), pred.string(), options);
+  EXPECT_TRUE(only_doorways.json.contains("doorways"));
+  EXPECT_FALSE(only_doorways.json.contains("doors"));
+  EXPECT_EQ(only_doorways.markdown.find("## Doors and handles"), std::string::npos);
+  options.metrics = {"doorz"};
+  EXPECT_THROW(groundtruth::evaluate(gt.string(), pred.string(), options), groundtruth::EvalError);
+}
+
 TEST(EvalSuite, ImageLabelGroundTruthIsRefusedInASuite) {
   TempDir dir;
   const EvalRun good = doorway_run(dir.path(), "grid_a", 2, 2);

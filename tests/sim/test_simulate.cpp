@@ -108,6 +108,23 @@ TEST(SimDataset, SameSeedSameBytesOtherSeedOtherNoise) {
   EXPECT_NE(bytes(dir.path() / "a/frames.csv"), bytes(dir.path() / "c/frames.csv"));  // drift
 }
 
+// Laser frames record how many returns each door's handle got (the laser paper's handle
+// target is stated for handles with >= 10 hits). laser_closed_door, frame 0: a 12 cm lever of
+// 2 cm diameter 2 m straight ahead, beams 0.25 deg apart (8.7 mm at 2 m) on scan lines 0.5 deg
+// apart (17 mm): ~14 beams on each of 1-2 lines across the bar, plus the rose and spindle.
+TEST(SimDataset, LaserFramesCountTheReturnsOnEachHandle) {
+  TempDir dir;
+  SimOptions options;
+  options.frames = 1;
+  simulate(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/laser_closed_door.yaml",
+           (dir.path() / "laser").string(), options);
+  std::ifstream in(dir.path() / "laser" / "groundtruth.json");
+  const auto gt = nlohmann::json::parse(in);
+  const int hits = gt["frames"][0]["handle_hits"]["door0"].get<int>();
+  EXPECT_GE(hits, 10);
+  EXPECT_LE(hits, 80);
+}
+
 TEST(SimDataset, RefusesToOverwriteAFolderThatIsNotADataset) {
   TempDir dir;
   dir.write("precious/notes.txt", "keep me");
@@ -222,6 +239,24 @@ TEST(SimScenarios, EveryBundledScenarioBuilds) {
                  s.name != "laser_door_like_wall");
   }
   EXPECT_GE(count, 20);
+}
+
+// A double door with one leaf open and one shut: the passable doorway is the open leaf's half
+// (wheelchair paper, "double door with one door shut"), not the whole opening.
+TEST(SimScenarios, DoubleDoorWithOneLeafShutIsPassableThroughTheOpenHalf) {
+  const Scenario s = load_scenario(std::string(LINTEL_SOURCE_DIR) +
+                                   "/sim/scenarios/wheelchair_table1_double_doors.yaml");
+  Scene scene;
+  build_scene(s.scene, scene);
+  ASSERT_EQ(scene.doorways.size(), 1u);
+  const DoorwayTruth& doorway = scene.doorways[0];
+  // Opening y in [-0.915, 0.915]; first leaf hinged left (+y seen from the front, -x side),
+  // open at 90 deg; the second, shut, leaf fills y < 0.
+  EXPECT_NEAR(doorway.width, 0.915, 1e-9);
+  EXPECT_NEAR(doorway.center.y(), 0.4575, 1e-9);
+  EXPECT_NEAR(doorway.center.z(), 0.0, 1e-9);
+  EXPECT_EQ(doorway.door, "door0");
+  EXPECT_NEAR(std::abs(doorway.corners[1].y() - doorway.corners[0].y()), 0.915, 1e-9);
 }
 
 TEST(SimScenarios, TableOneGridExpandsToFifteenFramesPerCell) {
