@@ -15,6 +15,21 @@ struct Handle {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
   double score = 0;
+  // What singled the handle out: "intensity" (laser intensity and curvature) or "geometry"
+  // (curvature and offset from the leaf, e.g. depth cameras without intensity); empty when the
+  // detector does not say. `points`: the points the handle was fitted to (0: not given).
+  std::string cue;
+  int points = 0;
+};
+
+// Attributes of a door candidate (laser paper, section IV: A = width, height, min/max,
+// area, inliers, edge heights), in the leaf plane: u horizontal along the leaf, z up.
+struct DoorAttributes {
+  double u_min = 0, u_max = 0, z_min = 0, z_max = 0;  // m
+  double area_m2 = 0;
+  int inliers = 0;
+  double left_edge_height = 0, right_edge_height = 0;  // m of each vertical edge seen
+  bool wall_seen = false;  // the opening angle was measured against the wall's plane
 };
 
 struct Door {
@@ -27,6 +42,7 @@ struct Door {
   double angle_deg = 0;
   double score = 0;
   std::optional<Handle> handle;
+  std::optional<DoorAttributes> attributes;  // detectors that measure them (laser.doors)
 };
 
 struct Doorway {

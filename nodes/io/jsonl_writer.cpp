@@ -35,6 +35,8 @@ ordered_json handle_json(const Handle& handle, const std::string& field) {
   out["position"] = vec3(handle.position, field + ".position");
   out["axis"] = vec3(handle.axis, field + ".axis");
   out["score"] = finite(handle.score, field + ".score");
+  if (!handle.cue.empty()) out["cue"] = handle.cue;
+  if (handle.points > 0) out["points"] = handle.points;
   return out;
 }
 
@@ -52,6 +54,19 @@ ordered_json door_json(const Door& door, const std::string& field) {
   out["angle_deg"] = finite(door.angle_deg, field + ".angle_deg");
   out["score"] = finite(door.score, field + ".score");
   out["handle"] = door.handle ? handle_json(*door.handle, field + ".handle") : ordered_json();
+  if (door.attributes) {
+    const DoorAttributes& a = *door.attributes;
+    const std::string where = field + ".attributes";
+    out["attributes"] = {{"u_min", finite(a.u_min, where)},
+                         {"u_max", finite(a.u_max, where)},
+                         {"z_min", finite(a.z_min, where)},
+                         {"z_max", finite(a.z_max, where)},
+                         {"area_m2", finite(a.area_m2, where)},
+                         {"inliers", a.inliers},
+                         {"left_edge_height", finite(a.left_edge_height, where)},
+                         {"right_edge_height", finite(a.right_edge_height, where)},
+                         {"wall_seen", a.wall_seen}};
+  }
   return out;
 }
 

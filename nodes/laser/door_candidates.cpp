@@ -202,6 +202,10 @@ std::vector<DoorCandidate> plane_door_candidates(const PlaneGrid& grid,
     // Fitness F: how rectangular the region is and how much of its height the edges cover.
     const double edges = std::min(candidate.left_edge_height, candidate.right_edge_height) / height;
     door.score = std::clamp(0.5 * std::min(1.0, fill) + 0.5 * std::min(1.0, edges), 0.0, 1.0);
+    door.attributes = DoorAttributes{candidate.u_min, candidate.u_max, candidate.z_min,
+                                     candidate.z_max, candidate.area, candidate.inliers,
+                                     candidate.left_edge_height, candidate.right_edge_height,
+                                     false};
     out.push_back(std::move(candidate));
   }
   return out;
@@ -224,6 +228,7 @@ void classify_state(DoorCandidate& candidate, const std::vector<VerticalPlane>& 
       wall = static_cast<int>(k);
   }
   if (wall < 0) return;  // no wall seen: the angle cannot be measured
+  if (door.attributes) door.attributes->wall_seen = true;
   const double cosine =
       std::min(1.0, std::abs(planes[static_cast<std::size_t>(wall)].normal.dot(door.normal)));
   door.angle_deg = std::acos(cosine) * 180.0 / kPi;

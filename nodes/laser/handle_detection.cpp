@@ -231,6 +231,8 @@ std::optional<HandleResult> detect_handle_with(const Scan& scan, const Door& doo
     result.handle.axis = u_axis;
     const double quality = static_cast<double>(inliers) / (inliers + 10.0);
     result.handle.score = use_intensity ? 0.5 + 0.5 * quality : 0.5 * quality;
+    result.handle.cue = use_intensity ? "intensity" : "geometry";
+    result.handle.points = inliers;
     best = result;
   }
   return best;

@@ -3,8 +3,8 @@
 // curvature (eq. 2) and intensity, each cut by the Chebyshev alpha sweep to alpha_max at the
 // alpha nearest the trimean of the outside-counts; P_f = P_c n P_h (eq. 3); clusters; the best
 // horizontal line along the door axis. Departure: without intensity (XYZ clouds, or a channel
-// that is constant) the plane offset replaces it, and the handle's score says so: score >= 0.5
-// used intensity, score < 0.5 used curvature + plane offset (docs/laser.md). Steps:
+// that is constant) the plane offset replaces it, and the handle says so: cue "intensity" or
+// "geometry" (also score >= 0.5 resp. < 0.5; docs/laser.md). Steps:
 // nodes/laser/handle_detection.hpp.
 // Inputs:  cloud    Cloud    full-resolution scan, base frame (XYZI for intensity; merge
 //                            several scans of a static scene with laser.merge_scans)

@@ -129,6 +129,8 @@ TEST(LaserHandles, FindsLeverWithinCagingTolerance) {
   EXPECT_NEAR(handles[0].position.z(), 0.95, 0.03);
   EXPECT_NEAR(handles[0].position.y(), 0.445 - 0.76, 0.035);
   EXPECT_GE(handles[0].score, 0.5);  // intensity was used
+  EXPECT_EQ(handles[0].cue, "intensity");
+  EXPECT_GT(handles[0].points, 0);
   EXPECT_NEAR(std::abs(handles[0].axis.y()), 1.0, 0.01);
 }
 
@@ -139,6 +141,7 @@ TEST(LaserHandles, FallsBackToPlaneOffsetWithoutIntensity) {
   const Handles handles = run_handles(cloud, doors);
   ASSERT_EQ(handles.size(), 1u);
   EXPECT_LT(handles[0].score, 0.5);  // says: no intensity
+  EXPECT_EQ(handles[0].cue, "geometry");
   EXPECT_NEAR(handles[0].position.z(), 0.95, 0.03);
   EXPECT_NEAR(handles[0].position.y(), 0.445 - 0.76, 0.035);
 }

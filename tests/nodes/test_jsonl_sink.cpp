@@ -42,7 +42,7 @@ Door sample_door() {
   door.state = "ajar";
   door.angle_deg = 12.5;
   door.score = 0.8;
-  door.handle = Handle{{2.95, 0.85, 1.0}, {0, 1, 0}, 0.6};
+  door.handle = Handle{{2.95, 0.85, 1.0}, {0, 1, 0}, 0.6, "", 0};
   return door;
 }
 
@@ -99,6 +99,8 @@ TEST(JsonlSink, WritesTheSchemaToPartialThenRenamesOnCompletion) {
   EXPECT_EQ(door["handle"]["position"], json::array({2.95, 0.85, 1.0}));
   EXPECT_EQ(door["handle"]["axis"], json::array({0.0, 1.0, 0.0}));
   EXPECT_EQ(door["handle"]["score"], 0.6);
+  EXPECT_FALSE(door["handle"].contains("cue"));  // the detector did not say
+  EXPECT_FALSE(door.contains("attributes"));
   EXPECT_EQ(line["doorways"][0]["width"], 0.9);
   EXPECT_EQ(line["doorways"][0]["center"], json::array({3.0, 0.0, 0.0}));
   EXPECT_EQ(line["handles"], json::array());  // not connected: empty, but present
@@ -196,6 +198,23 @@ TEST(JsonlSink, NonFiniteResultsFailTheFrameButKeepItsLine) {
   EXPECT_EQ(line["frame"], 2);
   EXPECT_NE(line["error"].get<std::string>().find("doorways[0].width"), std::string::npos);
   EXPECT_FALSE(line.contains("doorways"));
+}
+
+TEST(JsonlWriter, DoorAttributesAndHandleCueAreWrittenWhenGiven) {
+  Door door = sample_door();
+  door.handle->cue = "geometry";
+  door.handle->points = 14;
+  door.attributes = DoorAttributes{-0.45, 0.45, 0.0, 2.0, 1.7, 5400, 1.9, 2.0, true};
+  const Doors doors{door};
+  const json line = json::parse(io::result_line(frame_info(0, 0.0, "a.pcd"), &doors, nullptr,
+                                                nullptr, nullptr, nullptr));
+  const json& out = line["doors"][0];
+  EXPECT_EQ(out["handle"]["cue"], "geometry");
+  EXPECT_EQ(out["handle"]["points"], 14);
+  EXPECT_EQ(out["attributes"]["inliers"], 5400);
+  EXPECT_DOUBLE_EQ(out["attributes"]["area_m2"].get<double>(), 1.7);
+  EXPECT_DOUBLE_EQ(out["attributes"]["left_edge_height"].get<double>(), 1.9);
+  EXPECT_TRUE(out["attributes"]["wall_seen"].get<bool>());
 }
 
 TEST(JsonlWriter, ResultLineOfNothingHasTheFourArrays) {
