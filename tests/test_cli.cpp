@@ -245,6 +245,53 @@ TEST(Cli, SimulateRunAndEvaluateTheDefaultScenario) {
   EXPECT_TRUE(fs::exists(dir.path() / "report" / "report.json"));
 }
 
+// The detector pipelines end to end on simulated scenes, against the targets on a
+// subset of the accuracy grids (docs/accuracy.md has the whole grids).
+nlohmann::json sim_run_eval(const TempDir& dir, const std::string& scenario,
+                            const std::string& pipeline, const std::string& metrics,
+                            const std::string& frames) {
+  const fs::path dataset = dir.path() / "scene";
+  const auto sim = lintel(dir, "sim " + scenario + " --out " + dataset.string() + " --frames " +
+                                   frames + " --seed 3 --quiet");
+  EXPECT_EQ(sim.code, 0) << sim.err;
+  const fs::path results = dir.path() / "scene.jsonl";
+  const auto run = lintel(dir, "run " + pipeline + " --input " + dataset.string() + " --output " +
+                                   results.string() + " --quiet");
+  EXPECT_EQ(run.code, 0) << run.err;
+  const fs::path report = dir.path() / "report";
+  const auto eval = lintel(dir, "eval --gt " + dataset.string() + " --pred " + results.string() +
+                                    " --metrics " + metrics + " --report " + report.string());
+  EXPECT_EQ(eval.code, 0) << eval.err;
+  return nlohmann::json::parse(read_text(report / "report.json"));
+}
+
+// Laser paper: door found in >= 95 % of scans, handle within the caging tolerance in >= 95 %
+// of scans whose handle got >= 10 returns. The flush door in a casing (the paper's own failure
+// case, Table I bottom row) from 0, +-30 deg at 2 m and 0 deg at 3 m: all four must pass.
+TEST(Cli, LaserPipelineFindsTheFlushDoorAndItsHandle) {
+  TempDir dir;
+  const auto report = sim_run_eval(dir, "sim/scenarios/laser_flush_door_casing.yaml",
+                                   "pipelines/pr2_tilting_laser.yaml", "doors", "4");
+  const auto& total = report["doors"]["total"];
+  EXPECT_EQ(total["scans"], 4);
+  EXPECT_EQ(total["door_found"], 4);
+  EXPECT_EQ(total["well_hit_handle_within_tolerance"], total["well_hit_handle"]);
+  EXPECT_GE(total["well_hit_handle"].get<int>(), 3);
+  EXPECT_EQ(report["doors"]["false_doors"], 0);
+}
+
+// Wheelchair paper: >= 80 % of the doorways at 75 deg offset (the first cell of the white-wall
+// row is 75 deg at 3.2 m, 15 frames), no false positives.
+TEST(Cli, WheelchairPipelineFindsTheDoorwayAtSeventyFiveDegrees) {
+  TempDir dir;
+  const auto report = sim_run_eval(dir, "sim/scenarios/wheelchair_table1_single_door_white_wall.yaml",
+                                   "pipelines/wheelchair_kinect.yaml", "doorways", "15");
+  const auto& total = report["doorways"]["total"];
+  EXPECT_EQ(total["observations"], 15);
+  EXPECT_GE(total["true_positives"].get<int>(), 12);
+  EXPECT_EQ(total["false_positives"], 0);
+}
+
 TEST(Cli, DataCommandsRejectBadInputWithExit2) {
   TempDir dir;
   const std::string scenario = dir.write("bad.yaml", "name: bad\nframez: 3\n");
