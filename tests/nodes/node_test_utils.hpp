@@ -3,7 +3,10 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "graph/registry.hpp"
@@ -11,6 +14,14 @@
 #include "tests/helpers.hpp"
 
 namespace lintel::testing {
+
+inline const float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// A cloud as the shared, const packet data nodes receive (include PCL where it is used).
+template <class PointT>
+std::shared_ptr<const pcl::PointCloud<PointT>> share(pcl::PointCloud<PointT> cloud) {
+  return std::make_shared<const pcl::PointCloud<PointT>>(std::move(cloud));
+}
 
 // Every node family (lintel::register_all), built once.
 const graph::Registry& node_registry();

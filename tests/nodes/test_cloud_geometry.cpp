@@ -19,12 +19,8 @@ namespace {
 using graph::NodeHarness;
 using testing::node_registry;
 
-const float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-template <class PointT>
-std::shared_ptr<const pcl::PointCloud<PointT>> share(pcl::PointCloud<PointT> cloud) {
-  return std::make_shared<const pcl::PointCloud<PointT>>(std::move(cloud));
-}
+using testing::kNaN;
+using testing::share;
 
 // n x n x n points on a 1 cm grid starting at `origin`.
 CloudXYZ cube_grid(int n, Eigen::Vector3f origin = Eigen::Vector3f::Zero()) {

@@ -18,12 +18,8 @@ namespace {
 using graph::NodeHarness;
 using testing::node_registry;
 
-const float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-template <class PointT>
-std::shared_ptr<const pcl::PointCloud<PointT>> share(pcl::PointCloud<PointT> cloud) {
-  return std::make_shared<const pcl::PointCloud<PointT>>(std::move(cloud));
-}
+using testing::kNaN;
+using testing::share;
 
 CloudXYZ line_of_points(int count, float step) {  // (0,0,0), (step,0,0), ...
   CloudXYZ cloud;

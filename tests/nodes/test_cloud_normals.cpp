@@ -18,12 +18,8 @@ namespace {
 using graph::NodeHarness;
 using testing::node_registry;
 
-const float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-template <class PointT>
-std::shared_ptr<const pcl::PointCloud<PointT>> share(pcl::PointCloud<PointT> cloud) {
-  return std::make_shared<const pcl::PointCloud<PointT>>(std::move(cloud));
-}
+using testing::kNaN;
+using testing::share;
 
 // Grid of step 1 cm on the plane z = height, x, y in [0, size).
 CloudXYZ flat_grid(float height, int size = 30) {
