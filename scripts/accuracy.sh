@@ -12,10 +12,10 @@ LINTEL=${LINTEL_BIN:-./build/lintel}
 WORK=results/accuracy
 SEED=${LINTEL_ACCURACY_SEED:-1}
 
-# suite name | pipeline | scenario glob | title
+# suite name | pipeline | scenario glob | eval sections | title
 SUITES=(
-  "laser|pipelines/pr2_tilting_laser.yaml|sim/scenarios/laser_*.yaml|Laser door and handle identification (Rusu et al., section VI)"
-  "doorway|pipelines/wheelchair_kinect.yaml|sim/scenarios/wheelchair_*.yaml|Open-doorway detection (Derry & Argall, Table I)"
+  "laser|pipelines/pr2_tilting_laser.yaml|sim/scenarios/laser_*.yaml|doors|Laser door and handle identification (Rusu et al., section VI)"
+  "doorway|pipelines/wheelchair_kinect.yaml|sim/scenarios/wheelchair_*.yaml|doorways|Open-doorway detection (Derry & Argall, Table I)"
 )
 
 wanted=("$@")
@@ -29,7 +29,7 @@ selected() {
 mkdir -p "$WORK"
 sections=()
 for entry in "${SUITES[@]}"; do
-  IFS='|' read -r suite pipeline glob title <<<"$entry"
+  IFS='|' read -r suite pipeline glob metrics title <<<"$entry"
   selected "$suite" || continue
   eval_args=()
   for scenario in $glob; do
@@ -39,7 +39,7 @@ for entry in "${SUITES[@]}"; do
     "$LINTEL" run "$pipeline" --input "$WORK/$name" --output "$WORK/$name.jsonl" --quiet
     eval_args+=(--gt "$WORK/$name" --pred "$WORK/$name.jsonl")
   done
-  "$LINTEL" eval "${eval_args[@]}" --report "$WORK/report_$suite" >"$WORK/$suite.md"
+  "$LINTEL" eval "${eval_args[@]}" --metrics "$metrics" --report "$WORK/report_$suite" >"$WORK/$suite.md"
   sections+=("$suite|$title")
 done
 
@@ -53,8 +53,8 @@ header = """# Accuracy
 Produced by `bash scripts/accuracy.sh` (all suites) or `bash scripts/accuracy.sh SUITE`: each
 scenario of the suite is simulated (`lintel sim SCENARIO --seed 1`), the suite's pipeline is run
 on it (`lintel run PIPELINE --input DATASET`), and all runs are scored together by
-`lintel eval --gt DATASET1 --pred RESULTS1 --gt DATASET2 --pred RESULTS2 ...`, which prints the
-papers' own tables (definitions and tolerances: docs/evaluation.md). The eval reports with
+`lintel eval --gt DATASET1 --pred RESULTS1 --gt DATASET2 --pred RESULTS2 ... --metrics SECTION`
+(the section the suite's pipeline produces), which prints the papers' own tables (definitions and tolerances: docs/evaluation.md). The eval reports with
 plots are left in `results/accuracy/report_SUITE/`.
 """
 text = doc.read_text() if doc.exists() else header
