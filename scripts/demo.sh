@@ -13,17 +13,17 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 mkdir -p results
 
-run_case() {  # scenario pipeline name
-  local scenario=$1 pipeline=$2 name=$3
+run_case() {  # scenario pipeline name metrics
+  local scenario=$1 pipeline=$2 name=$3 metrics=$4
   echo "== $name: $scenario through $pipeline"
   rm -rf "results/$name"
   ./build/lintel sim "$scenario" --out "results/$name" --seed 1
   ./build/lintel run "$pipeline" --input "results/$name" --output "results/$name.jsonl" --profile
   echo "-- first results line:"
   head -n 1 "results/$name.jsonl" | cut -c1-400
-  ./build/lintel eval --gt "results/$name" --pred "results/$name.jsonl" \
+  ./build/lintel eval --gt "results/$name" --pred "results/$name.jsonl" --metrics "$metrics" \
     --report "results/${name}_report"
 }
 
-run_case sim/scenarios/default.yaml pipelines/wheelchair_kinect.yaml default_scene
-run_case sim/scenarios/laser_closed_door.yaml pipelines/pr2_tilting_laser.yaml laser_closed_door
+run_case sim/scenarios/default.yaml pipelines/wheelchair_kinect.yaml default_scene doorways
+run_case sim/scenarios/laser_closed_door.yaml pipelines/pr2_tilting_laser.yaml laser_closed_door doors
