@@ -3,7 +3,7 @@
 # replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
 # score all runs as one set of the paper's tables with `lintel eval`.
 #   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway (default: all)
-# Work files go to results/accuracy/ (datasets, results, eval reports). Needs a built tree
+# Work files go to results/accuracy/SUITE/ (datasets, results) and results/accuracy/report_SUITE/. Needs a built tree
 # (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
 # are reproducible.
 set -euo pipefail
@@ -12,7 +12,7 @@ LINTEL=${LINTEL_BIN:-./build/lintel}
 WORK=results/accuracy
 SEED=${LINTEL_ACCURACY_SEED:-1}
 
-# suite name | pipeline | scenario glob | eval sections | title
+# suite name | pipeline (and lintel run options) | scenario glob | eval sections | title
 SUITES=(
   "laser|pipelines/pr2_tilting_laser.yaml|sim/scenarios/laser_*.yaml|doors|Laser door and handle identification (Rusu et al., section VI)"
   "doorway|pipelines/wheelchair_kinect.yaml|sim/scenarios/wheelchair_*.yaml|doorways|Open-doorway detection (Derry & Argall, Table I)"
@@ -32,15 +32,18 @@ for entry in "${SUITES[@]}"; do
   IFS='|' read -r suite pipeline glob metrics title <<<"$entry"
   selected "$suite" || continue
   eval_args=()
+  dir="$WORK/$suite"
+  mkdir -p "$dir"
   for scenario in $glob; do
     name=$(basename "$scenario" .yaml)
     echo "accuracy: $suite: $name" >&2
-    "$LINTEL" sim "$scenario" --out "$WORK/$name" --seed "$SEED" --quiet >/dev/null
-    "$LINTEL" run "$pipeline" --input "$WORK/$name" --output "$WORK/$name.jsonl" --quiet
-    eval_args+=(--gt "$WORK/$name" --pred "$WORK/$name.jsonl")
+    "$LINTEL" sim "$scenario" --out "$dir/$name" --seed "$SEED" --quiet >/dev/null
+    # shellcheck disable=SC2086  # the pipeline field holds the pipeline and its options
+    "$LINTEL" run $pipeline --input "$dir/$name" --output "$dir/$name.jsonl" --quiet
+    eval_args+=(--gt "$dir/$name" --pred "$dir/$name.jsonl")
   done
   "$LINTEL" eval "${eval_args[@]}" --metrics "$metrics" --report "$WORK/report_$suite" >"$WORK/$suite.md"
-  sections+=("$suite|$title")
+  sections+=("$suite|$pipeline|$title")
 done
 
 # docs/accuracy.md keeps one section per suite; a run of some suites replaces only theirs.
@@ -61,12 +64,14 @@ text = doc.read_text() if doc.exists() else header
 if not text.startswith("# Accuracy"):
     text = header
 for arg in sys.argv[2:]:
-    suite, title = arg.split("|", 1)
+    suite, pipeline, title = arg.split("|", 2)
+    runs = {suite: pipeline}
     body = (work / f"{suite}.md").read_text()
     body = body.replace("# lintel eval\n\n", "", 1)
     body = re.sub(r"^## ", "### ", body, flags=re.M)
-    body = body.replace(str(work) + "/", "")
-    section = f"<!-- suite {suite} -->\n## {title}\n\nCommand: `bash scripts/accuracy.sh {suite}`\n\n{body.strip()}\n<!-- end {suite} -->\n"
+    body = body.replace(str(work / suite) + "/", "")
+    pipeline = runs[suite]
+    section = f"<!-- suite {suite} -->\n## {title}\n\nCommand: `bash scripts/accuracy.sh {suite}` (pipeline: `{pipeline}`)\n\n{body.strip()}\n<!-- end {suite} -->\n"
     pattern = re.compile(rf"<!-- suite {suite} -->.*?<!-- end {suite} -->\n", re.S)
     if pattern.search(text):
         text = pattern.sub(lambda m: section, text)
