@@ -35,6 +35,11 @@ if(LINTEL_SANITIZE)
                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(${LINTEL_SANITIZE_FLAGS})
   add_link_options(${LINTEL_SANITIZE_FLAGS})
+  # Eigen stops trusting malloc's alignment under ASan (Memory.h checks __SANITIZE_ADDRESS__)
+  # and switches to its own aligned malloc/free; Debian's PCL, built without ASan, allocates
+  # with plain malloc, so an Eigen vector PCL creates and we free would be freed the wrong way.
+  # Keep the same allocator on both sides of the library boundary.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
