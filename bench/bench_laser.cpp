@@ -115,12 +115,12 @@ void check_equal(const std::vector<DoorCandidate>& a, const std::vector<DoorCand
   }
 }
 
-void BM_LaserLintel(benchmark::State& state) {
-  const Input& in = input();
-  check_equal(lintel_doors(in.scan), pcl_doors(in));
+// Door + handle with the given door finder; the handle step is the same for both chains.
+template <class FindDoors>
+void run_doors_and_handles(benchmark::State& state, const Input& in, FindDoors find_doors) {
   std::size_t doors = 0, handles = 0;
   for (auto _ : state) {
-    const auto found = lintel_doors(in.scan);
+    const auto found = find_doors();
     const auto h = handles_of(in.scan, found);
     doors = found.size();
     handles = h.size();
@@ -131,19 +131,15 @@ void BM_LaserLintel(benchmark::State& state) {
   state.counters["handles"] = static_cast<double>(handles);
 }
 
+void BM_LaserLintel(benchmark::State& state) {
+  const Input& in = input();
+  check_equal(lintel_doors(in.scan), pcl_doors(in));
+  run_doors_and_handles(state, in, [&] { return lintel_doors(in.scan); });
+}
+
 void BM_LaserPclBaseline(benchmark::State& state) {
   const Input& in = input();
-  std::size_t doors = 0, handles = 0;
-  for (auto _ : state) {
-    const auto found = pcl_doors(in);
-    const auto h = handles_of(in.scan, found);
-    doors = found.size();
-    handles = h.size();
-    benchmark::DoNotOptimize(h.data());
-  }
-  state.counters["points"] = static_cast<double>(in.scan.points.size());
-  state.counters["doors"] = static_cast<double>(doors);
-  state.counters["handles"] = static_cast<double>(handles);
+  run_doors_and_handles(state, in, [&] { return pcl_doors(in); });
 }
 
 // lintel's stages one by one, to see where the time goes.
