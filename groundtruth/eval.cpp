@@ -258,6 +258,24 @@ RunScore score_run(const fs::path& folder, const Predictions& predictions,
   return score;
 }
 
+// The doorway and door sections (JSON, Markdown, plots); `doors_truth` lists the doors the
+// per-door tables are written for.
+void add_3d_sections(const std::optional<DoorwayResult>& doorways,
+                     const std::optional<DoorResult>& doors, const GroundTruth& doors_truth,
+                     const EvalOptions& options, EvalResult& result, std::string& markdown,
+                     std::vector<NamedPlot>& plots) {
+  if (doorways) {
+    result.json["doorways"] = doorways_json(*doorways, options);
+    markdown += doorways_markdown(*doorways, options);
+    add_doorway_plots(*doorways, options, plots);
+  }
+  if (doors) {
+    result.json["doors"] = doors_json(*doors, doors_truth, options);
+    markdown += doors_markdown(*doors, doors_truth, options);
+    add_door_plots(*doors, plots);
+  }
+}
+
 void finish(EvalResult& result, std::string markdown, const std::vector<NamedPlot>& plots,
             const EvalOptions& options) {
   if (!result.warnings.empty()) {
@@ -325,16 +343,7 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
   for (const EvalRun& run : runs) markdown += "- `" + run.gt + "` ← `" + run.pred + "`\n";
   markdown += "\n";
   std::vector<NamedPlot> plots;
-  if (doorways) {
-    result.json["doorways"] = doorways_json(*doorways, options);
-    markdown += doorways_markdown(*doorways, options);
-    add_doorway_plots(*doorways, options, plots);
-  }
-  if (doors) {
-    result.json["doors"] = doors_json(*doors, all_doors, options);
-    markdown += doors_markdown(*doors, all_doors, options);
-    add_door_plots(*doors, plots);
-  }
+  add_3d_sections(doorways, doors, all_doors, options, result, markdown, plots);
   finish(result, markdown, plots, options);
   return result;
 }
@@ -374,16 +383,7 @@ EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const Ev
                              {"results", predictions.frames.size()},
                              {"failed", failed}};
     result.json["scenario"] = score.gt.scenario;
-    if (score.doorways) {
-      result.json["doorways"] = doorways_json(*score.doorways, options);
-      markdown += doorways_markdown(*score.doorways, options);
-      add_doorway_plots(*score.doorways, options, plots);
-    }
-    if (score.doors) {
-      result.json["doors"] = doors_json(*score.doors, score.gt, options);
-      markdown += doors_markdown(*score.doors, score.gt, options);
-      add_door_plots(*score.doors, plots);
-    }
+    add_3d_sections(score.doorways, score.doors, score.gt, options, result, markdown, plots);
     if (has_labels && options.wants("boxes")) {
       score_boxes(read_dataset_labels(folder), predictions, options, true, result, markdown);
     } else if (options.wants("boxes")) {
