@@ -48,7 +48,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io filters search kdtree octree features sample_consensus segmentation surface)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(apriltag REQUIRED)
 
 if(LINTEL_BUILD_TESTS)

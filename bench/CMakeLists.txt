@@ -7,8 +7,8 @@ target_compile_definitions(bench_sim PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE
 target_link_libraries(bench_sim PRIVATE lintel_sim lintel_warnings benchmark::benchmark TBB::tbb)
 set_target_properties(bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# Point-cloud method benchmarks against straightforward PCL baselines (same process).
-foreach(name bench_laser bench_doorway bench_cloud)
+# Method benchmarks against straightforward PCL/OpenCV baselines (same process).
+foreach(name bench_laser bench_doorway bench_cloud bench_image bench_stereo)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake)
   endif()

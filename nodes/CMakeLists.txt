@@ -4,6 +4,7 @@
 # Each family lists its sources in <family>/sources.cmake (appending to LINTEL_NODE_SOURCES).
 set(LINTEL_NODE_SOURCES
   common/types.cpp
+  common/image_types.cpp
   register_all.cpp
   io/dataset.cpp
   io/pcd_load.cpp
@@ -16,11 +17,15 @@ set(LINTEL_NODE_SOURCES
 include(cloud/sources.cmake)
 include(laser/sources.cmake)
 include(doorway/sources.cmake)
+include(image/sources.cmake)
+include(stereo/sources.cmake)
 add_library(lintel_nodes ${LINTEL_NODE_SOURCES})
 target_include_directories(lintel_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 # PCL's include dirs are SYSTEM so its own warnings do not drown ours.
 target_include_directories(lintel_nodes SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+# OpenCV is public: image port types (nodes/common/image_types.hpp) hold cv::Mat.
+target_include_directories(lintel_nodes SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(lintel_nodes PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(lintel_nodes
-  PUBLIC lintel_graph Eigen3::Eigen
+  PUBLIC lintel_graph Eigen3::Eigen ${OpenCV_LIBS}
   PRIVATE ${PCL_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json yaml-cpp lintel_warnings)

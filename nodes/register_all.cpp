@@ -8,6 +8,8 @@ void register_all(graph::Registry& registry) {
   register_cloud(registry);
   register_laser(registry);
   register_doorway(registry);
+  register_image(registry);
+  register_stereo(registry);
 }
 
 }  // namespace lintel

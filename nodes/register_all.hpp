@@ -9,6 +9,8 @@ void register_io(graph::Registry& registry);       // nodes/io/register.cpp
 void register_cloud(graph::Registry& registry);    // nodes/cloud/register.cpp
 void register_laser(graph::Registry& registry);    // nodes/laser/register.cpp
 void register_doorway(graph::Registry& registry);  // nodes/doorway/register.cpp
+void register_image(graph::Registry& registry);    // nodes/image/register.cpp
+void register_stereo(graph::Registry& registry);   // nodes/stereo/register.cpp
 
 // Every family, plus the framework's probe nodes.
 void register_all(graph::Registry& registry);

@@ -1,0 +1,74 @@
+// Image-side data that travels between lintel nodes (image/, stereo/, io image sources and the
+// overlay sink), and their port-type tags. Images are OpenCV matrices; geometry is Eigen.
+//
+// Pixel convention: OpenCV's, pixel centres at integer coordinates, x right, y down. Camera
+// optical frame: z forward, x right, y down (docs/formats.md).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <vector>
+
+#include "graph/types.hpp"
+
+namespace lintel {
+
+// One image: 8-bit BGR (CV_8UC3) or 8-bit grey (CV_8UC1) unless a node documents otherwise.
+// Sources never hand out a shared buffer twice: nodes may rely on `mat` not changing.
+struct Image {
+  cv::Mat mat;
+};
+
+// A pinhole camera: intrinsics in pixels, image size, OpenCV distortion (k1 k2 p1 p2 [k3 ...],
+// empty = none) and where the camera sits on the robot. `known` is false for a bare photo,
+// whose intrinsics nobody gave (2D-only nodes work without them; 3D nodes refuse it).
+struct Camera {
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  int width = 0, height = 0;
+  std::vector<double> distortion;
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+  bool known = false;
+};
+
+// A rectified stereo rig: the left camera (its intrinsics hold for both images after
+// rectification) and the baseline, the right camera sitting at +baseline along the left's x.
+struct StereoCamera {
+  Camera left;
+  double baseline = 0;  // m, > 0
+};
+
+// A 2D line segment in pixels. For near-vertical segments `a` is the upper end (smaller y).
+struct Segment2D {
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+
+  double length() const { return (b - a).norm(); }
+};
+using Segments2D = std::vector<Segment2D>;
+
+// A door candidate in the image (DRC poster, 2D stage): two near-vertical edges, left and
+// right in the image, and the horizontal edge joining their tops when one was found.
+struct DoorCandidate2D {
+  Segment2D left, right;
+  std::optional<Segment2D> top;
+  double score = 0;  // node-documented scale, higher is better
+};
+using DoorCandidates2D = std::vector<DoorCandidate2D>;
+
+// A disparity map of the left image: CV_32F pixels, `disparity <= 0` or NaN = no match.
+// `points` (optional, CV_32FC3 of the same size, left optical frame, metres, NaN = none) is
+// filled by nodes that reproject.
+struct Disparity {
+  cv::Mat disparity;
+  cv::Mat points;
+};
+
+}  // namespace lintel
+
+LINTEL_DECLARE_PORT_TYPE(lintel::Image);
+LINTEL_DECLARE_PORT_TYPE(lintel::Camera);
+LINTEL_DECLARE_PORT_TYPE(lintel::StereoCamera);
+LINTEL_DECLARE_PORT_TYPE(lintel::Segments2D);
+LINTEL_DECLARE_PORT_TYPE(lintel::DoorCandidates2D);
+LINTEL_DECLARE_PORT_TYPE(lintel::Disparity);
