@@ -13,6 +13,9 @@ set(LINTEL_NODE_SOURCES
   io/dataset_source.cpp
   io/jsonl_writer.cpp
   io/jsonl_sink.cpp
+  io/image_frames.cpp
+  io/image_source.cpp
+  io/stereo_source.cpp
   io/register.cpp)
 include(cloud/sources.cmake)
 include(laser/sources.cmake)
