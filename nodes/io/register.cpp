@@ -8,6 +8,7 @@ graph::NodeSpec dataset_source_spec();  // dataset_source.cpp
 graph::NodeSpec jsonl_sink_spec();      // jsonl_sink.cpp
 graph::NodeSpec image_source_spec();    // image_source.cpp
 graph::NodeSpec stereo_source_spec();   // stereo_source.cpp
+graph::NodeSpec overlay_sink_spec();    // overlay_sink.cpp
 }  // namespace io
 
 void register_io(graph::Registry& registry) {
@@ -16,6 +17,7 @@ void register_io(graph::Registry& registry) {
   registry.add(io::jsonl_sink_spec());
   registry.add(io::image_source_spec());
   registry.add(io::stereo_source_spec());
+  registry.add(io::overlay_sink_spec());
 }
 
 }  // namespace lintel

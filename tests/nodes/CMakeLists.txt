@@ -5,6 +5,8 @@ add_executable(lintel_node_tests
   test_pcd_source.cpp
   test_jsonl_sink.cpp
   test_image_sources.cpp
+  test_overlay_sink.cpp
+  test_handle_grow.cpp
   test_cloud_nodes.cpp
   test_cloud_sac.cpp
   test_cloud_normals.cpp
