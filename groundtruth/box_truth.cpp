@@ -187,8 +187,12 @@ BoxTruth read_dataset_labels(const fs::path& dataset_folder) {
   read_classes(truth, fs::is_regular_file(labels / "classes.txt")
                           ? std::optional<fs::path>(labels / "classes.txt")
                           : std::nullopt);
+  // The labelled camera: color, else the left image of a stereo pair (what lintel sim labels).
+  const bool has_color = std::any_of(dataset.frames.begin(), dataset.frames.end(),
+                                     [](const io::DatasetFrame& f) { return !f.file("color").empty(); });
+  const std::string camera = has_color ? "color" : "left";
   for (const io::DatasetFrame& frame : dataset.frames) {
-    const std::string& color = frame.file("color");
+    const std::string& color = frame.file(camera);
     if (color.empty()) continue;
     LabeledImage entry;
     entry.key = fs::path(color).lexically_normal().generic_string();
@@ -202,7 +206,7 @@ BoxTruth read_dataset_labels(const fs::path& dataset_folder) {
     truth.images.push_back(std::move(entry));
   }
   if (truth.images.empty())
-    throw EvalError((dataset_folder / "frames.csv").string() + ": lists no color images to score boxes on");
+    throw EvalError((dataset_folder / "frames.csv").string() + ": lists no color (or left) images to score boxes on");
   index_images(truth, dataset_folder);
   return truth;
 }

@@ -3,7 +3,8 @@
 // layouts the project meets:
 //   flat        folder/a.jpg + folder/a.txt (+ folder/classes.txt)
 //   DoorDetect  root/images/a.jpg + root/labels/a.txt + root/classes.txt (gt = root or root/images)
-//   dataset     frames.csv color files + labels/<stem>.txt + labels/classes.txt (convert_image_folder)
+//   dataset     frames.csv color files (else left) + labels/<stem>.txt + labels/classes.txt
+//               (convert_image_folder, lintel sim)
 #pragma once
 
 #include <filesystem>

@@ -6,6 +6,7 @@ add_library(lintel_sim
   dataset_writer.cpp
   geometry.cpp
   groundtruth.cpp
+  image_labels.cpp
   output_folder.cpp
   scenario_yaml.cpp
   scene.cpp

@@ -175,4 +175,19 @@ ColorImage render_color(const World& world, const CameraSpec& spec,
   return image;
 }
 
+std::vector<int> render_object_ids(const World& world, const Pinhole& camera,
+                                   const Eigen::Isometry3d& T_scene_camera) {
+  const std::vector<Vector3d> rays = pixel_rays(camera);
+  std::vector<int> ids(rays.size(), -1);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size()),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i < range.end(); ++i) {
+                        const Hit hit = world.cast(
+                            Ray{T_scene_camera.translation(), T_scene_camera.linear() * rays[i]}, true);
+                        if (hit.found()) ids[i] = world.primitive(hit.primitive).object;
+                      }
+                    });
+  return ids;
+}
+
 }  // namespace lintel::sim

@@ -102,6 +102,11 @@ ColorImage render_color(const World& world, const CameraSpec& spec,
                         const std::vector<Eigen::Isometry3d>& poses, std::uint64_t seed,
                         int frame, std::uint64_t stream);
 
+// Object (Scene::object_names index, -1 = none) of the first surface each pixel's ray meets,
+// glass included as the colour image shows it; row-major. For image labels (2D boxes).
+std::vector<int> render_object_ids(const World& world, const Pinhole& camera,
+                                   const Eigen::Isometry3d& T_scene_camera);
+
 // Unit ray directions in the camera optical frame for every pixel, undistorting with the
 // OpenCV model (fixed-point iteration), row-major.
 std::vector<Eigen::Vector3d> pixel_rays(const Pinhole& camera);

@@ -10,6 +10,7 @@
 
 #include "sim/dataset_writer.hpp"
 #include "sim/groundtruth.hpp"
+#include "sim/image_labels.hpp"
 #include "sim/output_folder.hpp"
 #include "sim/rng.hpp"
 #include "sim/scenario.hpp"
@@ -140,6 +141,10 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
   OutputFolder out(out_dir);
   const std::vector<SensorEntry> entries = sensor_entries(s);
   for (const SensorEntry& e : entries) out.make_folder(e.name);
+  if (s.color || s.stereo) {
+    out.make_folder("labels");
+    out.write_text("labels/classes.txt", kLabelClasses);
+  }
 
   std::vector<Isometry3d> T_scene_base;
   for (int k = 0; k < frames; ++k) T_scene_base.push_back(base_pose(s.trajectory, k, frames));
@@ -207,6 +212,16 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
       write_color_png(out.partial() / files["right"],
                       render_color(world, *s.stereo, exposure_poses(s, *s.stereo, "stereo", right, k, frames),
                                    options.seed, k, kRightStream));
+    }
+    // 2D labels for the colour camera, else the left stereo camera (docs/sim.md).
+    if (const CameraSpec* labelled = s.color ? &*s.color : (s.stereo ? &*s.stereo : nullptr)) {
+      const char* sensor = s.color ? "color" : "stereo";
+      const Isometry3d T_scene_camera =
+          exposure_poses(s, *labelled, sensor, labelled->mount, k, frames).back();
+      const std::string image = files[s.color ? "color" : "left"];
+      out.write_text("labels/" + fs::path(image).stem().string() + ".txt",
+                     yolo_labels(scene, render_object_ids(world, labelled->camera, T_scene_camera),
+                                 labelled->camera.width, labelled->camera.height));
     }
     const Isometry3d T_scene_main = base * in_base(s, s.main_sensor, main_mount(s), k, frames);
     for (const DoorTruth& d : scene.doors)

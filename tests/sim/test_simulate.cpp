@@ -275,3 +275,56 @@ TEST(SimScenarios, TableOneGridExpandsToFifteenFramesPerCell) {
 
 }  // namespace
 }  // namespace lintel::sim
+
+namespace lintel::sim {
+namespace {
+
+// Camera frames get YOLO labels from the rendered object ids: stereo_close_range, frame 0, the
+// leaf 2.02 m ahead of the left camera. Its box must be the projection of the leaf's corners
+// (fx 400: 1 px is 5 mm at 2 m; the casing hides up to 1 px of the leaf's edges), and the
+// handle box must hold the projected grasp point.
+TEST(SimDataset, CameraFramesAreLabelledWithDoorAndHandleBoxes) {
+  TempDir dir;
+  SimOptions options;
+  options.frames = 1;
+  const fs::path out = dir.path() / "stereo";
+  simulate(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/stereo_close_range.yaml", out.string(),
+           options);
+  EXPECT_EQ(bytes(out / "labels" / "classes.txt"), "door\nhandle\n");
+  std::ifstream labels(out / "labels" / "000000.txt");
+  int door_class = -1, handle_class = -1;
+  double door[4], handle[4];
+  labels >> door_class >> door[0] >> door[1] >> door[2] >> door[3];
+  labels >> handle_class >> handle[0] >> handle[1] >> handle[2] >> handle[3];
+  ASSERT_EQ(door_class, 0);
+  ASSERT_EQ(handle_class, 1);
+
+  std::ifstream in(out / "groundtruth.json");
+  const auto gt = nlohmann::json::parse(in);
+  const Eigen::Isometry3d T_world_left = pose_of(gt["frames"][0]["sensors"]["left"]["T_world_sensor"]);
+  auto project = [&](const nlohmann::json& p) {
+    const Eigen::Vector3d c = T_world_left.inverse() *
+                              Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    return Eigen::Vector2d(400 * c.x() / c.z() + 319.5 + 0.5, 400 * c.y() / c.z() + 239.5 + 0.5);
+  };
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (const auto& corner : gt["doors"][0]["corners"]) {
+    const Eigen::Vector2d p = project(corner);
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y());
+    y1 = std::max(y1, p.y());
+  }
+  EXPECT_NEAR((door[0] - door[2] / 2) * 640, x0, 2.0);
+  EXPECT_NEAR((door[0] + door[2] / 2) * 640, x1, 2.0);
+  EXPECT_NEAR((door[1] - door[3] / 2) * 480, y0, 2.0);
+  EXPECT_NEAR(std::min(480.0, (door[1] + door[3] / 2) * 480), std::min(480.0, y1), 2.0);
+  const Eigen::Vector2d grasp = project(gt["doors"][0]["handle"]["position"]);
+  EXPECT_GT(grasp.x(), (handle[0] - handle[2] / 2) * 640);
+  EXPECT_LT(grasp.x(), (handle[0] + handle[2] / 2) * 640);
+  EXPECT_GT(grasp.y(), (handle[1] - handle[3] / 2) * 480);
+  EXPECT_LT(grasp.y(), (handle[1] + handle[3] / 2) * 480);
+}
+
+}  // namespace
+}  // namespace lintel::sim
