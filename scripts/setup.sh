@@ -9,7 +9,7 @@ packages=(
   cmake g++ make ccache pkg-config
   libeigen3-dev libtbb-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libpcl-dev
-  libopencv-dev libapriltag-dev
+  libopencv-dev libapriltag-dev libceres-dev
   libgtest-dev libbenchmark-dev
 )
 missing=()
