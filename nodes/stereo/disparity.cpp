@@ -14,7 +14,8 @@
 // Params:  num_disparities 96 (px at the matching resolution, multiple of 16), block_size 5,
 //          p1 0 / p2 0 (0 = 8·c·b² / 32·c·b²), uniqueness 10 %, speckle_window 100 px,
 //          speckle_range 2 px, disp12_max_diff 1, pre_filter_cap 31, mode sgbm_3way,
-//          downscale 2, max_depth_m 8
+//          downscale 2, max_depth_m 8, pad_left true (match the left border too: SGBM alone
+//          leaves the first num_disparities columns empty, where a near door's left edge is)
 // Example:
 //   - id: disparity
 //     type: stereo.disparity
@@ -77,7 +78,8 @@ class DisparityNode final : public graph::Node {
         pre_filter_cap_(static_cast<int>(params.get_int("pre_filter_cap"))),
         mode_(sgbm_mode(params.get_string("mode"))),
         downscale_(static_cast<int>(params.get_int("downscale"))),
-        max_depth_m_(params.get_double("max_depth_m")) {
+        max_depth_m_(params.get_double("max_depth_m")),
+        pad_left_(params.get_bool("pad_left")) {
     if (num_disparities_ % 16 != 0)
       throw graph::NodeError("num_disparities must be a multiple of 16, got " +
                              std::to_string(num_disparities_));
@@ -108,8 +110,20 @@ class DisparityNode final : public graph::Node {
     auto matcher = cv::StereoSGBM::create(0, num_disparities_, block_size_, p1, p2,
                                           disp12_max_diff_, pre_filter_cap_, uniqueness_,
                                           speckle_window_, speckle_range_, mode_);
+    // SGBM leaves the first num_disparities columns unmatched (the search would leave the
+    // right image). Padding both images on the left lets those pixels match wherever their
+    // true match is inside the right image (d <= u), e.g. a near door's left edge.
+    const int pad = pad_left_ ? num_disparities_ : 0;
+    if (pad > 0) {
+      cv::Mat padded_left, padded_right;  // new buffers: small_* may alias the inputs
+      cv::copyMakeBorder(small_left, padded_left, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+      cv::copyMakeBorder(small_right, padded_right, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+      small_left = padded_left;
+      small_right = padded_right;
+    }
     cv::Mat fixed_point;  // CV_16S, disparity x 16, (minDisparity - 1) x 16 = no match
     matcher->compute(small_left, small_right, fixed_point);
+    if (pad > 0) fixed_point = fixed_point.colRange(pad, fixed_point.cols);
 
     Disparity out;
     cv::Mat small_disparity;
@@ -142,6 +156,7 @@ class DisparityNode final : public graph::Node {
   int num_disparities_, block_size_, p1_, p2_, uniqueness_, speckle_window_, speckle_range_,
       disp12_max_diff_, pre_filter_cap_, mode_, downscale_;
   double max_depth_m_;
+  bool pad_left_;
 };
 
 }  // namespace
@@ -178,6 +193,9 @@ graph::NodeSpec disparity_spec() {
                  "back to full resolution")
       .param_double("max_depth_m", 8.0, "m", 0.1, 1000,
                     "points farther than this (disparity below fx·b / max_depth) are NaN")
+      .param_bool("pad_left", true,
+                  "pad the pair on the left by num_disparities columns so the left image's first "
+                  "columns are matched too (OpenCV leaves them empty); costs that much more width")
       .example(kExample)
       .make<DisparityNode>();
 }

@@ -10,9 +10,13 @@
 // segment joining the edge tops when one is given and found, else max(edge tops,
 // nominal_height_m) (from 1 m in, a 62° vertical view does not see the top of a 2 m door);
 // overlapping pairs (leaf and casing edges of one door) are reduced to the best-scoring one,
-// narrower winning ties (the leaf inside its casing). Score = consistent diagonal fraction.
+// narrower winning ties (the leaf inside its casing). Score = consistent diagonal fraction x
+// mean edge coverage (the share of each edge's visible floor-to-top extent its 2D segments
+// cover) x, when the image is given, mean edge contrast (grey strips inside vs outside the
+// door, min(1, difference / contrast_ref)), so wood grain inside a leaf loses to its edges.
 // Inputs:  vertical    Segments2D    near-vertical image edges (a = upper end)
 //          horizontal  Segments2D    near-horizontal edges (optional; door tops)
+//          image       Image         the left image (optional; edge contrast in the score)
 //          disparity   Disparity     with points (stereo.disparity)
 //          stereo      StereoCamera  left camera (known intrinsics, T_base_camera)
 // Outputs: doors       Doors             base frame: corners (bottom-left, bottom-right,
@@ -29,6 +33,7 @@
 //              disparity: disparity.disparity, stereo: input.stereo}
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "graph/node.hpp"
 #include "nodes/common/results.hpp"
@@ -40,6 +45,7 @@ namespace {
 
 constexpr graph::Input<Segments2D> kVertical{"vertical", "near-vertical image edges"};
 constexpr graph::Input<Segments2D> kHorizontal{"horizontal", "near-horizontal edges (door tops)"};
+constexpr graph::Input<Image> kImage{"image", "the left image (optional: edge contrast in the score)"};
 constexpr graph::Input<Disparity> kDisparity{"disparity", "disparity with 3D points"};
 constexpr graph::Input<StereoCamera> kStereo{"stereo", "rectified rig (left camera pose and intrinsics)"};
 constexpr graph::Output<Doors> kDoors{"doors", "doors in the base frame"};
@@ -59,6 +65,7 @@ struct Edge {
   Line3D line;
   Segment2D segment;  // union of the merged 2D segments
   double mean_u = 0;
+  double observed_px = 0;  // summed vertical extent of the merged 2D segments
 };
 
 struct Candidate {
@@ -98,7 +105,9 @@ class DoorLines final : public graph::Node {
         diagonal_tolerance_m_(p.get_double("diagonal_tolerance_m")),
         min_diagonal_fraction_(p.get_double("min_diagonal_fraction")),
         nominal_height_m_(p.get_double("nominal_height_m")),
-        top_max_gap_px_(p.get_double("top_max_gap_px")) {
+        top_max_gap_px_(p.get_double("top_max_gap_px")),
+        contrast_strip_px_(static_cast<int>(p.get_int("contrast_strip_px"))),
+        contrast_ref_(p.get_double("contrast_ref")) {
     if (min_width_m_ > max_width_m_)
       throw graph::NodeError("min_width_m (" + std::to_string(min_width_m_) +
                              ") must not exceed max_width_m (" + std::to_string(max_width_m_) + ")");
@@ -108,12 +117,21 @@ class DoorLines final : public graph::Node {
     const auto vertical = ctx.get(kVertical);
     const auto horizontal = ctx.get(kHorizontal);
     const auto disparity = ctx.get(kDisparity);
+    const auto image = ctx.get(kImage);
     const auto rig = ctx.get(kStereo);
     const cv::Mat& points = disparity->points;
     if (points.empty() || points.type() != CV_32FC3)
       throw graph::NodeError(
           "disparity has no 3D points (CV_32FC3); feed it from stereo.disparity, which reprojects");
     check_rig(*rig, points.cols, points.rows);
+    cv::Mat grey;
+    if (image && !image->mat.empty()) {
+      if (image->mat.size() != points.size())
+        throw graph::NodeError("image and disparity differ in size; feed the left image");
+      grey = image->mat;
+      if (grey.channels() == 3) cv::cvtColor(image->mat, grey, cv::COLOR_BGR2GRAY);
+      if (grey.type() != CV_8UC1) throw graph::NodeError("image must be 8-bit grey or BGR");
+    }
 
     const std::vector<Edge> edges = edge_lines(*vertical, points, rig->left);
     std::vector<Candidate> candidates;
@@ -121,7 +139,7 @@ class DoorLines final : public graph::Node {
       for (std::size_t j = i + 1; j < edges.size(); ++j) {
         const bool i_left = edges[i].mean_u < edges[j].mean_u;
         auto candidate = pair(i_left ? edges[i] : edges[j], i_left ? edges[j] : edges[i],
-                              horizontal.get(), points, rig->left);
+                              horizontal.get(), points, grey, rig->left);
         if (candidate) candidates.push_back(std::move(*candidate));
       }
     Doors doors;
@@ -165,22 +183,24 @@ class DoorLines final : public graph::Node {
     for (std::size_t m = 0; m < merged.size(); ++m) {
       std::vector<int> segment_ids;
       Segments2D oriented;
-      double u_sum = 0;
+      double u_sum = 0, observed_px = 0;
       for (int line_index : members[m]) {
         Segment2D s = segments[segment_of_line[line_index]];
         if (s.a.y() > s.b.y()) std::swap(s.a, s.b);
         u_sum += 0.5 * (s.a.x() + s.b.x());
+        observed_px += s.b.y() - s.a.y();
         segment_ids.push_back(static_cast<int>(oriented.size()));
         oriented.push_back(s);
       }
       edges.push_back({std::move(merged[m]), union_segment(oriented, segment_ids),
-                       u_sum / static_cast<double>(members[m].size())});
+                       u_sum / static_cast<double>(members[m].size()), observed_px});
     }
     return edges;
   }
 
   std::optional<Candidate> pair(const Edge& left, const Edge& right, const Segments2D* horizontal,
-                                const cv::Mat& points, const Camera& camera) const {
+                                const cv::Mat& points, const cv::Mat& grey,
+                                const Camera& camera) const {
     const double low = std::max(left.line.bottom().z(), right.line.bottom().z());
     const double high = std::min(left.line.top().z(), right.line.top().z());
     if (high - low < min_overlap_m_) return std::nullopt;
@@ -225,11 +245,53 @@ class DoorLines final : public graph::Node {
     if (door.normal.dot(camera.T_base_camera.translation() - door.center) < 0) door.normal = -door.normal;
     door.width = width;
     door.height = height;
-    door.score = diagonals.fraction();
+    door.score = diagonals.fraction() *
+                 0.5 * (coverage(left, height, camera) + coverage(right, height, camera));
+    if (!grey.empty())
+      door.score *= 0.5 * (boundary(left.segment, grey, +1) + boundary(right.segment, grey, -1));
     c.box.score = door.score;
     c.u_min = std::min({left.segment.a.x(), left.segment.b.x()});
     c.u_max = std::max({right.segment.a.x(), right.segment.b.x()});
     return c;
+  }
+
+  // Share of the door edge's visible image extent (floor to top, clipped to the image rows)
+  // that the 2D segments cover: a door edge runs the whole height, wood grain or a panel
+  // moulding inside the leaf does not.
+  static double coverage(const Edge& edge, double height, const Camera& camera) {
+    const Eigen::Isometry3d T_camera_base = camera.T_base_camera.inverse();
+    const auto bottom = project(camera, T_camera_base * edge.line.at_height(0));
+    const auto top = project(camera, T_camera_base * edge.line.at_height(height));
+    if (!bottom || !top) return 1.0;
+    const double last_row = camera.height - 1.0;
+    const double expected = std::abs(std::clamp(bottom->y(), 0.0, last_row) - std::clamp(top->y(), 0.0, last_row));
+    return expected < 1 ? 1.0 : std::min(1.0, edge.observed_px / expected);
+  }
+
+  // Whether the edge bounds the leaf in the image: the mean grey level of a strip just inside
+  // (towards the door's centre, `inward` = +1 for the left edge) against one just outside,
+  // min(1, |difference| / contrast_ref). A leaf edge against its casing or wall scores 1; a
+  // wood-grain or moulding line inside the leaf has the same surface on both sides.
+  double boundary(const Segment2D& segment, const cv::Mat& grey, int inward) const {
+    double inside = 0, outside = 0;
+    int count = 0;
+    const int steps = std::max(1, static_cast<int>(segment.length() / 2));
+    for (int k = 0; k <= steps; ++k) {
+      const Eigen::Vector2d p = segment.a + (segment.b - segment.a) * (static_cast<double>(k) / steps);
+      const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
+      if (v < 0 || v >= grey.rows) continue;
+      const int near = 3, far = 3 + contrast_strip_px_;
+      if (u - far < 0 || u + far >= grey.cols) continue;
+      const auto* row = grey.ptr<std::uint8_t>(v);
+      for (int o = near; o < far; ++o) {
+        inside += row[u + inward * o];
+        outside += row[u - inward * o];
+      }
+      ++count;
+    }
+    if (count == 0) return 1.0;  // strips leave the image: no evidence against the edge
+    const double difference = std::abs(inside - outside) / (count * contrast_strip_px_);
+    return std::min(1.0, difference / contrast_ref_);
   }
 
   // A horizontal segment joining the upper ends of both edges (poster, section A: doors have
@@ -286,6 +348,8 @@ class DoorLines final : public graph::Node {
   double min_width_m_, max_width_m_, tolerance_m_, min_overlap_m_;
   int diagonal_samples_;
   double diagonal_tolerance_m_, min_diagonal_fraction_, nominal_height_m_, top_max_gap_px_;
+  int contrast_strip_px_;
+  double contrast_ref_;
 };
 
 }  // namespace
@@ -295,6 +359,7 @@ graph::NodeSpec door_lines_spec() {
                             "Vertical image edges + stereo points -> 3D door edge pairs (DRC poster B, C).")
       .input(kVertical)
       .input(kHorizontal, /*optional=*/true)
+      .input(kImage, /*optional=*/true)
       .input(kDisparity)
       .input(kStereo)
       .output(kDoors)
@@ -313,7 +378,7 @@ graph::NodeSpec door_lines_spec() {
       .param_double("max_tilt_deg", 15, "deg", 0, 90, "largest angle between a 3D edge and the vertical")
       .param_double("min_edge_length_m", 0.3, "m", 0, 10, "shortest 3D edge (extent of its inliers)")
       .param_double("merge_angle_deg", 5, "deg", 0, 90, "collinear merge: largest angle between lines")
-      .param_double("merge_distance_m", 0.04, "m", 0, 1,
+      .param_double("merge_distance_m", 0.03, "m", 0, 1,
                     "collinear merge: largest horizontal distance between the lines")
       .param_double("min_width_m", 0.8, "m", 0.1, 5, "narrowest door (before the tolerance)")
       .param_double("max_width_m", 1.0, "m", 0.1, 5, "widest door (before the tolerance)")
@@ -329,6 +394,10 @@ graph::NodeSpec door_lines_spec() {
                     "door height used when its top edge is not seen (lower bound: the edges' top)")
       .param_double("top_max_gap_px", 20, "px", 0, 500,
                     "a horizontal segment is the door top when it passes this close to both edge tops")
+      .param_int("contrast_strip_px", 8, "px", 1, 100,
+                 "width of the grey strips compared inside and outside an edge (with `image`)")
+      .param_double("contrast_ref", 20, "grey levels", 1, 255,
+                    "strip mean difference at which an edge counts fully as the leaf's boundary")
       .example(kExample)
       .make<DoorLines>();
 }

@@ -155,47 +155,36 @@ double horizontal_distance(const Line3D& a, const Line3D& b, double z) {
 
 std::vector<Line3D> merge_collinear(const std::vector<Line3D>& lines, double max_angle_rad,
                                     double max_distance_m, std::vector<std::vector<int>>* members) {
-  // Union-find over pairs that agree; lines are few (tens), so all pairs are compared.
-  const int n = static_cast<int>(lines.size());
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
+  // Greedy, best supported first: a line joins the first group whose refitted line it agrees
+  // with, and the group is refitted. Comparing with the group's line (not with any member)
+  // keeps a chain of near neighbours (leaf edge, gap, casing edge) from collapsing into one.
+  std::vector<int> order(lines.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return lines[a].support.size() > lines[b].support.size();
+  });
+  auto agree = [&](const Line3D& a, const Line3D& b) {
+    const double cos_angle = std::abs(a.direction.dot(b.direction));
+    if (std::acos(std::clamp(cos_angle, 0.0, 1.0)) > max_angle_rad) return false;
+    const double z = 0.5 * (0.5 * (a.bottom().z() + a.top().z()) + 0.5 * (b.bottom().z() + b.top().z()));
+    return horizontal_distance(a, b, z) <= max_distance_m;
   };
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const double cos_angle = std::abs(lines[i].direction.dot(lines[j].direction));
-      if (std::acos(std::clamp(cos_angle, 0.0, 1.0)) > max_angle_rad) continue;
-      const double z = 0.5 * (0.5 * (lines[i].bottom().z() + lines[i].top().z()) +
-                              0.5 * (lines[j].bottom().z() + lines[j].top().z()));
-      if (horizontal_distance(lines[i], lines[j], z) > max_distance_m) continue;
-      parent[root(i)] = root(j);
-    }
-  std::vector<int> group_of(n, -1);
-  std::vector<std::vector<int>> groups;
-  for (int i = 0; i < n; ++i) {
-    const int r = root(i);
-    if (group_of[r] < 0) {
-      group_of[r] = static_cast<int>(groups.size());
-      groups.emplace_back();
-    }
-    groups[group_of[r]].push_back(i);
-  }
   std::vector<Line3D> merged;
-  for (const auto& group : groups) {
-    if (group.size() == 1) {
-      merged.push_back(lines[group[0]]);
+  std::vector<std::vector<int>> groups;
+  for (int i : order) {
+    std::size_t g = 0;
+    while (g < merged.size() && !agree(merged[g], lines[i])) ++g;
+    if (g == merged.size()) {
+      merged.push_back(lines[i]);
+      groups.push_back({i});
       continue;
     }
-    std::vector<Eigen::Vector3d> pooled;
-    int samples = 0;
-    for (int i : group) {
-      pooled.insert(pooled.end(), lines[i].support.begin(), lines[i].support.end());
-      samples += lines[i].samples;
-    }
-    merged.push_back(fit_line_least_squares(std::move(pooled), samples));
+    std::vector<Eigen::Vector3d> pooled = merged[g].support;
+    pooled.insert(pooled.end(), lines[i].support.begin(), lines[i].support.end());
+    merged[g] = fit_line_least_squares(std::move(pooled), merged[g].samples + lines[i].samples);
+    groups[g].push_back(i);
   }
+  for (auto& group : groups) std::sort(group.begin(), group.end());
   if (members) *members = std::move(groups);
   return merged;
 }

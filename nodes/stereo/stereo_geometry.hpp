@@ -72,9 +72,10 @@ double horizontal_distance(const Line3D& a, const Line3D& b, double z);
 
 // Merges lines that are the same physical edge seen in pieces (poster: "club the door line
 // pairs that are the same ... using the line coefficients"): direction within max_angle_rad
-// and horizontal distance within max_distance_m at the height between them. Merged lines are
+// and horizontal distance within max_distance_m at the height between them, compared with the
+// group's refitted line (greedy, best-supported line first; no chaining). Merged lines are
 // refitted by least squares on the pooled support. `members[i]` lists the input indices that
-// went into output line i.
+// went into output line i (ascending); groups come in order of their best-supported line.
 std::vector<Line3D> merge_collinear(const std::vector<Line3D>& lines, double max_angle_rad,
                                     double max_distance_m, std::vector<std::vector<int>>* members);
 

@@ -52,11 +52,17 @@ TEST(StereoEdgeLines, CollinearPiecesOfOneEdgeMergeAndOthersStay) {
   const auto merged = merge_collinear(lines, 5 * 3.14159 / 180, 0.04, &members);
   ASSERT_EQ(merged.size(), 2u);
   ASSERT_EQ(members.size(), 2u);
-  EXPECT_EQ(members[0], (std::vector<int>{0, 1}));
-  EXPECT_EQ(members[1], (std::vector<int>{2}));
-  EXPECT_NEAR(merged[0].bottom().z(), 0.2, 0.02);
-  EXPECT_NEAR(merged[0].top().z(), 1.9, 0.02);
+  // Groups come best-supported first: the long far edge, then the two pieces.
+  EXPECT_EQ(members[0], (std::vector<int>{2}));
+  EXPECT_EQ(members[1], (std::vector<int>{0, 1}));
+  EXPECT_NEAR(merged[1].bottom().z(), 0.2, 0.02);
+  EXPECT_NEAR(merged[1].top().z(), 1.9, 0.02);
   EXPECT_NEAR(horizontal_distance(merged[0], merged[1], 1.0), 0.9, 0.01);
+
+  // No chaining: lines 2 cm apart each, 6 cm end to end, are not all one edge.
+  const std::vector<Line3D> chain{vertical_line(1.5, 0.45, 0.2, 1.9), vertical_line(1.5, 0.47, 0.2, 1.8),
+                                  vertical_line(1.5, 0.49, 0.2, 1.7), vertical_line(1.5, 0.51, 0.2, 1.6)};
+  EXPECT_GE(merge_collinear(chain, 5 * 3.14159 / 180, 0.025, nullptr).size(), 2u);
 }
 
 TEST(StereoEdgeLines, DiagonalsOfADoorExistAndOfAGapDoNot) {
