@@ -2,9 +2,22 @@
 #include "nodes/register_all.hpp"
 
 namespace lintel {
+namespace image {
+graph::NodeSpec equalize_spec();    // equalize.cpp
+graph::NodeSpec bilateral_spec();   // bilateral.cpp
+graph::NodeSpec canny_spec();       // canny.cpp
+graph::NodeSpec hough_lines_spec();  // hough_lines.cpp
+graph::NodeSpec door_pairs_spec();  // door_pairs.cpp
+graph::NodeSpec handle_grow_spec();  // handle_grow.cpp
+}  // namespace image
 
 void register_image(graph::Registry& registry) {
-  (void)registry;
+  registry.add(image::equalize_spec());
+  registry.add(image::bilateral_spec());
+  registry.add(image::canny_spec());
+  registry.add(image::hough_lines_spec());
+  registry.add(image::door_pairs_spec());
+  registry.add(image::handle_grow_spec());
 }
 
 }  // namespace lintel

@@ -1,2 +1,9 @@
 list(APPEND LINTEL_NODE_SOURCES
+  image/equalize.cpp
+  image/bilateral.cpp
+  image/canny.cpp
+  image/hough_lines.cpp
+  image/door_pairs.cpp
+  image/handle_region.cpp
+  image/handle_grow.cpp
   image/register.cpp)

@@ -1,0 +1,32 @@
+// Synthetic images with known answers for the image-family tests: a door drawn on a textured
+// wall above a floor, blank and noise images, and the shared node registry.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "graph/registry.hpp"
+#include "nodes/common/image_types.hpp"
+
+namespace lintel::image::testing {
+
+// Every node family (lintel::register_all), built once.
+const graph::Registry& registry();
+
+// The image as the shared, const packet data nodes receive.
+std::shared_ptr<const Image> share(cv::Mat mat);
+
+struct DoorScene {
+  cv::Mat bgr;   // CV_8UC3
+  cv::Rect2d door;  // the drawn leaf: x0, y0, width, height in pixels
+};
+
+// A width x height BGR image: a textured wall, a floor below 85 % of the height and a darker
+// door leaf standing on the floor, door.width = 0.22 x width, height = 0.62 x height,
+// left edge at `door_left_frac` x width. Grain (texture) and noise are seeded.
+DoorScene door_scene(int width, int height, double door_left_frac = 0.4, unsigned seed = 1);
+
+// Uniform grey, and grey with Gaussian noise of `sigma` levels.
+cv::Mat blank_image(int width, int height, int level = 128);
+cv::Mat noise_image(int width, int height, double sigma, unsigned seed = 1);
+
+}  // namespace lintel::image::testing
