@@ -7,7 +7,8 @@ add_executable(lintel_stereo_tests
   test_disparity.cpp
   test_edge_lines.cpp
   test_door_lines.cpp
-  test_vote.cpp)
+  test_vote.cpp
+  test_pipeline.cpp)
 target_compile_definitions(lintel_stereo_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        LINTEL_BINARY="$<TARGET_FILE:lintel>")
 add_dependencies(lintel_stereo_tests lintel)
