@@ -69,6 +69,46 @@ MetricSummary summarize_metric(const DoorResult& result, const std::string& door
   return s;
 }
 
+// Viewing-distance bands (sensor to leaf centre) of the per-distance table: the stereo
+// poster's working range 0.3-2 m split at 1 m, and beyond it up to 4 m.
+struct DistanceBand {
+  double from, to;
+  const char* name;
+};
+const std::vector<DistanceBand>& distance_bands() {
+  static const std::vector<DistanceBand> bands = {{0.0, 0.3, "< 0.3 m"},   {0.3, 1.0, "0.3-1 m"},
+                                                  {1.0, 2.0, "1-2 m"},     {2.0, 4.0, "2-4 m"},
+                                                  {4.0, 1e9, "> 4 m"}};
+  return bands;
+}
+
+struct BandSummary {
+  int scans = 0, found = 0, with_handle = 0, handle_found = 0, handle_within = 0;
+  Summary width, normal, handle;  // absolute errors of found doors / handles
+};
+
+BandSummary summarize_band(const DoorResult& result, const DistanceBand& band) {
+  BandSummary s;
+  std::vector<double> width, normal, handle;
+  for (const auto& o : result.observations) {
+    if (o.distance_m < band.from || o.distance_m >= band.to) continue;
+    ++s.scans;
+    s.with_handle += o.has_handle ? 1 : 0;
+    s.handle_found += o.handle_found ? 1 : 0;
+    s.handle_within += o.handle_within ? 1 : 0;
+    if (o.found) {
+      ++s.found;
+      width.push_back(std::abs(o.width_error));
+      normal.push_back(o.normal_error_deg);
+    }
+    if (o.handle_found) handle.push_back(o.handle_error.norm());
+  }
+  s.width = summarize(width);
+  s.normal = summarize(normal);
+  s.handle = summarize(handle);
+  return s;
+}
+
 }  // namespace
 
 DoorResult evaluate_doors(const GroundTruth& truth, const std::vector<EvalFrame>& frames,
@@ -236,6 +276,22 @@ nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,
     }
     j["errors"][door.id] = e.is_null() ? nlohmann::json::object() : e;
   }
+  j["distance_bands"] = nlohmann::json::array();
+  for (const DistanceBand& band : distance_bands()) {
+    const BandSummary s = summarize_band(result, band);
+    if (s.scans == 0) continue;
+    auto mean_or_null = [](const Summary& summary) {
+      return summary.count > 0 ? nlohmann::json(summary.mean) : nlohmann::json(nullptr);
+    };
+    j["distance_bands"].push_back({{"band", band.name}, {"from_m", band.from}, {"to_m", band.to},
+                                   {"scans", s.scans}, {"door_found", s.found},
+                                   {"door_found_rate", rate(s.found, s.scans)},
+                                   {"width_error_mean_abs_m", mean_or_null(s.width)},
+                                   {"normal_error_mean_deg", mean_or_null(s.normal)},
+                                   {"with_handle", s.with_handle}, {"handle_found", s.handle_found},
+                                   {"handle_within_tolerance", s.handle_within},
+                                   {"handle_position_error_mean_m", mean_or_null(s.handle)}});
+  }
   j["observations"] = nlohmann::json::array();
   for (const auto& o : result.observations) {
     nlohmann::json r{{"frame", o.frame}, {"door", o.door}, {"state", o.state},
@@ -290,6 +346,24 @@ std::string doors_markdown(const DoorResult& result, const GroundTruth& truth,
   out += table.str() + "\n";
   out += std::to_string(result.false_doors) + " of " + std::to_string(result.predictions) +
          " door predictions matched no door in view.\n\n";
+
+  out += "## Doors by viewing distance\n\n";
+  out += "Scans binned by the distance from the sensor to the leaf centre; errors are mean "
+         "absolute errors of the found doors (width, normal) and of the found handles (position, "
+         "3D distance to the true grasp point); `–` when nothing was found.\n\n";
+  MarkdownTable bands({"Distance", "Scans", "Door found %", "Width error (m)", "Normal error (deg)",
+                       "Handle found %", "Handle within tolerance %", "Handle position error (m)"});
+  for (const DistanceBand& band : distance_bands()) {
+    const BandSummary s = summarize_band(result, band);
+    if (s.scans == 0) continue;
+    auto mean = [](const Summary& summary, int digits) {
+      return summary.count > 0 ? fixed(summary.mean, digits) : std::string("–");
+    };
+    bands.row({band.name, std::to_string(s.scans), percent(s.found, s.scans), mean(s.width, 3),
+               mean(s.normal, 1), percent(s.handle_found, s.with_handle),
+               percent(s.handle_within, s.with_handle), mean(s.handle, 3)});
+  }
+  out += bands.str() + "\n";
 
   out += "## Door state over frames (Kalman thesis, chapter 3)\n\n";
   out += "Absolute errors of the matched door in the frames where it was found; *final* is the "
