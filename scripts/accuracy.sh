@@ -2,7 +2,7 @@
 # Regenerates docs/accuracy.md: for each suite (a pipeline and the simulator scenarios that
 # replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
 # score all runs as one set of the paper's tables with `lintel eval`.
-#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo (default: all)
+#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_doors (default: all)
 # Work files go to results/accuracy/SUITE/ (datasets, results) and results/accuracy/report_SUITE/. Needs a built tree
 # (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
 # are reproducible.
@@ -44,6 +44,26 @@ for entry in "${SUITES[@]}"; do
     eval_args+=(--gt "$dir/$name" --pred "$dir/$name.jsonl")
   done
   "$LINTEL" eval "${eval_args[@]}" --metrics "$metrics" --report "$WORK/report_$suite" >"$WORK/$suite.md"
+  sections+=("$suite|$pipeline|$title")
+done
+
+# Suites on real recordings (nothing simulated; skipped when the data is not there):
+# suite name | pipeline | input folder | ground truth folder | eval sections | title
+REAL_SUITES=(
+  "image_doors|pipelines/image_doors.yaml|../shared/data/doordetect-dev/images|../shared/data/doordetect-dev|boxes|2D door boxes on real photos (DoorDetect dev)"
+)
+for entry in "${REAL_SUITES[@]}"; do
+  IFS='|' read -r suite pipeline input gt metrics title <<<"$entry"
+  selected "$suite" || continue
+  if [[ ! -d "$input" ]]; then
+    echo "accuracy: $suite: $input not found, skipped" >&2
+    continue
+  fi
+  echo "accuracy: $suite: $input" >&2
+  mkdir -p "$WORK/$suite"
+  # shellcheck disable=SC2086  # the pipeline field holds the pipeline and its options
+  "$LINTEL" run $pipeline --input "$input" --output "$WORK/$suite/results.jsonl" --quiet
+  "$LINTEL" eval --gt "$gt" --pred "$WORK/$suite/results.jsonl" --metrics "$metrics" --report "$WORK/report_$suite" >"$WORK/$suite.md"
   sections+=("$suite|$pipeline|$title")
 done
 
