@@ -1,9 +1,12 @@
 # Door boxes in any photo, 2D only (DRC Atlas poster, section A; docs/image.md):
 # image -> histogram equalisation -> bilateral filter -> Canny -> probabilistic Hough
-# -> pairs of near-vertical edges with a top edge -> `boxes` (class door, the photo's pixels).
+# -> pairs of near-vertical edges with a top edge -> `boxes` (class door, the photo's pixels),
+# and in each door the handle by colour growth (poster D) -> `boxes` of class handle.
 #   lintel run pipelines/image_doors.yaml --input photo.jpg --output results.jsonl
 #   lintel run pipelines/image_doors.yaml --input photos/ --output results.jsonl
 #   lintel eval --gt photos/ --pred results.jsonl --metrics boxes     # YOLO labels beside them
+#   lintel run pipelines/image_doors.yaml --input photos/ --output r.jsonl --var overlay_dir=out/
+#     also draws edges, lines, door pairs and boxes over each photo into out/ (io.overlay_sink)
 # --input takes one photo, a folder of photos (JPEG/PNG, any size) or a dataset folder's colour
 # camera; every photo writes a results line with `source` naming it and an empty `boxes` list
 # when no door is found. Lengths are fractions of the image size where it matters, so no
@@ -16,6 +19,8 @@ vars:
   min_vertical_length_frac: 0.2  # door edges span a fifth of the image height or more
   min_gap_frac: 0.08             # the two edges of a door are this far apart (fraction of width)
   max_candidates: 3
+  hinge_side: unknown            # as seen in the image; unknown searches both sides for the handle
+  overlay_dir: ""                # a folder switches the overlay pictures on
 max_in_flight: 4
 on_error: skip
 source:
@@ -46,5 +51,17 @@ nodes:
       min_gap_frac: ${min_gap_frac}
       max_candidates: ${max_candidates}
     inputs: {vertical: lines.vertical, horizontal: lines.horizontal, image: input.image}
+  - id: handle
+    type: image.handle_grow
+    params: {hinge_side: "${hinge_side}"}
+    inputs: {image: input.image, candidates: pairs.candidates}
+  - id: boxes
+    type: image.merge_boxes
+    inputs: {a: pairs.boxes, b: handle.boxes}
+  - id: overlay
+    type: io.overlay_sink
+    params: {path: "${overlay_dir}"}
+    inputs: {image: input.image, edges: edges.edges, segments: lines.vertical,
+             candidates: pairs.candidates, boxes: boxes.boxes}
 outputs:
-  boxes: pairs.boxes
+  boxes: boxes.boxes

@@ -9,6 +9,7 @@ graph::NodeSpec canny_spec();       // canny.cpp
 graph::NodeSpec hough_lines_spec();  // hough_lines.cpp
 graph::NodeSpec door_pairs_spec();  // door_pairs.cpp
 graph::NodeSpec handle_grow_spec();  // handle_grow.cpp
+graph::NodeSpec merge_boxes_spec();  // merge_boxes.cpp
 }  // namespace image
 
 void register_image(graph::Registry& registry) {
@@ -18,6 +19,7 @@ void register_image(graph::Registry& registry) {
   registry.add(image::hough_lines_spec());
   registry.add(image::door_pairs_spec());
   registry.add(image::handle_grow_spec());
+  registry.add(image::merge_boxes_spec());
 }
 
 }  // namespace lintel

@@ -6,4 +6,5 @@ list(APPEND LINTEL_NODE_SOURCES
   image/door_pairs.cpp
   image/handle_region.cpp
   image/handle_grow.cpp
+  image/merge_boxes.cpp
   image/register.cpp)

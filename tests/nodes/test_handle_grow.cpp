@@ -140,5 +140,17 @@ TEST(HandleGrow, MisalignedDoorsAndEmptyImagesAreErrors) {
   EXPECT_THROW(empty.run(), graph::NodeError);
 }
 
+TEST(MergeBoxes, JoinsTheBoxesOfSeveralStagesInInputOrder) {
+  NodeHarness merge(node_registry(), "image.merge_boxes", "{}");
+  merge.feed("a", std::make_shared<const Boxes>(Boxes{{"door", 0, 0, 10, 20, 0.5}}));
+  merge.feed("b", std::make_shared<const Boxes>(
+                      Boxes{{"handle", 1, 2, 3, 4, 0.9}, {"handle", 5, 6, 7, 8, 0.1}}));
+  merge.run();
+  const auto all = merge.output<Boxes>("boxes");
+  ASSERT_EQ(all->size(), 3u);
+  EXPECT_EQ((*all)[0].class_name, "door");
+  EXPECT_EQ((*all)[2].x0, 5);
+}
+
 }  // namespace
 }  // namespace lintel
