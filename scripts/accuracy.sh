@@ -2,7 +2,7 @@
 # Regenerates docs/accuracy.md: for each suite (a pipeline and the simulator scenarios that
 # replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
 # score all runs as one set of the paper's tables with `lintel eval`.
-#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_doors (default: all)
+#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_doors (default: all)
 # Work files go to results/accuracy/SUITE/ (datasets, results) and results/accuracy/report_SUITE/. Needs a built tree
 # (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
 # are reproducible.
@@ -16,7 +16,8 @@ SEED=${LINTEL_ACCURACY_SEED:-1}
 SUITES=(
   "laser|pipelines/pr2_tilting_laser.yaml|sim/scenarios/laser_*.yaml|doors|Laser door and handle identification (Rusu et al., section VI)"
   "doorway|pipelines/wheelchair_kinect.yaml|sim/scenarios/wheelchair_*.yaml|doorways|Open-doorway detection (Derry & Argall, Table I)"
-  "stereo|pipelines/atlas_stereo.yaml|sim/scenarios/stereo_*.yaml|doors|Stereo door detection (DRC Atlas poster, sections B-C)"
+  "stereo|pipelines/atlas_stereo.yaml|sim/scenarios/stereo_*.yaml|doors|Stereo door and handle detection (DRC Atlas poster, sections B-D)"
+  "image_sim|pipelines/image_doors.yaml --set input.sensor=left|sim/scenarios/stereo_far_range.yaml|boxes|2D door and handle boxes on a simulated sequence (image_doors on stereo_far_range's left images)"
 )
 
 wanted=("$@")

@@ -14,8 +14,10 @@
 //    shadow and are skipped, and the component must be a handle-sized blob (area limits as
 //    fractions of the door region);
 //  - with hinge_side unknown both sides are searched and the larger, more compact blob wins;
-//  - where the handle has no stereo points (a thin metal lever is often unmatched), its 3D
-//    position is the camera ray through the blob's centre cut with the door's plane.
+//  - the 3D position is the camera ray through the blob's box centre (for a lever, its middle
+//    between rose and tip) at the median stereo depth of the blob's pixels lying 1-12 cm in
+//    front of the leaf; where the handle has no such points (a thin lever is often
+//    unmatched), the ray is cut with the door's plane, which puts it on the leaf's face.
 // Inputs:  image Image (left image, BGR or grey); candidates DoorCandidates2D; doors Doors
 //          (optional, index-aligned with candidates: their handles get filled); disparity
 //          Disparity (optional, points in the left optical frame); stereo StereoCamera or

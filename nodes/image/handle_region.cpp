@@ -142,47 +142,41 @@ std::optional<HandleBlob> find_handle_blob(const cv::Mat& image, const DoorCandi
 
 std::optional<Eigen::Vector3d> handle_position(const HandleBlob& blob, const cv::Mat& points,
                                                const Camera& camera, const Door* door) {
-  std::optional<Eigen::Vector3d> plane_point, plane_normal;  // camera frame
+  std::optional<Eigen::Vector3d> plane_point, plane_normal;  // camera frame, normal to camera
   const Eigen::Isometry3d T_camera_base = camera.T_base_camera.inverse();
   if (door) {
     plane_point = T_camera_base * door->center;
     plane_normal = T_camera_base.linear() * door->normal;
+    if (plane_normal->dot(*plane_point) > 0) *plane_normal = -*plane_normal;
   }
+  // The image places the handle (the box centre: a lever's middle lies between its rose and
+  // its tip); stereo gives its depth. A handle stands proud of its leaf, so with the door known
+  // only points 1-12 cm in front of the leaf count (the rest is leaf seen through the blob).
+  const Eigen::Vector3d ray((blob.box.x + blob.box.width / 2.0 - 0.5 - camera.cx) / camera.fx,
+                            (blob.box.y + blob.box.height / 2.0 - 0.5 - camera.cy) / camera.fy,
+                            1.0);
   if (!points.empty() && points.type() == CV_32FC3) {
-    cv::Mat ring;
-    cv::dilate(blob.mask, ring, cv::Mat(), cv::Point(-1, -1), 2, cv::BORDER_CONSTANT, 0);
-    const cv::Rect grown_box = cv::Rect(blob.box.x - 2, blob.box.y - 2, blob.box.width + 4,
-                                        blob.box.height + 4) &
-                               cv::Rect(0, 0, points.cols, points.rows);
-    std::vector<float> xs, ys, zs;
-    for (int y = grown_box.y; y < grown_box.y + grown_box.height; ++y) {
-      for (int x = grown_box.x; x < grown_box.x + grown_box.width; ++x) {
-        const int my = y - blob.box.y + 2, mx = x - blob.box.x + 2;
-        if (my < 0 || mx < 0 || my >= ring.rows || mx >= ring.cols ||
-            ring.at<std::uint8_t>(my, mx) == 0)
-          continue;
-        const cv::Vec3f p = points.at<cv::Vec3f>(y, x);
+    std::vector<float> depths;
+    for (int y = 0; y < blob.box.height; ++y) {
+      for (int x = 0; x < blob.box.width; ++x) {
+        if (blob.mask.at<std::uint8_t>(y, x) == 0) continue;
+        const cv::Vec3f p = points.at<cv::Vec3f>(blob.box.y + y, blob.box.x + x);
         if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
-        // A handle stands at most ~10 cm off its leaf; farther points are background.
-        if (plane_point &&
-            std::abs(plane_normal->dot(Eigen::Vector3d(p[0], p[1], p[2]) - *plane_point)) > 0.12)
-          continue;
-        xs.push_back(p[0]);
-        ys.push_back(p[1]);
-        zs.push_back(p[2]);
+        if (plane_point) {
+          const double proud = plane_normal->dot(Eigen::Vector3d(p[0], p[1], p[2]) - *plane_point);
+          if (proud < 0.01 || proud > 0.12) continue;
+        }
+        depths.push_back(p[2]);
       }
     }
-    if (xs.size() >= 5) {
-      auto median = [](std::vector<float>& v) {
-        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-        return static_cast<double>(v[v.size() / 2]);
-      };
-      return camera.T_base_camera * Eigen::Vector3d(median(xs), median(ys), median(zs));
+    if (depths.size() >= 5) {
+      std::nth_element(depths.begin(),
+                       depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+      return camera.T_base_camera * Eigen::Vector3d(ray * static_cast<double>(depths[depths.size() / 2]));
     }
   }
+  // No stereo depth on the handle (a thin lever is often unmatched): the ray meets the leaf.
   if (!plane_point) return std::nullopt;
-  const Eigen::Vector3d ray((blob.centroid.x - camera.cx) / camera.fx,
-                            (blob.centroid.y - camera.cy) / camera.fy, 1.0);
   const double along = plane_normal->dot(ray);
   if (std::abs(along) < 1e-6) return std::nullopt;
   const double depth = plane_normal->dot(*plane_point) / along;

@@ -33,9 +33,10 @@ struct HandleBlob {
 std::optional<HandleBlob> find_handle_blob(const cv::Mat& image, const DoorCandidate2D& door,
                                            const HandleOptions& options);
 
-// The blob's 3D position in the base frame: the median of the stereo points on it (and a
-// 2-px ring around it), or the camera ray through its centroid cut with the door's plane.
-// `points` may be empty; `door` may be null (then only stereo points can place it).
+// The blob's 3D position in the base frame: the camera ray through its box centre, at the
+// median depth of the stereo points on it (with `door`: those 1-12 cm in front of the leaf),
+// or, without such points, where the ray meets the door's plane. `points` may be empty;
+// `door` may be null (then only stereo points can place it).
 std::optional<Eigen::Vector3d> handle_position(const HandleBlob& blob, const cv::Mat& points,
                                                const Camera& camera, const Door* door);
 
