@@ -25,3 +25,7 @@ foreach(family laser doorway image stereo)
 endforeach()
 add_subdirectory(sim)
 add_subdirectory(groundtruth)
+# Hand-eye calibration tests (tests/calibration/), when the calibration library is present.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibration/CMakeLists.txt AND TARGET lintel_calibration)
+  add_subdirectory(calibration)
+endif()
