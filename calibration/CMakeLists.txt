@@ -13,7 +13,8 @@ add_library(lintel_calibration
   calibrate.cpp
   synthetic.cpp
   config.cpp
-  output.cpp)
+  output.cpp
+  monte_carlo.cpp)
 target_include_directories(lintel_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(lintel_calibration SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lintel_calibration

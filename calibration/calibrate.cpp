@@ -3,18 +3,27 @@
 #include <sstream>
 
 #include "calibration/handeye.hpp"
+#include "calibration/synthetic.hpp"
 
 namespace lintel::calibration {
 namespace {
 
 // Reprojection RMS of a start (no robot corrections), to choose among the OpenCV methods.
 double start_rms(const CalibrationInput& input, const RefineStart& start) {
-  SolverOptions probe;
-  probe.max_iterations = 0;
-  probe.pixel_sigma = 1.0;
-  probe.compute_covariance = false;
-  probe.loss = RobustLoss::kNone;
-  return refine(input, probe, start).rms_px;
+  double squared = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < input.views.size(); ++i) {
+    const Eigen::Isometry3d T_camera_board =
+        input.mode == Mode::kEyeInHand ? (input.T_base_ee[i] * start.hand_eye).inverse() * start.target
+                                       : start.hand_eye.inverse() * input.T_base_ee[i] * start.target;
+    for (std::size_t k = 0; k < input.views[i].pixels.size(); ++k) {
+      const Eigen::Vector3d p = T_camera_board * input.views[i].board_points[k];
+      if (p.z() <= 1e-6) return INFINITY;
+      squared += (project(input.intrinsics, p) - input.views[i].pixels[k]).squaredNorm();
+      ++count;
+    }
+  }
+  return std::sqrt(squared / static_cast<double>(count));
 }
 
 }  // namespace

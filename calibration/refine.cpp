@@ -72,6 +72,18 @@ struct CornerResidual {
   }
 };
 
+// The same residual with the intrinsics held: autodiff then carries 18 derivatives, not 27.
+struct CornerResidualFixedK {
+  CornerResidual corner;
+  std::array<double, 9> K;
+  template <typename T>
+  bool operator()(const T* x, const T* y, const T* corr, T* residual) const {
+    T k[9];
+    for (int i = 0; i < 9; ++i) k[i] = T(K[i]);
+    return corner(x, y, corr, k, residual);
+  }
+};
+
 Eigen::Isometry3d apply(const Eigen::Isometry3d& base, const double* delta) {
   Eigen::Isometry3d out = base;
   const Eigen::Vector3d r(delta[0], delta[1], delta[2]);
@@ -89,7 +101,7 @@ struct State {
 struct Problem {
   std::unique_ptr<ceres::Problem> problem;
   std::array<double, 6> x{}, y{};
-  std::vector<CornerResidual*> residuals;
+  std::vector<std::unique_ptr<CornerResidual>> residuals;
 };
 
 // Builds the problem around `state` with pixel weights 1/sigma; solves; re-centres X and Y.
@@ -109,13 +121,19 @@ ceres::Solver::Summary solve(const CalibrationInput& input, const SolverOptions&
                                          state.X.translation(), state.Y.translation(),
                                          input.T_base_ee[i].translation(), view.board_points[j],
                                          view.pixels[j], 1.0 / pixel_sigma, eye_in_hand};
-      out.residuals.push_back(functor);
+      out.residuals.emplace_back(functor);
       ceres::LossFunction* loss = nullptr;
       if (options.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(loss_scale);
       if (options.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(loss_scale);
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<CornerResidual, 2, 6, 6, 6, 9>(functor, ceres::DO_NOT_TAKE_OWNERSHIP),
-          loss, out.x.data(), out.y.data(), state.corrections[i].data(), state.K.data());
+      if (options.refine_intrinsics) {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<CornerResidual, 2, 6, 6, 6, 9>(functor, ceres::DO_NOT_TAKE_OWNERSHIP),
+            loss, out.x.data(), out.y.data(), state.corrections[i].data(), state.K.data());
+      } else {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CornerResidualFixedK, 2, 6, 6, 6>(
+                                     new CornerResidualFixedK{*functor, state.K}),
+                                 loss, out.x.data(), out.y.data(), state.corrections[i].data());
+      }
     }
   }
   const double sr = options.robot_rotation_sigma_deg * M_PI / 180.0;
@@ -142,10 +160,20 @@ ceres::Solver::Summary solve(const CalibrationInput& input, const SolverOptions&
       problem.SetManifold(correction.data(), new ceres::SubsetManifold(6, held));
     }
   }
-  if (!options.refine_intrinsics) problem.SetParameterBlockConstant(state.K.data());
 
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  // The robot corrections are independent given X and Y: Schur-eliminate them (a 12 x 12
+  // reduced system instead of the dense normal equations of all blocks).
+  const bool corrections_free = held.size() < 6;
+  solver_options.linear_solver_type = corrections_free ? ceres::DENSE_SCHUR : ceres::DENSE_QR;
+  if (corrections_free) {
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (auto& correction : state.corrections) ordering->AddElementToGroup(correction.data(), 0);
+    ordering->AddElementToGroup(out.x.data(), 1);
+    ordering->AddElementToGroup(out.y.data(), 1);
+    if (options.refine_intrinsics) ordering->AddElementToGroup(state.K.data(), 1);
+    solver_options.linear_solver_ordering = ordering;
+  }
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = 1e-10;
   solver_options.parameter_tolerance = 1e-10;
@@ -178,7 +206,7 @@ CalibrationResult refine(const CalibrationInput& input, const SolverOptions& opt
 
   Problem problem;
   double sigma = options.pixel_sigma > 0 ? options.pixel_sigma : 0.5;
-  const int passes = options.pixel_sigma > 0 ? 1 : 3;
+  const int passes = options.pixel_sigma > 0 ? 1 : 2;
   int iterations = 0;
   for (int pass = 0; pass < passes; ++pass) {
     const ceres::Solver::Summary summary = solve(input, options, state, sigma, problem);
@@ -256,13 +284,21 @@ CalibrationResult refine(const CalibrationInput& input, const SolverOptions& opt
 
   if (options.compute_covariance) {
     ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::DENSE_SVD;
-    cov_options.null_space_rank = -1;
-    ceres::Covariance covariance(cov_options);
     const std::vector<std::pair<const double*, const double*>> blocks = {{problem.x.data(), problem.x.data()}};
-    if (covariance.Compute(blocks, problem.problem.get())) {
+    // Sparse QR is fast; dense SVD copes with a rank-deficient Jacobian when that fails.
+    cov_options.algorithm_type = ceres::SPARSE_QR;
+    auto covariance = std::make_unique<ceres::Covariance>(cov_options);
+    bool computed = covariance->Compute(blocks, problem.problem.get());
+    if (!computed) {
+      cov_options.algorithm_type = ceres::DENSE_SVD;
+      cov_options.null_space_rank = -1;
+      covariance = std::make_unique<ceres::Covariance>(cov_options);
+      computed = covariance->Compute(blocks, problem.problem.get());
+    }
+    if (computed) {
+      ceres::Covariance& cov = *covariance;
       Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-      covariance.GetCovarianceBlock(problem.x.data(), problem.x.data(), C.data());
+      cov.GetCovarianceBlock(problem.x.data(), problem.x.data(), C.data());
       result.covariance = C;
       result.covariance_ok = C.allFinite();
       result.sigma_rotation_deg = std::sqrt(C.block<3, 3>(0, 0).trace()) * 180.0 / M_PI;

@@ -57,7 +57,16 @@ struct ConvertArgs {
   std::string poses;
 };
 
+struct CalibrateArgs {
+  std::string config;
+  std::string output;  // overrides the config's output (or the Monte-Carlo tables' file)
+  bool monte_carlo = false;
+  int trials = 50;
+  std::uint64_t seed = 1;
+};
+
 int run(const graph::Registry& registry, const RunArgs& args);
+int calibrate(const CalibrateArgs& args);
 int sim(const SimArgs& args);
 int eval(const EvalArgs& args);
 int convert(const ConvertArgs& args);

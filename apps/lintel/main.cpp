@@ -97,6 +97,15 @@ int main(int argc, char** argv) {
   convert->add_option("--poses", convert_args.poses,
                       "CSV frame,t,x,y,z,qx,qy,qz,qw of T_world_camera (depth)");
 
+  cli::CalibrateArgs calibrate_args;
+  CLI::App* calibrate = app.add_subcommand("calibrate", "hand-eye (camera-arm) calibration from AprilTag board views");
+  calibrate->add_option("config", calibrate_args.config, "calibration config YAML (docs/calibration.md)");
+  calibrate->add_option("-o,--output", calibrate_args.output, "result YAML (overrides the config's output)");
+  calibrate->add_flag("--monte-carlo", calibrate_args.monte_carlo,
+                      "evaluate the solver against OpenCV's methods on synthetic data (docs/accuracy.md)");
+  calibrate->add_option("--trials", calibrate_args.trials, "Monte-Carlo trials per row")->check(CLI::Range(1, 100000));
+  calibrate->add_option("--seed", calibrate_args.seed, "Monte-Carlo seed");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,6 +122,7 @@ int main(int argc, char** argv) {
     if (*nodes) return cli::nodes(registry, markdown, nodes_output);
     if (*sim) return cli::sim(sim_args);
     if (*eval) return cli::eval(eval_args);
+    if (*calibrate) return cli::calibrate(calibrate_args);
     if (*convert) {
       if (convert_args.kind == "depth" && (convert_args.intrinsics.empty() || convert_args.poses.empty())) {
         std::cerr << "lintel convert depth: give --intrinsics FILE and --poses FILE\n";
