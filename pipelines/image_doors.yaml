@@ -54,14 +54,15 @@ nodes:
   - id: handle
     type: image.handle_grow
     params: {hinge_side: "${hinge_side}"}
-    inputs: {image: input.image, candidates: pairs.candidates}
+    inputs: {image: input.image, candidates: pairs.candidates, camera: input.camera}
   - id: boxes
     type: image.merge_boxes
     inputs: {a: pairs.boxes, b: handle.boxes}
   - id: overlay
     type: io.overlay_sink
     params: {path: "${overlay_dir}"}
-    inputs: {image: input.image, edges: edges.edges, segments: lines.vertical,
+    inputs: {image: input.image, edges: edges.edges, segments: lines.segments,
              candidates: pairs.candidates, boxes: boxes.boxes}
 outputs:
   boxes: boxes.boxes
+  handles: handle.handles   # 3D only for a dataset camera (photos have no intrinsics)
