@@ -16,9 +16,14 @@ add_library(lintel_groundtruth
   eval.cpp
   convert_common.cpp
   convert_images.cpp
-  convert_depth.cpp)
+  convert_depth.cpp
+  tag_detector.cpp
+  door_layout.cpp
+  door_pose.cpp
+  tag_groundtruth.cpp
+  tag_groundtruth_json.cpp)
 target_include_directories(lintel_groundtruth PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(lintel_groundtruth SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lintel_groundtruth
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE lintel_nodes yaml-cpp ${OpenCV_LIBS} lintel_warnings)
+  PRIVATE lintel_nodes yaml-cpp ${OpenCV_LIBS} apriltag::apriltag Ceres::ceres lintel_warnings)

@@ -1,4 +1,4 @@
-add_executable(lintel main.cpp commands.cpp commands_data.cpp commands_calibrate.cpp node_reference.cpp)
+add_executable(lintel main.cpp commands.cpp commands_data.cpp commands_calibrate.cpp commands_groundtruth.cpp node_reference.cpp)
 target_link_libraries(lintel PRIVATE lintel_calibration lintel_sim lintel_groundtruth lintel_nodes lintel_graph lintel_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(lintel PRIVATE LINTEL_VERSION="${PROJECT_VERSION}"
                                           LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -67,6 +67,15 @@ struct CalibrateArgs {
 
 int run(const graph::Registry& registry, const RunArgs& args);
 int calibrate(const CalibrateArgs& args);
+
+struct GroundtruthArgs {
+  std::string layout;  // door tag layout YAML (docs/groundtruth.md)
+  std::string input;   // dataset folder
+  std::string out;     // default: INPUT/groundtruth.json
+  bool force = false;  // replace a groundtruth.json lintel groundtruth did not write (kept as .bak)
+  bool quiet = false;
+};
+int groundtruth_tags(const GroundtruthArgs& args);
 int sim(const SimArgs& args);
 int eval(const EvalArgs& args);
 int convert(const ConvertArgs& args);

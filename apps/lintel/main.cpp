@@ -106,6 +106,15 @@ int main(int argc, char** argv) {
   calibrate->add_option("--trials", calibrate_args.trials, "Monte-Carlo trials per row")->check(CLI::Range(1, 100000));
   calibrate->add_option("--seed", calibrate_args.seed, "Monte-Carlo seed");
 
+  cli::GroundtruthArgs groundtruth_args;
+  CLI::App* groundtruth = app.add_subcommand("groundtruth", "door ground truth from AprilTags into groundtruth.json");
+  groundtruth->add_option("layout", groundtruth_args.layout, "door tag layout YAML (docs/groundtruth.md)")->required();
+  groundtruth->add_option("--input", groundtruth_args.input, "dataset folder")->required();
+  groundtruth->add_option("--out", groundtruth_args.out, "file to write (default: INPUT/groundtruth.json)");
+  groundtruth->add_flag("--force", groundtruth_args.force,
+                        "replace a groundtruth.json not written by lintel groundtruth (kept as .bak)");
+  groundtruth->add_flag("-q,--quiet", groundtruth_args.quiet, "no progress line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -123,6 +132,7 @@ int main(int argc, char** argv) {
     if (*sim) return cli::sim(sim_args);
     if (*eval) return cli::eval(eval_args);
     if (*calibrate) return cli::calibrate(calibrate_args);
+    if (*groundtruth) return cli::groundtruth_tags(groundtruth_args);
     if (*convert) {
       if (convert_args.kind == "depth" && (convert_args.intrinsics.empty() || convert_args.poses.empty())) {
         std::cerr << "lintel convert depth: give --intrinsics FILE and --poses FILE\n";

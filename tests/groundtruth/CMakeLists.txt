@@ -8,7 +8,8 @@ add_executable(lintel_groundtruth_tests
   test_eval_errors.cpp
   test_eval_suite.cpp
   test_convert.cpp
-  test_report.cpp)
+  test_report.cpp
+  test_tag_detector.cpp)
 target_include_directories(lintel_groundtruth_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(lintel_groundtruth_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lintel_groundtruth_tests PRIVATE lintel_groundtruth lintel_nodes
