@@ -142,6 +142,20 @@ ImageInput resolve_image_input(const std::string& path, const std::vector<std::s
   return from_photos(input_path);
 }
 
+const ImageFrame* ImageFrameReader::next(graph::SourceContext& ctx) {
+  if (next_index_ >= input_.frames.size()) return nullptr;
+  const ImageFrame& frame = input_.frames[next_index_++];
+  ctx.frame().frame = frame.frame;
+  ctx.frame().t = frame.t;
+  ctx.frame().source = frame.source;
+  if (!frame.missing_reason.empty()) throw graph::NodeError(frame.missing_reason);
+  return &frame;
+}
+
+std::shared_ptr<const Pose> ImageFrameReader::odometry(const ImageFrame& frame) const {
+  return frame.T_world_base ? std::make_shared<const Pose>(Pose{*frame.T_world_base}) : identity_;
+}
+
 cv::Mat read_bgr_image(const fs::path& file, const Camera& expected) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw graph::NodeError(file.string() + ": file does not exist");

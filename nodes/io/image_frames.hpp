@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "graph/node.hpp"
 #include "nodes/common/image_types.hpp"
+#include "nodes/common/types.hpp"
 #include "nodes/io/dataset.hpp"
 
 namespace lintel::io {
@@ -41,6 +43,22 @@ Camera camera_from_sensor(const SensorInfo& sensor);
 // graph::NodeError naming the path (and frames.csv line) on any problem.
 ImageInput resolve_image_input(const std::string& path, const std::vector<std::string>& sensors,
                                bool allow_photos);
+
+// Steps a source through the frames of an ImageInput: fills the FrameInfo, then throws the
+// frame's missing_reason when a file is missing (so only that frame fails) and otherwise
+// returns it; nullptr at the end.
+class ImageFrameReader {
+ public:
+  explicit ImageFrameReader(const ImageInput& input) : input_(input) {}
+  const ImageFrame* next(graph::SourceContext& ctx);
+  // The frame's odometry, or the identity when it has none.
+  std::shared_ptr<const Pose> odometry(const ImageFrame& frame) const;
+
+ private:
+  const ImageInput& input_;
+  std::shared_ptr<const Pose> identity_ = std::make_shared<const Pose>();
+  std::size_t next_index_ = 0;
+};
 
 // Reads one image as 8-bit BGR (grey and 16-bit images are converted; alpha dropped).
 // Throws graph::NodeError naming the file when it is missing, unreadable or corrupt, and

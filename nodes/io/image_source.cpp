@@ -43,8 +43,7 @@ class ImageSource final : public graph::Source {
  public:
   explicit ImageSource(const graph::Params& params)
       : input_(resolve_image_input(params.get_string("path"), {dataset_sensor(params)}, true)),
-        undistort_(params.get_bool("undistort")),
-        identity_(std::make_shared<const Pose>()) {
+        undistort_(params.get_bool("undistort")) {
     Camera& camera = input_.cameras.front();
     const std::vector<double> intrinsics = params.get_list("intrinsics");
     if (!intrinsics.empty()) {
@@ -68,12 +67,9 @@ class ImageSource final : public graph::Source {
   std::optional<std::size_t> size() const override { return input_.frames.size(); }
 
   bool next(graph::SourceContext& ctx) override {
-    if (next_index_ >= input_.frames.size()) return false;
-    const ImageFrame& frame = input_.frames[next_index_++];
-    ctx.frame().frame = frame.frame;
-    ctx.frame().t = frame.t;
-    ctx.frame().source = frame.source;
-    if (frame.files.front().empty()) throw graph::NodeError(frame.missing_reason);
+    const ImageFrame* next = reader_.next(ctx);
+    if (next == nullptr) return false;
+    const ImageFrame& frame = *next;
 
     const Camera& camera = input_.cameras.front();
     cv::Mat bgr = read_bgr_image(frame.files.front(), photo_intrinsics_ ? Camera{} : camera);
@@ -91,9 +87,7 @@ class ImageSource final : public graph::Source {
     }
     ctx.set(kImage, std::make_shared<const Image>(Image{bgr}));
     ctx.set(kCamera, frame_camera);
-    ctx.set(kOdometry, frame.T_world_base
-                           ? std::make_shared<const Pose>(Pose{*frame.T_world_base})
-                           : identity_);
+    ctx.set(kOdometry, reader_.odometry(frame));
     return true;
   }
 
@@ -115,9 +109,8 @@ class ImageSource final : public graph::Source {
   bool undistort_ = true;
   bool photo_intrinsics_ = false;
   std::shared_ptr<const Camera> camera_;  // the same every frame (datasets)
-  std::shared_ptr<const Pose> identity_;
   cv::Mat map_x_, map_y_;
-  std::size_t next_index_ = 0;
+  ImageFrameReader reader_{input_};
 };
 
 }  // namespace

@@ -66,8 +66,7 @@ double check_rectified(const Camera& left, const Camera& right, const std::strin
 class StereoSource final : public graph::Source {
  public:
   explicit StereoSource(const graph::Params& params)
-      : input_(resolve_image_input(params.get_string("path"), {"left", "right"}, false)),
-        identity_(std::make_shared<const Pose>()) {
+      : input_(resolve_image_input(params.get_string("path"), {"left", "right"}, false)) {
     const Dataset dataset = read_dataset(params.get_string("path"));
     const std::string where = (dataset.root / "sensor.yaml").string();
     StereoCamera rig;
@@ -82,28 +81,22 @@ class StereoSource final : public graph::Source {
   std::optional<std::size_t> size() const override { return input_.frames.size(); }
 
   bool next(graph::SourceContext& ctx) override {
-    if (next_index_ >= input_.frames.size()) return false;
-    const ImageFrame& frame = input_.frames[next_index_++];
-    ctx.frame().frame = frame.frame;
-    ctx.frame().t = frame.t;
-    ctx.frame().source = frame.source;
-    if (!frame.missing_reason.empty()) throw graph::NodeError(frame.missing_reason);
+    const ImageFrame* next = reader_.next(ctx);
+    if (next == nullptr) return false;
+    const ImageFrame& frame = *next;
     ctx.set(kLeft, std::make_shared<const Image>(
                        Image{read_bgr_image(frame.files[0], input_.cameras[0])}));
     ctx.set(kRight, std::make_shared<const Image>(
                         Image{read_bgr_image(frame.files[1], input_.cameras[1])}));
     ctx.set(kStereo, stereo_);
-    ctx.set(kOdometry, frame.T_world_base
-                           ? std::make_shared<const Pose>(Pose{*frame.T_world_base})
-                           : identity_);
+    ctx.set(kOdometry, reader_.odometry(frame));
     return true;
   }
 
  private:
   ImageInput input_;
   std::shared_ptr<const StereoCamera> stereo_;
-  std::shared_ptr<const Pose> identity_;
-  std::size_t next_index_ = 0;
+  ImageFrameReader reader_{input_};
 };
 
 }  // namespace
