@@ -9,10 +9,12 @@ add_executable(lintel_groundtruth_tests
   test_eval_suite.cpp
   test_convert.cpp
   test_report.cpp
-  test_tag_detector.cpp)
+  test_tag_detector.cpp
+  test_door_layout.cpp
+  test_tag_door_sim.cpp)
 target_include_directories(lintel_groundtruth_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(lintel_groundtruth_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(lintel_groundtruth_tests PRIVATE lintel_groundtruth lintel_nodes
+target_link_libraries(lintel_groundtruth_tests PRIVATE lintel_groundtruth lintel_nodes lintel_sim
                       lintel_test_support nlohmann_json::nlohmann_json ${OpenCV_LIBS}
                       GTest::gtest_main lintel_warnings)
 gtest_discover_tests(lintel_groundtruth_tests DISCOVERY_TIMEOUT 60)

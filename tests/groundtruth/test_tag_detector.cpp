@@ -157,3 +157,71 @@ TEST(TagDetector, ViSPRealPhotoCornersAndPoses) {
 
 }  // namespace
 }  // namespace lintel::groundtruth
+
+namespace lintel::groundtruth {
+namespace {
+
+Eigen::Isometry3d read_cmo(const fs::path& file) {
+  std::ifstream in(file);
+  Eigen::Matrix4d m;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) in >> m(i, j);
+  Eigen::Isometry3d T;
+  T.matrix() = m;
+  return T;
+}
+
+// ViSP's rendered benchmark: one image per family with 5 tags (ids 0-4), exact corners and poses
+// (camera 700/700/320/240). The tag size is not in the files, so it is the one size that maps
+// our unit-size translations onto ViSP's; rotations must agree up to ViSP's tag-frame convention
+// (checked on the tag normal), the direction to each tag within 0.005 rad.
+TEST(TagDetector, ViSPRenderedBenchmarkPerFamily) {
+  REQUIRE_VISP();
+  const std::vector<std::pair<std::string, std::string>> families = {
+      {"tag36_11", "tag36h11"},     {"tag41_12", "tagStandard41h12"}, {"tag25_09", "tag25h9"},
+      {"tag16_05", "tag16h5"},      {"tag21_07", "tagCircle21h7"},    {"tag52_13", "tagStandard52h13"},
+      {"tag49_12", "tagCircle49h12"}, {"tag48_12", "tagCustom48h12"}};
+  const TagCamera camera{700, 700, 320, 240, {}};
+  for (const std::string size_dir : {"640x480", "1920x1080"}) {
+    const fs::path dir = kVisp / "benchmark" / size_dir;
+    for (const auto& [stem, family] : families) {
+      SCOPED_TRACE(size_dir + " " + family);
+      const fs::path image = dir / (stem + "_" + size_dir + ".png");
+      if (!fs::exists(image)) continue;
+      const cv::Mat gray = cv::imread(image.string(), cv::IMREAD_GRAYSCALE);
+      TagDetectorParams params;
+      params.family = family;
+      params.decimation = 1;
+      const auto found = TagDetector(params).detect(view(gray));
+      EXPECT_EQ(found.size(), 5u);
+      if (size_dir != "640x480") continue;  // corners and poses are given for 640x480
+      std::ifstream in(dir / ("corners_" + stem + ".txt"));
+      std::vector<double> scales;
+      for (int n = 0; n < 5; ++n) {
+        RefTag ref;
+        in >> ref.id;
+        for (auto& c : ref.corners) in >> c.x() >> c.y();
+        EXPECT_LT(best_match(found, ref, true), 1.0) << "tag " << ref.id;
+        const Eigen::Isometry3d cMo = read_cmo(dir / ("cMo_" + std::to_string(ref.id) + ".txt"));
+        for (const auto& d : found) {
+          if (d.id != ref.id) continue;
+          const auto pose = estimate_pose(d, 1.0, camera);
+          ASSERT_TRUE(pose.has_value());
+          scales.push_back(cMo.translation().norm() / pose->T_camera_tag.translation().norm());
+          const double cos_normal = std::abs(cMo.linear().col(2).dot(pose->T_camera_tag.linear().col(2)));
+          EXPECT_LT(std::acos(std::min(1.0, cos_normal)) * 180 / M_PI, 1.5) << "tag " << ref.id;
+          const Vector3d direction = pose->T_camera_tag.translation().normalized();
+          EXPECT_LT((direction - cMo.translation().normalized()).norm(), 0.005) << "tag " << ref.id;
+        }
+      }
+      ASSERT_FALSE(scales.empty());
+      // Two sizes are rendered (ids 0-2 twice the size of ids 3-4); single-tag depth at these
+      // distances agrees within 2%.
+      for (std::size_t i = 0; i < scales.size(); ++i)
+        EXPECT_NEAR(scales[i] / scales.front(), i < 3 ? 1.0 : 0.5, i < 3 ? 0.02 : 0.01) << "tag " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lintel::groundtruth
