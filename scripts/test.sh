@@ -3,4 +3,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# Test-only data from the Debian archive: visp-images-data (~75 MB; real and rendered AprilTag
+# images with reference corners and poses, tests/groundtruth/test_tag_detector.cpp).
+test_packages=(visp-images-data)
+for package in "${test_packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    sudo=""
+    if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$package"
+  fi
+done
 ctest --test-dir build --output-on-failure -j"${LINTEL_JOBS:-2}" --timeout 600
