@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
@@ -83,6 +84,8 @@ TEST(TagDetector, RealPhotosMatchTheAprilTagTestSuiteCornersWithin1Px) {
     double worst = 0;
     for (const auto& ref : refs) worst = std::max(worst, best_match(found, ref, true));
     EXPECT_LT(worst, 1.0) << "worst corner error " << worst << " px";
+    std::cout << "[ photo ] " << entry.path().filename().string() << ": " << refs.size() << " tags, worst corner "
+              << worst << " px\n";
     ++images;
   }
   EXPECT_EQ(images, 3);
@@ -129,13 +132,16 @@ TEST(TagDetector, ViSPRealPhotoCornersAndPoses) {
   const auto poses = read_visp_blocks(kVisp / "ground_truth_pose.txt");
   ASSERT_EQ(corners.size(), 12u);
   const TagCamera camera{615.1674805, 615.1675415, 312.1889954, 243.4373779, {}};
+  double worst_corner = 0, worst_t = 0, worst_normal = 0;
   for (const auto& [id, values] : corners) {
     SCOPED_TRACE("tag " + std::to_string(id));
     ASSERT_EQ(values.size(), 8u);
     RefTag ref;
     ref.id = id;
     for (std::size_t k = 0; k < 4; ++k) ref.corners[k] = Vector2d(values[2 * k + 1], values[2 * k]);  // (v, u)
-    EXPECT_LT(best_match(found, ref, true), 1.0);
+    const double error = best_match(found, ref, true);
+    EXPECT_LT(error, 1.0);
+    worst_corner = std::max(worst_corner, error);
     const auto& p = poses.at(id);
     ASSERT_EQ(p.size(), 6u);
     for (const auto& d : found) {
@@ -150,9 +156,13 @@ TEST(TagDetector, ViSPRealPhotoCornersAndPoses) {
       const double normal_deg =
           std::acos(std::min(1.0, std::abs(R_ref.col(2).dot(pose->T_camera_tag.linear().col(2))))) * 180 / M_PI;
       EXPECT_LT(normal_deg, 3.0);
+      worst_t = std::max(worst_t, (pose->T_camera_tag.translation() - t_ref).norm());
+      worst_normal = std::max(worst_normal, normal_deg);
       EXPECT_NEAR(pose->T_camera_tag.linear().determinant(), 1.0, 1e-6);
     }
   }
+  std::cout << "[ visp ] AprilTag.pgm: worst corner " << worst_corner << " px, worst translation "
+            << worst_t * 1000 << " mm, worst normal " << worst_normal << " deg\n";
 }
 
 }  // namespace
@@ -197,11 +207,14 @@ TEST(TagDetector, ViSPRenderedBenchmarkPerFamily) {
       if (size_dir != "640x480") continue;  // corners and poses are given for 640x480
       std::ifstream in(dir / ("corners_" + stem + ".txt"));
       std::vector<double> scales;
+      double worst_corner = 0;
       for (int n = 0; n < 5; ++n) {
         RefTag ref;
         in >> ref.id;
         for (auto& c : ref.corners) in >> c.x() >> c.y();
-        EXPECT_LT(best_match(found, ref, true), 1.0) << "tag " << ref.id;
+        const double error = best_match(found, ref, true);
+        EXPECT_LT(error, 1.0) << "tag " << ref.id;
+        worst_corner = std::max(worst_corner, error);
         const Eigen::Isometry3d cMo = read_cmo(dir / ("cMo_" + std::to_string(ref.id) + ".txt"));
         for (const auto& d : found) {
           if (d.id != ref.id) continue;
@@ -219,6 +232,7 @@ TEST(TagDetector, ViSPRenderedBenchmarkPerFamily) {
       // distances agrees within 2%.
       for (std::size_t i = 0; i < scales.size(); ++i)
         EXPECT_NEAR(scales[i] / scales.front(), i < 3 ? 1.0 : 0.5, i < 3 ? 0.02 : 0.01) << "tag " << i;
+      std::cout << "[ visp ] " << family << " 640x480: worst corner " << worst_corner << " px\n";
     }
   }
 }
