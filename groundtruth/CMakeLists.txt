@@ -18,6 +18,7 @@ add_library(lintel_groundtruth
   convert_images.cpp
   convert_depth.cpp
   tag_detector.cpp
+  tag_subpixel.cpp
   door_layout.cpp
   door_pose.cpp
   tag_groundtruth.cpp

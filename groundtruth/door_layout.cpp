@@ -164,11 +164,13 @@ DoorTagLayout read_door_layout(const std::filesystem::path& file) {
   layout.detector.family = layout.family;
   if (root["sensor"]) layout.sensor = r.text(root["sensor"], "sensor");
   if (const YAML::Node d = root["detector"]) {
-    r.only_keys(d, "detector", {"decimation", "blur", "threads", "refine_edges", "max_hamming"});
+    r.only_keys(d, "detector", {"decimation", "blur", "threads", "refine_edges", "max_hamming", "subpixel", "srgb"});
     if (d["decimation"]) layout.detector.decimation = r.number(d["decimation"], "detector decimation");
     if (d["blur"]) layout.detector.blur = r.number(d["blur"], "detector blur");
     if (d["threads"]) layout.detector.threads = r.integer(d["threads"], "detector threads");
     if (d["refine_edges"]) layout.detector.refine_edges = d["refine_edges"].as<bool>();
+    if (d["subpixel"]) layout.detector.subpixel = d["subpixel"].as<bool>();
+    if (d["srgb"]) layout.detector.srgb = d["srgb"].as<bool>();
     if (d["max_hamming"]) layout.detector.max_hamming = r.integer(d["max_hamming"], "detector max_hamming");
     if (layout.detector.decimation < 1) r.fail(d["decimation"], "detector decimation must be >= 1");
     if (layout.detector.threads < 1) r.fail(d["threads"], "detector threads must be >= 1");

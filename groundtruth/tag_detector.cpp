@@ -1,5 +1,7 @@
 #include "groundtruth/tag_detector.hpp"
 
+#include "groundtruth/tag_subpixel.hpp"
+
 #include <apriltag/apriltag.h>
 #include <apriltag/apriltag_pose.h>
 #include <apriltag/common/image_u8.h>
@@ -140,6 +142,7 @@ std::vector<TagDetection> TagDetector::detect(const GrayView& image) const {
     d.decision_margin = det->decision_margin;
     for (std::size_t k = 0; k < 4; ++k) d.corners[k] = Eigen::Vector2d(det->p[k][0] - 0.5, det->p[k][1] - 0.5);
     d.center = Eigen::Vector2d(det->c[0] - 0.5, det->c[1] - 0.5);
+    if (params_.subpixel) refine_tag_corners(image, d.corners, det->family->width_at_border, params_.srgb);
     out.push_back(d);
   }
   apriltag_detections_destroy(found);

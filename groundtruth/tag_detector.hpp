@@ -38,6 +38,10 @@ struct TagDetectorParams {
   int threads = 1;
   bool refine_edges = true;         // snap quad edges to the strongest gradient (full resolution)
   int max_hamming = 1;              // bit errors corrected (0-2; more costs memory and false ids)
+  // Re-measure the outer border edges to a fraction of a pixel and intersect them
+  // (groundtruth/tag_subpixel.hpp); `srgb`: the image's 8-bit values are sRGB-encoded.
+  bool subpixel = false;
+  bool srgb = true;
 };
 
 // An 8-bit grey image owned by the caller (row-major, `stride` bytes per row).

@@ -125,7 +125,8 @@ nlohmann::json groundtruth_json(const TagGroundTruth& gt) {
                       {"static_frames", gt.door.frames},
                       {"detector",
                        {{"decimation", p.decimation}, {"blur", p.blur}, {"threads", p.threads},
-                        {"refine_edges", p.refine_edges}, {"max_hamming", p.max_hamming}}},
+                        {"refine_edges", p.refine_edges}, {"max_hamming", p.max_hamming},
+                        {"subpixel", p.subpixel}, {"srgb", p.srgb}}},
                       {"frames", tag_frames}};
   return root;
 }

@@ -10,6 +10,7 @@ add_executable(lintel_groundtruth_tests
   test_convert.cpp
   test_report.cpp
   test_tag_detector.cpp
+  test_tag_subpixel.cpp
   test_door_layout.cpp
   test_tag_door_sim.cpp)
 target_include_directories(lintel_groundtruth_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
