@@ -1,5 +1,5 @@
 # Hand-eye (camera-arm) calibration library (lintel_calibration): board layouts, AprilTag
-# board detection (libapriltag), robot pose files, degenerate-data checks, OpenCV closed-form
+# board detection (groundtruth::TagDetector over libapriltag), robot pose files, degenerate-data checks, OpenCV closed-form
 # starts and the Ceres joint refinement with covariance. Ceres and OpenCV stay private: the
 # headers include only Eigen.
 add_library(lintel_calibration
@@ -19,4 +19,4 @@ target_include_directories(lintel_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(lintel_calibration SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lintel_calibration
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres apriltag::apriltag yaml-cpp ${OpenCV_LIBS} lintel_warnings)
+  PRIVATE lintel_groundtruth Ceres::ceres yaml-cpp ${OpenCV_LIBS} lintel_warnings)

@@ -103,12 +103,14 @@ CalibrationConfig load_config(const std::string& path) {
     if (!root["output"]) throw CalibrationError(path + ": missing `output` (the result YAML to write)");
     config.output = resolve(base, root["output"].as<std::string>());
     if (const YAML::Node d = root["detector"]) {
-      check_keys(d, {"family", "decimation", "blur", "threads", "refine_edges", "max_hamming", "border_margin_px"}, path + ": detector");
+      check_keys(d, {"family", "decimation", "blur", "threads", "refine_edges", "max_hamming", "border_margin_px",
+                      "subpixel"}, path + ": detector");
       if (d["family"]) config.detector.family = d["family"].as<std::string>();
       if (d["decimation"]) config.detector.decimation = d["decimation"].as<double>();
       if (d["blur"]) config.detector.blur = d["blur"].as<double>();
       if (d["threads"]) config.detector.threads = d["threads"].as<int>();
       if (d["refine_edges"]) config.detector.refine_edges = d["refine_edges"].as<bool>();
+      if (d["subpixel"]) config.detector.subpixel = d["subpixel"].as<bool>();
       if (d["border_margin_px"]) config.detector.border_margin_px = d["border_margin_px"].as<double>();
       if (d["max_hamming"]) config.detector.max_hamming = d["max_hamming"].as<int>();
     }

@@ -1,5 +1,5 @@
-// AprilTag detection of board corners with libapriltag (3.3). Corners are returned in
-// OpenCV's pixel convention: libapriltag puts pixel centres at +0.5, so 0.5 px is subtracted.
+// AprilTag detection of board corners (groundtruth::TagDetector over libapriltag 3.3). Corners
+// are returned in OpenCV's pixel convention: libapriltag puts pixel centres at +0.5.
 #pragma once
 
 #include <string>
@@ -19,6 +19,7 @@ struct DetectorParams {
   double blur = 0.0;                // quad_sigma
   int threads = 1;
   bool refine_edges = true;
+  bool subpixel = false;  // sub-pixel border edges (groundtruth/tag_subpixel.hpp)
   int max_hamming = 1;  // bits corrected; decisions with more are dropped
   // Tags with a corner closer than this to the image edge are dropped (their quads are cut).
   double border_margin_px = 4.0;
