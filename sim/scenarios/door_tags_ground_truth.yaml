@@ -4,7 +4,7 @@
 # middle) and 4 tags on the wall beside the opening (ids 20-23) as the closed reference for the
 # hinge angle. An undistorted 1280x720 colour camera at 1 m looks at the door from 2.0-2.3 m,
 # straight and 25 deg to either side (2 frames each). `lintel groundtruth` with
-# tests/groundtruth/data/door_tags_ground_truth_layout.yaml recovers the door corners; the test
+# examples/groundtruth/door_tags_layout.yaml recovers the door corners; the test
 # also re-renders this scene at 0 and 60 deg.
 name: door_tags_ground_truth
 description: "push door opened 30 deg, 8 AprilTags on the leaf, 4 on the wall, colour camera at ~2 m"

@@ -23,7 +23,7 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 const fs::path kScenario = fs::path(LINTEL_SOURCE_DIR) / "sim/scenarios/door_tags_ground_truth.yaml";
-const fs::path kLayout = fs::path(LINTEL_SOURCE_DIR) / "tests/groundtruth/data/door_tags_ground_truth_layout.yaml";
+const fs::path kLayout = fs::path(LINTEL_SOURCE_DIR) / "examples/groundtruth/door_tags_layout.yaml";
 
 nlohmann::json read_json(const fs::path& file) {
   std::ifstream in(file);
