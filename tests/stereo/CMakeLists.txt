@@ -3,6 +3,7 @@
 # gating, collinear merge, diagonal validation), stereo.vote, and pipelines/atlas_stereo.yaml
 # end to end (sim -> run -> eval) through the lintel program.
 add_executable(lintel_stereo_tests
+  ../nodes/node_test_utils.cpp
   stereo_scenes.cpp
   test_disparity.cpp
   test_edge_lines.cpp

@@ -7,24 +7,16 @@
 #include <opencv2/imgproc.hpp>
 
 #include "graph/testing.hpp"
-#include "nodes/register_all.hpp"
 #include "stereo_scenes.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::stereo {
 namespace {
 
 using graph::NodeHarness;
+using lintel::testing::node_registry;
 using testing::atlas_rig;
 using testing::share;
-
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
 
 // A textured left image and the right image of a fronto-parallel plane at disparity `shift`:
 // a left pixel u sees what the right camera sees at u - shift.
@@ -59,7 +51,7 @@ TEST(StereoDisparity, KnownShiftGivesDepthWithinQuantisation) {
   const StereoCamera rig = atlas_rig();
   const int shift = 16;  // z = fx b / d = 400 * 0.12 / 16 = 3 m
   auto [left, right] = shifted_pair(shift);
-  NodeHarness node(registry(), "stereo.disparity", "{num_disparities: 64, downscale: 1}");
+  NodeHarness node(node_registry(), "stereo.disparity", "{num_disparities: 64, downscale: 1}");
   node.feed("left", share(left)).feed("right", share(right)).feed("stereo", share(rig));
   node.run();
   const auto d = node.output<Disparity>("disparity");
@@ -79,7 +71,7 @@ TEST(StereoDisparity, DownscaledMatchingScalesTheDisparityBack) {
   const StereoCamera rig = atlas_rig();
   const int shift = 40;  // z = 1.2 m; 20 px at half resolution
   auto [left, right] = shifted_pair(shift);
-  NodeHarness node(registry(), "stereo.disparity", "{num_disparities: 48, downscale: 2}");
+  NodeHarness node(node_registry(), "stereo.disparity", "{num_disparities: 48, downscale: 2}");
   node.feed("left", share(left)).feed("right", share(right)).feed("stereo", share(rig));
   node.run();
   const auto d = node.output<Disparity>("disparity");
@@ -93,7 +85,7 @@ TEST(StereoDisparity, RejectsMismatchedOrUncalibratedInput) {
   const StereoCamera rig = atlas_rig();
   auto [left, right] = shifted_pair(16);
   auto run = [&](const Image& l, const Image& r, const StereoCamera& s) {
-    NodeHarness node(registry(), "stereo.disparity", "{num_disparities: 64}");
+    NodeHarness node(node_registry(), "stereo.disparity", "{num_disparities: 64}");
     node.feed("left", share(l)).feed("right", share(r)).feed("stereo", share(s));
     node.run();
   };
@@ -109,7 +101,7 @@ TEST(StereoDisparity, RejectsMismatchedOrUncalibratedInput) {
   no_baseline.baseline = 0;
   EXPECT_THROW(run(left, right, no_baseline), graph::NodeError);
   EXPECT_THROW(run(Image{}, right, rig), graph::NodeError);
-  EXPECT_THROW(NodeHarness(registry(), "stereo.disparity", "{num_disparities: 40}"),
+  EXPECT_THROW(NodeHarness(node_registry(), "stereo.disparity", "{num_disparities: 40}"),
                graph::NodeError);
 }
 

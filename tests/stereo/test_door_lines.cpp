@@ -5,25 +5,17 @@
 
 #include "graph/testing.hpp"
 #include "nodes/common/results.hpp"
-#include "nodes/register_all.hpp"
 #include "stereo_scenes.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::stereo {
 namespace {
 
 using graph::NodeHarness;
+using lintel::testing::node_registry;
 using testing::atlas_rig;
 using testing::share;
 using testing::vertical_segment;
-
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
 
 struct Run {
   std::shared_ptr<const Doors> doors;
@@ -33,7 +25,7 @@ struct Run {
 Run run(const std::vector<testing::Panel>& scene, const Segments2D& vertical,
         const std::string& params = "{}", double sigma_m = 0.002) {
   const StereoCamera rig = atlas_rig();
-  NodeHarness node(registry(), "stereo.door_lines", params);
+  NodeHarness node(node_registry(), "stereo.door_lines", params);
   node.feed("vertical", share(vertical))
       .feed("disparity", share(testing::render(rig, scene, sigma_m)))
       .feed("stereo", share(rig));
@@ -122,12 +114,12 @@ TEST(StereoDoorLines, LeafAndCasingEdgesOfOneDoorGiveOneDoor) {
 
 TEST(StereoDoorLines, RefusesAMapWithoutPointsAndBadParams) {
   const StereoCamera rig = atlas_rig();
-  NodeHarness node(registry(), "stereo.door_lines");
+  NodeHarness node(node_registry(), "stereo.door_lines");
   Disparity no_points;
   no_points.disparity = cv::Mat(480, 640, CV_32F, cv::Scalar(10));
   node.feed("vertical", share(Segments2D{})).feed("disparity", share(no_points)).feed("stereo", share(rig));
   EXPECT_THROW(node.run(), graph::NodeError);
-  EXPECT_THROW(NodeHarness(registry(), "stereo.door_lines", "{min_width_m: 1.2, max_width_m: 0.9}"),
+  EXPECT_THROW(NodeHarness(node_registry(), "stereo.door_lines", "{min_width_m: 1.2, max_width_m: 0.9}"),
                graph::NodeError);
   // Empty inputs are fine: no doors.
   EXPECT_TRUE(run(testing::wall_with_door(1.5, 0.9), {}).doors->empty());

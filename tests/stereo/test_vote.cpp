@@ -6,23 +6,15 @@
 #include "graph/testing.hpp"
 #include "nodes/common/results.hpp"
 #include "nodes/common/types.hpp"
-#include "nodes/register_all.hpp"
 #include "stereo_scenes.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::stereo {
 namespace {
 
 using graph::NodeHarness;
+using lintel::testing::node_registry;
 using testing::share;
-
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
 
 Door door_at(const Eigen::Vector3d& center, double width) {
   Door d;
@@ -42,7 +34,7 @@ DoorCandidate2D candidate(double u) {
 }
 
 TEST(StereoVote, KeepsADoorSeenInEnoughFramesWhileTheRobotMovesAndDropsAGhost) {
-  NodeHarness vote(registry(), "stereo.vote", "{window: 10, min_votes: 4}");
+  NodeHarness vote(node_registry(), "stereo.vote", "{window: 10, min_votes: 4}");
   const Eigen::Vector3d door_world(3.0, 0.1, 1.0);
   for (int frame = 0; frame < 12; ++frame) {
     // The robot walks towards the door at 0.1 m per frame; the door stays put in the world.
@@ -85,7 +77,7 @@ TEST(StereoVote, KeepsADoorSeenInEnoughFramesWhileTheRobotMovesAndDropsAGhost) {
 }
 
 TEST(StereoVote, ForgetsFramesThatLeftTheWindow) {
-  NodeHarness vote(registry(), "stereo.vote", "{window: 10, min_votes: 3}");
+  NodeHarness vote(node_registry(), "stereo.vote", "{window: 10, min_votes: 3}");
   for (int frame = 0; frame < 14; ++frame) {
     // Seen in frames 0-2 only, then at frame 13 again: frames 0-2 are out of the window.
     Doors doors;
@@ -104,8 +96,8 @@ TEST(StereoVote, ForgetsFramesThatLeftTheWindow) {
 }
 
 TEST(StereoVote, RefusesMisalignedInputAndImpossibleVotes) {
-  EXPECT_THROW(NodeHarness(registry(), "stereo.vote", "{window: 10, min_votes: 11}"), graph::NodeError);
-  NodeHarness vote(registry(), "stereo.vote");
+  EXPECT_THROW(NodeHarness(node_registry(), "stereo.vote", "{window: 10, min_votes: 11}"), graph::NodeError);
+  NodeHarness vote(node_registry(), "stereo.vote");
   vote.feed("doors", share(Doors{door_at({2, 0, 1}, 0.9)})).feed("candidates", share(DoorCandidates2D{}));
   EXPECT_THROW(vote.run(), graph::NodeError);
 }
