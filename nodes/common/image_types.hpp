@@ -31,6 +31,14 @@ struct Camera {
   bool known = false;
 };
 
+// Pinhole projection with `camera`'s intrinsics (no distortion: images are undistorted or
+// rectified by the sources). Pixel of a camera-frame point; nullopt when behind the camera
+// (z <= 1 mm).
+std::optional<Eigen::Vector2d> project(const Camera& camera, const Eigen::Vector3d& p_camera);
+
+// The camera-frame point at depth z along the ray through pixel (u, v).
+Eigen::Vector3d back_project(const Camera& camera, const Eigen::Vector2d& pixel, double z);
+
 // A rectified stereo rig: the left camera (its intrinsics hold for both images after
 // rectification) and the baseline, the right camera sitting at +baseline along the left's x.
 struct StereoCamera {

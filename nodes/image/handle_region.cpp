@@ -152,9 +152,9 @@ std::optional<Eigen::Vector3d> handle_position(const HandleBlob& blob, const cv:
   // The image places the handle (the box centre: a lever's middle lies between its rose and
   // its tip); stereo gives its depth. A handle stands proud of its leaf, so with the door known
   // only points 1-12 cm in front of the leaf count (the rest is leaf seen through the blob).
-  const Eigen::Vector3d ray((blob.box.x + blob.box.width / 2.0 - 0.5 - camera.cx) / camera.fx,
-                            (blob.box.y + blob.box.height / 2.0 - 0.5 - camera.cy) / camera.fy,
-                            1.0);
+  const Eigen::Vector3d ray = back_project(
+      camera, Eigen::Vector2d(blob.box.x + blob.box.width / 2.0 - 0.5, blob.box.y + blob.box.height / 2.0 - 0.5),
+      1.0);
   if (!points.empty() && points.type() == CV_32FC3) {
     std::vector<float> depths;
     for (int y = 0; y < blob.box.height; ++y) {

@@ -73,9 +73,10 @@ class Projector {
       : camera_(camera), T_camera_frame_(camera.T_base_camera.inverse() * T_base_frame) {}
   std::optional<cv::Point> operator()(const Eigen::Vector3d& p) const {
     const Eigen::Vector3d c = T_camera_frame_ * p;
-    if (c.z() < 0.05) return std::nullopt;
-    return cv::Point(static_cast<int>(std::lround(camera_.fx * c.x() / c.z() + camera_.cx)),
-                     static_cast<int>(std::lround(camera_.fy * c.y() / c.z() + camera_.cy)));
+    if (c.z() < 0.05) return std::nullopt;  // at the lens the picture would blow up
+    const std::optional<Eigen::Vector2d> pixel = project(camera_, c);
+    if (!pixel) return std::nullopt;
+    return to_point(*pixel);
   }
 
  private:

@@ -26,6 +26,7 @@
 
 #include "graph/node.hpp"
 #include "nodes/common/image_types.hpp"
+#include "nodes/image/image_ops.hpp"
 #include "nodes/stereo/stereo_geometry.hpp"
 
 namespace lintel::stereo {
@@ -48,13 +49,6 @@ int sgbm_mode(const std::string& mode) {
   if (mode == "hh") return cv::StereoSGBM::MODE_HH;
   if (mode == "hh4") return cv::StereoSGBM::MODE_HH4;
   return cv::StereoSGBM::MODE_SGBM_3WAY;
-}
-
-cv::Mat to_grey(const cv::Mat& image) {
-  if (image.channels() == 1) return image;
-  cv::Mat grey;
-  cv::cvtColor(image, grey, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-  return grey;
 }
 
 std::string size_text(const cv::Mat& m) {
@@ -94,8 +88,8 @@ class DisparityNode final : public graph::Node {
     const auto right = ctx.get(kRight);
     const auto rig = ctx.get(kStereo);
     check_inputs(left->mat, right->mat, *rig);
-    const cv::Mat left_grey = to_grey(left->mat);
-    const cv::Mat right_grey = to_grey(right->mat);
+    const cv::Mat left_grey = image::to_grey(left->mat, "input 'left'");
+    const cv::Mat right_grey = image::to_grey(right->mat, "input 'right'");
 
     cv::Mat small_left = left_grey, small_right = right_grey;
     if (downscale_ > 1) {

@@ -68,15 +68,6 @@ cv::Mat reproject(const cv::Mat& disparity, const StereoCamera& rig, double min_
   return points;
 }
 
-std::optional<Eigen::Vector2d> project(const Camera& camera, const Eigen::Vector3d& p) {
-  if (p.z() <= 1e-3) return std::nullopt;
-  return Eigen::Vector2d(camera.fx * p.x() / p.z() + camera.cx, camera.fy * p.y() / p.z() + camera.cy);
-}
-
-Eigen::Vector3d back_project(const Camera& camera, const Eigen::Vector2d& pixel, double z) {
-  return {(pixel.x() - camera.cx) * z / camera.fx, (pixel.y() - camera.cy) * z / camera.fy, z};
-}
-
 Eigen::Vector3d Line3D::at_height(double z) const {
   if (std::abs(direction.z()) < 1e-9) return point;
   return at((z - point.z()) / direction.z());

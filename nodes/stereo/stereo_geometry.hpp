@@ -25,12 +25,6 @@ Eigen::Matrix4d q_matrix(const StereoCamera& rig);
 // CV_32FC3 points of a CV_32F disparity map through Q; NaN where d < min_disparity (or NaN).
 cv::Mat reproject(const cv::Mat& disparity, const StereoCamera& rig, double min_disparity);
 
-// Pixel of a camera-frame point; nullopt when behind the camera (z <= 1 mm).
-std::optional<Eigen::Vector2d> project(const Camera& camera, const Eigen::Vector3d& p_camera);
-
-// The camera point at depth z along the ray through pixel (u, v).
-Eigen::Vector3d back_project(const Camera& camera, const Eigen::Vector2d& pixel, double z);
-
 // A 3D line: point + t·direction (unit, direction.z() >= 0), the extent [t_min, t_max] of its
 // support, and the support (inlier) points themselves.
 struct Line3D {
