@@ -2,6 +2,7 @@
 # graph::NodeHarness on synthetic images with known answers, the 2D chain on drawn doors at
 # several sizes, bad input, and pipelines/image_doors.yaml through the lintel program.
 add_executable(lintel_image_tests
+  ../nodes/node_test_utils.cpp
   synthetic_images.cpp
   test_filters.cpp
   test_lines.cpp

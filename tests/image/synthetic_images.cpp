@@ -2,18 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "nodes/register_all.hpp"
-
 namespace lintel::image::testing {
-
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
 
 std::shared_ptr<const Image> share(cv::Mat mat) {
   return std::make_shared<const Image>(Image{std::move(mat)});

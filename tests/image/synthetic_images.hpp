@@ -1,5 +1,6 @@
 // Synthetic images with known answers for the image-family tests: a door drawn on a textured
-// wall above a floor, blank and noise images, and the shared node registry.
+// wall above a floor, and blank and noise images (the node registry is
+// tests/nodes/node_test_utils.hpp's).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -8,9 +9,6 @@
 #include "nodes/common/image_types.hpp"
 
 namespace lintel::image::testing {
-
-// Every node family (lintel::register_all), built once.
-const graph::Registry& registry();
 
 // The image as the shared, const packet data nodes receive.
 std::shared_ptr<const Image> share(cv::Mat mat);

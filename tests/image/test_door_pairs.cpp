@@ -10,11 +10,12 @@
 #include "nodes/common/results.hpp"
 #include "nodes/image/image_ops.hpp"
 #include "synthetic_images.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::image {
 namespace {
 
-using testing::registry;
+using lintel::testing::node_registry;
 using testing::share;
 
 struct Pairs {
@@ -24,7 +25,7 @@ struct Pairs {
 
 Pairs run_pairs(Segments2D vertical, std::optional<Segments2D> horizontal, cv::Mat image,
                 const std::string& params = "{}") {
-  graph::NodeHarness node(registry(), "image.door_pairs", params);
+  graph::NodeHarness node(node_registry(), "image.door_pairs", params);
   node.feed("vertical", std::make_shared<const Segments2D>(std::move(vertical)));
   if (horizontal) node.feed("horizontal", std::make_shared<const Segments2D>(std::move(*horizontal)));
   if (!image.empty()) node.feed("image", share(std::move(image)));
@@ -98,7 +99,7 @@ TEST(DoorPairs, SuppressesOverlapsAndCapsTheCount) {
 
 TEST(DoorPairs, EmptyImageIsANodeError) {
   // An empty image fed is not the same as no image: it cannot give the size.
-  graph::NodeHarness node(registry(), "image.door_pairs");
+  graph::NodeHarness node(node_registry(), "image.door_pairs");
   node.feed("vertical", std::make_shared<const Segments2D>(Segments2D{seg(200, 100, 200, 400)}));
   node.feed("image", share(cv::Mat()));
   EXPECT_THROW(node.run(), graph::NodeError);
@@ -106,11 +107,11 @@ TEST(DoorPairs, EmptyImageIsANodeError) {
 
 // The five nodes in a row, as pipelines/image_doors.yaml chains them, with default params.
 Boxes chain(const cv::Mat& bgr) {
-  graph::NodeHarness equalize(registry(), "image.equalize");
-  graph::NodeHarness smooth(registry(), "image.bilateral");
-  graph::NodeHarness edges(registry(), "image.canny");
-  graph::NodeHarness lines(registry(), "image.hough_lines");
-  graph::NodeHarness pairs(registry(), "image.door_pairs");
+  graph::NodeHarness equalize(node_registry(), "image.equalize");
+  graph::NodeHarness smooth(node_registry(), "image.bilateral");
+  graph::NodeHarness edges(node_registry(), "image.canny");
+  graph::NodeHarness lines(node_registry(), "image.hough_lines");
+  graph::NodeHarness pairs(node_registry(), "image.door_pairs");
   const auto input = share(bgr);
   equalize.feed("image", input).run();
   smooth.feed("image", equalize.output<Image>("image")).run();

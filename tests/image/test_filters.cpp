@@ -8,16 +8,17 @@
 #include "graph/testing.hpp"
 #include "nodes/image/image_ops.hpp"
 #include "synthetic_images.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::image {
 namespace {
 
-using testing::registry;
+using lintel::testing::node_registry;
 using testing::share;
 
 cv::Mat run_image_node(const std::string& type, const std::string& params, cv::Mat input,
                        const std::string& out_port = "image") {
-  graph::NodeHarness node(registry(), type, params);
+  graph::NodeHarness node(node_registry(), type, params);
   node.feed("image", share(std::move(input)));
   node.run();
   return node.output<Image>(out_port)->mat;
@@ -145,7 +146,7 @@ TEST(Canny, AutomaticThresholdsFollowTheNoiseLevel) {
 
 TEST(Canny, EmptyImageAndEvenApertureAreNodeErrors) {
   EXPECT_THROW(run_image_node("image.canny", "{}", cv::Mat(), "edges"), graph::NodeError);
-  EXPECT_THROW(graph::NodeHarness(registry(), "image.canny", "{aperture: 4}"), graph::NodeError);
+  EXPECT_THROW(graph::NodeHarness(node_registry(), "image.canny", "{aperture: 4}"), graph::NodeError);
 }
 
 }  // namespace

@@ -14,7 +14,6 @@ namespace lintel::image {
 namespace {
 
 TEST(ImageDoorsPipeline, OneResultsLinePerPhotoWithItsBox) {
-  if (testing::registry().find("io.image_source") == nullptr) GTEST_SKIP() << "io.image_source not built";
   lintel::testing::TempDir dir;
   const auto input = dir.path() / "photos";
   std::filesystem::create_directories(input);

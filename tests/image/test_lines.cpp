@@ -10,11 +10,12 @@
 #include "graph/testing.hpp"
 #include "nodes/image/image_ops.hpp"
 #include "synthetic_images.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::image {
 namespace {
 
-using testing::registry;
+using lintel::testing::node_registry;
 using testing::share;
 
 struct Lines {
@@ -22,7 +23,7 @@ struct Lines {
 };
 
 Lines run_hough(cv::Mat edges, const std::string& params = "{}") {
-  graph::NodeHarness node(registry(), "image.hough_lines", params);
+  graph::NodeHarness node(node_registry(), "image.hough_lines", params);
   node.feed("edges", share(std::move(edges)));
   node.run();
   return {*node.output<Segments2D>("segments"), *node.output<Segments2D>("vertical"),
