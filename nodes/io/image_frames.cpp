@@ -30,6 +30,7 @@ ImageInput from_dataset(const fs::path& folder, const std::vector<std::string>& 
   const Dataset dataset = read_dataset(folder);
   ImageInput input;
   input.is_dataset = true;
+  input.root = dataset.root;
   for (const std::string& name : sensors) {
     const SensorInfo* sensor = dataset.find_sensor(name);
     if (sensor == nullptr)
@@ -37,6 +38,7 @@ ImageInput from_dataset(const fs::path& folder, const std::vector<std::string>& 
                              "' (this source reads " + (sensors.size() == 1 ? "it" : "them") +
                              "; set `sensor` to a camera of the dataset)");
     input.cameras.push_back(camera_from_sensor(*sensor));
+    input.sensors.push_back(*sensor);
   }
   for (const DatasetFrame& row : dataset.frames) {
     ImageFrame frame;
