@@ -26,19 +26,9 @@ struct Prediction {
 
 }  // namespace
 
-double iou(const PixelBox& a, const PixelBox& b) {
-  const double w = std::min(a.x1, b.x1) - std::max(a.x0, b.x0);
-  const double h = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
-  if (w <= 0 || h <= 0) return 0.0;
-  const double overlap = w * h;
-  const double area_a = (a.x1 - a.x0) * (a.y1 - a.y0);
-  const double area_b = (b.x1 - b.x0) * (b.y1 - b.y0);
-  return overlap / (area_a + area_b - overlap);
-}
-
-PixelBox to_pixels(const YoloBox& box, int width, int height) {
-  return {(box.cx - box.w / 2) * width, (box.cy - box.h / 2) * height,
-          (box.cx + box.w / 2) * width, (box.cy + box.h / 2) * height};
+Box to_pixels(const YoloBox& box, int width, int height) {
+  return {"", (box.cx - box.w / 2) * width, (box.cy - box.h / 2) * height,
+          (box.cx + box.w / 2) * width, (box.cy + box.h / 2) * height, 0};
 }
 
 double BoxClassRow::precision() const { return ratio_or_nan(true_positives, predictions); }
@@ -83,7 +73,7 @@ BoxResult evaluate_boxes(const BoxTruth& truth, const std::vector<ScoredImage>& 
     BoxClassRow row;
     row.name = name;
     // Ground-truth boxes of this class per image, in pixels (sizes read only when needed).
-    std::vector<std::vector<PixelBox>> truth_boxes(images.size());
+    std::vector<std::vector<Box>> truth_boxes(images.size());
     std::vector<std::vector<bool>> taken(images.size());
     for (std::size_t i = 0; i < images.size(); ++i) {
       for (const YoloBox& box : images[i].image->boxes) {
@@ -108,7 +98,7 @@ BoxResult evaluate_boxes(const BoxTruth& truth, const std::vector<ScoredImage>& 
           if (class_name(box.class_id) == name) truth_boxes[i][k++] = to_pixels(box, width, height);
         converted[i] = true;
       }
-      const PixelBox predicted{p.box->x0, p.box->y0, p.box->x1, p.box->y1};
+      const Box predicted{name, p.box->x0, p.box->y0, p.box->x1, p.box->y1, p.box->score};
       int best = -1;
       double best_iou = 0;
       for (std::size_t k = 0; k < truth_boxes[i].size(); ++k) {

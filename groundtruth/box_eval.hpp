@@ -11,15 +11,13 @@
 #include "groundtruth/box_truth.hpp"
 #include "groundtruth/eval.hpp"
 #include "groundtruth/predictions.hpp"
+#include "nodes/common/results.hpp"
 
 namespace lintel::groundtruth {
 
-struct PixelBox {
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-};
-double iou(const PixelBox& a, const PixelBox& b);
-// YOLO normalised centre/size -> pixel corners for an image of width x height.
-PixelBox to_pixels(const YoloBox& box, int width, int height);
+// YOLO normalised centre/size -> pixel corners for an image of width x height (class left
+// empty; boxes are compared with lintel::iou of nodes/common/results.hpp).
+Box to_pixels(const YoloBox& box, int width, int height);
 
 struct ScoredImage {
   const LabeledImage* image = nullptr;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,16 @@ struct Box {
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels
   double score = 0;
 };
+
+// Intersection over union of two pixel boxes; 0 when they do not overlap or either is empty.
+inline double iou(const Box& a, const Box& b) {
+  const double w = std::min(a.x1, b.x1) - std::max(a.x0, b.x0);
+  const double h = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
+  if (w <= 0 || h <= 0) return 0.0;
+  const double overlap = w * h;
+  const double joint = (a.x1 - a.x0) * (a.y1 - a.y0) + (b.x1 - b.x0) * (b.y1 - b.y0) - overlap;
+  return joint > 0 ? overlap / joint : 0.0;
+}
 
 using Doors = std::vector<Door>;
 using Doorways = std::vector<Doorway>;

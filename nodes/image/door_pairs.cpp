@@ -43,14 +43,6 @@ double y_at(const Segment2D& s, double x) {
   return std::abs(dx) < 1e-9 ? s.a.y() : s.a.y() + (x - s.a.x()) * (s.b.y() - s.a.y()) / dx;
 }
 
-double iou(const Box& l, const Box& r) {
-  const double ix = std::max(0.0, std::min(l.x1, r.x1) - std::max(l.x0, r.x0));
-  const double iy = std::max(0.0, std::min(l.y1, r.y1) - std::max(l.y0, r.y0));
-  const double inter = ix * iy;
-  const double uni = (l.x1 - l.x0) * (l.y1 - l.y0) + (r.x1 - r.x0) * (r.y1 - r.y0) - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
-
 struct Scored {
   DoorCandidate2D candidate;
   Box box;

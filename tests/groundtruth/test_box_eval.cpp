@@ -36,7 +36,7 @@ double f1_of(const nlohmann::json& boxes, const std::string& cls) {
 }
 
 TEST(BoxEval, IouOfExactlyOneHalfMatchesJustBelowDoesNot) {
-  EXPECT_DOUBLE_EQ(groundtruth::iou({0, 0, 100, 100}, {0, 0, 100, 50}), 0.5);
+  EXPECT_DOUBLE_EQ(iou(Box{"", 0, 0, 100, 100, 0}, Box{"", 0, 0, 100, 50, 0}), 0.5);
   TempDir dir;
   const auto images = one_image_folder(dir.path() / "images");
   auto half = result_line(0, "a.png");
