@@ -1,6 +1,7 @@
 #include "nodes/common/image_types.hpp"
 
 LINTEL_DEFINE_PORT_TYPE(lintel::Image, "Image", nullptr)
+LINTEL_DEFINE_PORT_TYPE(lintel::Depth, "Depth", nullptr)
 LINTEL_DEFINE_PORT_TYPE(lintel::Camera, "Camera", nullptr)
 LINTEL_DEFINE_PORT_TYPE(lintel::StereoCamera, "StereoCamera", nullptr)
 LINTEL_DEFINE_PORT_TYPE(lintel::Segments2D, "Segments2D", nullptr)

@@ -20,6 +20,13 @@ struct Image {
   cv::Mat mat;
 };
 
+// A depth image: CV_32FC1, metres along the camera's optical z axis, 0 or NaN = no return.
+// Sources register it to the colour camera when a dataset has both (docs/fusion.md), so a
+// colour pixel and the depth pixel at the same (u, v) see the same ray.
+struct Depth {
+  cv::Mat metres;
+};
+
 // A pinhole camera: intrinsics in pixels, image size, OpenCV distortion (k1 k2 p1 p2 [k3 ...],
 // empty = none) and where the camera sits on the robot. `known` is false for a bare photo,
 // whose intrinsics nobody gave (2D-only nodes work without them; 3D nodes refuse it).
@@ -75,6 +82,7 @@ struct Disparity {
 }  // namespace lintel
 
 LINTEL_DECLARE_PORT_TYPE(lintel::Image);
+LINTEL_DECLARE_PORT_TYPE(lintel::Depth);
 LINTEL_DECLARE_PORT_TYPE(lintel::Camera);
 LINTEL_DECLARE_PORT_TYPE(lintel::StereoCamera);
 LINTEL_DECLARE_PORT_TYPE(lintel::Segments2D);

@@ -1,0 +1,58 @@
+// One door measurement from one RGB-D frame (Kalman thesis, section 2.4): the depth inside the
+// selected door box -> points -> voxel grid -> RANSAC plane -> outlier removal -> oriented
+// bounding box -> door centre, normal, width, height and corners; the handle box -> the handle
+// centre. Everything in the camera optical frame (z forward, x right, y down). The Kalman door
+// tracker (fusion.door_tracker) turns it into world-frame measurements; fusion.measure_door
+// exposes it as a node. PCL stays inside door_measurement.cpp.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+
+#include "nodes/common/image_types.hpp"
+#include "nodes/common/results.hpp"
+
+namespace lintel::fusion {
+
+struct MeasurementParams {
+  double box_shrink = 0.0;          // fraction of the box trimmed on each side before cropping
+  double min_depth = 0.2;           // m, depth returns outside [min_depth, max_depth] are ignored
+  double max_depth = 6.0;           // m
+  double voxel_size = 0.02;         // m
+  double plane_threshold = 0.015;   // m, RANSAC inlier distance (tight, section 2.4.2)
+  int ransac_iterations = 200;
+  double min_inlier_fraction = 0.5; // of the voxelised points; fewer -> frame skipped
+  int min_inliers = 50;
+  int outlier_neighbours = 20;      // statistical outlier removal (section 2.4.3)
+  double outlier_stddev = 1.0;
+  double handle_min_offset = 0.01;  // m in front of the leaf plane for handle points
+  double handle_max_offset = 0.12;  // m
+};
+
+struct DoorMeasurement {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // camera frame, m
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); // unit, pointing towards the camera
+  double width = 0, height = 0;                      // m
+  // Corners in the camera frame: top-left, top-right, bottom-right, bottom-left as seen from
+  // the camera (y down = up in the world is -y).
+  std::array<Eigen::Vector3d, 4> corners{};
+  int inliers = 0;
+  double inlier_fraction = 0;
+  // True when the door box touches no image border (the whole leaf is in view), so the size
+  // and centre can be trusted (thesis 3.5.1: door incompleteness).
+  bool complete = false;
+  // The handle centre in the camera frame, when a handle box was given and yielded points.
+  std::optional<Eigen::Vector3d> handle;
+  double range = 0;  // m, distance camera -> door centre (for the axial noise model)
+};
+
+// `depth` registered to `camera` (same size). `handle_box` may be null. Returns nullopt and
+// fills `why` (e.g. "142 of 600 points on the plane, below 0.5") when the frame must be
+// skipped. Never throws on empty or NaN depth.
+std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& camera, const Box& door_box,
+                                            const Box* handle_box, const MeasurementParams& params,
+                                            std::string* why = nullptr);
+
+}  // namespace lintel::fusion
