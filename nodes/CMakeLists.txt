@@ -23,6 +23,8 @@ include(laser/sources.cmake)
 include(doorway/sources.cmake)
 include(image/sources.cmake)
 include(stereo/sources.cmake)
+include(fusion/sources.cmake)
+include(detect/sources.cmake)
 add_library(lintel_nodes ${LINTEL_NODE_SOURCES})
 target_include_directories(lintel_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 # PCL's include dirs are SYSTEM so its own warnings do not drown ours.

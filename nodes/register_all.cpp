@@ -10,6 +10,8 @@ void register_all(graph::Registry& registry) {
   register_doorway(registry);
   register_image(registry);
   register_stereo(registry);
+  register_fusion(registry);
+  register_detect(registry);
 }
 
 }  // namespace lintel

@@ -11,6 +11,8 @@ void register_laser(graph::Registry& registry);    // nodes/laser/register.cpp
 void register_doorway(graph::Registry& registry);  // nodes/doorway/register.cpp
 void register_image(graph::Registry& registry);    // nodes/image/register.cpp
 void register_stereo(graph::Registry& registry);   // nodes/stereo/register.cpp
+void register_fusion(graph::Registry& registry);   // nodes/fusion/register.cpp
+void register_detect(graph::Registry& registry);   // nodes/detect/register.cpp
 
 // Every family, plus the framework's probe nodes.
 void register_all(graph::Registry& registry);

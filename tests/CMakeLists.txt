@@ -18,7 +18,7 @@ gtest_discover_tests(lintel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_subdirectory(nodes)
 # Families whose folders hold their own test programs.
-foreach(family laser doorway image stereo)
+foreach(family laser doorway image stereo fusion detect)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
     add_subdirectory(${family})
   endif()

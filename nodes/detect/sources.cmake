@@ -1,0 +1,2 @@
+list(APPEND LINTEL_NODE_SOURCES
+  detect/register.cpp)

@@ -1,0 +1,10 @@
+// Registers the fusion family (RGB-D door measurement, box selection, Kalman door tracking;
+// Kalman thesis chapter 2). Each spec function lives beside its node.
+#include "nodes/register_all.hpp"
+
+namespace lintel {
+namespace fusion {}  // namespace fusion
+
+void register_fusion(graph::Registry& registry) { (void)registry; }
+
+}  // namespace lintel

@@ -1,0 +1,2 @@
+list(APPEND LINTEL_NODE_SOURCES
+  fusion/register.cpp)
