@@ -26,6 +26,8 @@ if ((${#missing[@]})); then
 fi
 
 # shellcheck disable=SC2086
+# Paths under the checkout are hashed relative to it, so a fresh clone elsewhere reuses the cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(pwd)}"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
   ${LINTEL_CMAKE_ARGS:-} >/dev/null
 cmake --build build -j"${LINTEL_JOBS:-2}"
