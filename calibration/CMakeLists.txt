@@ -19,4 +19,4 @@ target_include_directories(lintel_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(lintel_calibration SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lintel_calibration
   PUBLIC Eigen3::Eigen
-  PRIVATE lintel_groundtruth Ceres::ceres yaml-cpp ${OpenCV_LIBS} lintel_warnings)
+  PRIVATE lintel_groundtruth lintel_graph Ceres::ceres yaml-cpp ${OpenCV_LIBS} lintel_warnings)

@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
 #include "calibration/config.hpp"
+#include "graph/atomic_file.hpp"
 
 namespace lintel::calibration {
 namespace {
@@ -76,18 +76,11 @@ std::string result_yaml(const CalibrationResult& r, const CalibrationConfig& con
 }
 
 void write_result(const CalibrationResult& result, const CalibrationConfig& config) {
-  namespace fs = std::filesystem;
-  const fs::path target(config.output);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  fs::path temp = target;
-  temp += ".partial";
-  {
-    std::ofstream out(temp);
-    if (!out) throw CalibrationError("cannot write " + temp.string());
-    out << result_yaml(result, config);
-    if (!out.flush()) throw CalibrationError("cannot write " + temp.string());
+  try {
+    write_file_atomically(config.output, result_yaml(result, config));
+  } catch (const FileWriteError& error) {
+    throw CalibrationError(error.what());
   }
-  fs::rename(temp, target);
 }
 
 }  // namespace lintel::calibration

@@ -1,5 +1,6 @@
 # The framework: knows nothing about doors, sensors or PCL.
 add_library(lintel_graph
+  atomic_file.cpp
   diagnostics.cpp
   executor.cpp
   loader.cpp

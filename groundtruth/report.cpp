@@ -1,8 +1,8 @@
 #include "groundtruth/report.hpp"
 
-#include <fstream>
 #include <system_error>
 
+#include "graph/atomic_file.hpp"
 #include "groundtruth/eval.hpp"
 
 namespace lintel::groundtruth {
@@ -29,21 +29,11 @@ std::string MarkdownTable::str() const {
 
 void write_file_atomically(const fs::path& folder, const std::string& name,
                            const std::string& text) {
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec) throw EvalError(folder.string() + ": cannot create the report folder: " + ec.message());
-  const fs::path target = folder / name;
-  fs::path partial = target;
-  partial += ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw EvalError(partial.string() + ": cannot write");
-    out << text;
-    out.flush();
-    if (!out) throw EvalError(partial.string() + ": write failed");
+  try {
+    lintel::write_file_atomically(folder / name, text);
+  } catch (const FileWriteError& error) {
+    throw EvalError(error.what());
   }
-  fs::rename(partial, target, ec);
-  if (ec) throw EvalError(target.string() + ": cannot rename from .partial: " + ec.message());
 }
 
 }  // namespace lintel::groundtruth

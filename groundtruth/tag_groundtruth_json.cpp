@@ -1,10 +1,10 @@
 // groundtruth.json from the tag measurements (docs/formats.md "Ground truth" and its `tag_door`
 // extension), and the careful atomic writer.
-#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
 
+#include "graph/atomic_file.hpp"
 #include "groundtruth/tag_groundtruth.hpp"
 
 namespace lintel::groundtruth {
@@ -149,29 +149,15 @@ std::filesystem::path write_groundtruth_file(const nlohmann::json& json, const s
       for (int n = 1; fs::exists(backup); ++n) backup = fs::path(out.string() + ".bak." + std::to_string(n));
     }
   }
-  const fs::path temp = fs::path(out.string() + ".partial-" + std::to_string(::getpid()));
-  {
-    std::ofstream o(temp);
-    if (!o) throw TagError(temp.string() + ": cannot write");
-    o << json.dump(1) << "\n";
-    o.flush();
-    if (!o) {
-      fs::remove(temp);
-      throw TagError(temp.string() + ": write failed (disk full?)");
-    }
-  }
   std::error_code ec;
   if (!backup.empty()) {
     fs::copy_file(out, backup, ec);  // copy, so `out` is never missing
-    if (ec) {
-      fs::remove(temp);
-      throw TagError(backup.string() + ": cannot keep the old ground truth: " + ec.message());
-    }
+    if (ec) throw TagError(backup.string() + ": cannot keep the old ground truth: " + ec.message());
   }
-  fs::rename(temp, out, ec);
-  if (ec) {
-    fs::remove(temp);
-    throw TagError(out.string() + ": cannot replace: " + ec.message());
+  try {
+    write_file_atomically(out, json.dump(1) + "\n");
+  } catch (const FileWriteError& error) {
+    throw TagError(error.what());
   }
   return backup;
 }
