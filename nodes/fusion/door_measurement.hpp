@@ -29,6 +29,17 @@ struct MeasurementParams {
   double outlier_stddev = 1.0;
   double handle_min_offset = 0.01;  // m in front of the leaf plane for handle points
   double handle_max_offset = 0.12;  // m
+  // World up expressed in the camera frame: the box's vertical axis is the in-plane direction
+  // closest to it (height along it, width across). Zero -> the in-plane PCA axes instead (the
+  // axis with the larger spread is taken as the height). The default suits a level camera.
+  Eigen::Vector3d up{0.0, -1.0, 0.0};
+  // Leaf edges (docs/fusion.md, "Measurement"): search each box side for the step between the
+  // leaf plane and what surrounds it (casing, wall, gap, floor) instead of taking the extent
+  // of the plane's points, which runs into a coplanar wall for a closed door (thesis 3.9.2).
+  bool refine_edges = true;
+  double edge_step = 0.01;        // m off the leaf plane that ends the leaf
+  double edge_search = 0.15;      // fraction of the box size searched either side of a box side
+  double border_margin = 3.0;     // px: a box closer than this to the image border is incomplete
 };
 
 struct DoorMeasurement {
@@ -46,6 +57,12 @@ struct DoorMeasurement {
   // The handle centre in the camera frame, when a handle box was given and yielded points.
   std::optional<Eigen::Vector3d> handle;
   double range = 0;  // m, distance camera -> door centre (for the axial noise model)
+  // How many of the 4 sides (left, right, top, bottom) were placed on a depth step; the others
+  // are where the box side's ray meets the plane (refine_edges) or the plane points' extent.
+  int edges_found = 0;
+  // The handle fell back to where the handle box centre's ray meets the leaf plane (no points
+  // stood handle_min_offset..handle_max_offset in front of it).
+  bool handle_on_plane = false;
 };
 
 // `depth` registered to `camera` (same size). `handle_box` may be null. Returns nullopt and

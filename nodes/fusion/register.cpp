@@ -3,8 +3,12 @@
 #include "nodes/register_all.hpp"
 
 namespace lintel {
-namespace fusion {}  // namespace fusion
+namespace fusion {
+graph::NodeSpec measure_door_spec();  // measure_door_node.cpp
+}  // namespace fusion
 
-void register_fusion(graph::Registry& registry) { (void)registry; }
+void register_fusion(graph::Registry& registry) {
+  registry.add(fusion::measure_door_spec());
+}
 
 }  // namespace lintel

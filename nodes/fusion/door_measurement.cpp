@@ -1,0 +1,234 @@
+// One door measurement from one RGB-D frame (Kalman thesis, section 2.4; docs/fusion.md,
+// "Measurement"): crop the depth by the door box, back-project it, voxel grid (2.4.1), RANSAC
+// plane with a tight threshold (2.4.2; too few inliers -> the frame is skipped, e.g. a person
+// in front), statistical outlier removal (2.4.3), then the box in the plane (2.4.4).
+// Departures: the voxel grid is a hash grid over the crop (no full-frame cloud, no PCL copy);
+// the plane is refitted by least squares to the kept points; the box axes are the plane normal
+// and the in-plane direction closest to world up (params.up), not free PCA axes, because a door
+// is upright and a PCA of a partly seen leaf turns with what is seen; and with refine_edges the
+// sides are placed on the depth steps around the leaf (door_edges.cpp) or on the box sides'
+// rays, instead of the extent of the plane's points, which runs into the wall of a closed door
+// (thesis 3.9.2, its ~12 cm error).
+#include "nodes/fusion/door_measurement.hpp"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+#include "nodes/fusion/door_plane.hpp"
+
+namespace lintel::fusion {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+bool fail(std::string* why, std::string message) {
+  if (why) *why = std::move(message);
+  return false;
+}
+
+bool check_inputs(const Depth& depth, const Camera& camera, const Box& box, std::string* why) {
+  if (depth.metres.empty()) return fail(why, "empty depth image");
+  if (depth.metres.type() != CV_32FC1) return fail(why, "depth is not CV_32FC1 metres");
+  if (!camera.known || !(camera.fx > 0) || !(camera.fy > 0))
+    return fail(why, "camera intrinsics unknown or not positive");
+  if (camera.width != depth.metres.cols || camera.height != depth.metres.rows)
+    return fail(why, "depth is " + std::to_string(depth.metres.cols) + "x" + std::to_string(depth.metres.rows) +
+                         ", camera " + std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  if (!std::isfinite(box.x0) || !std::isfinite(box.x1) || !std::isfinite(box.y0) || !std::isfinite(box.y1) ||
+      box.x1 <= box.x0 || box.y1 <= box.y0)
+    return fail(why, "empty or non-finite door box");
+  return true;
+}
+
+// Back-projected depth of the (shrunk) box, voxelised into per-voxel centroids (2.4.1).
+Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box, const MeasurementParams& p,
+                       int* valid) {
+  const double sx = p.box_shrink * (box.x1 - box.x0), sy = p.box_shrink * (box.y1 - box.y0);
+  const int x0 = std::clamp(static_cast<int>(std::floor(box.x0 + sx)), 0, depth.metres.cols);
+  const int x1 = std::clamp(static_cast<int>(std::ceil(box.x1 - sx)), 0, depth.metres.cols);
+  const int y0 = std::clamp(static_cast<int>(std::floor(box.y0 + sy)), 0, depth.metres.rows);
+  const int y1 = std::clamp(static_cast<int>(std::ceil(box.y1 - sy)), 0, depth.metres.rows);
+  struct Sum {
+    double x = 0, y = 0, z = 0;
+    int n = 0;
+  };
+  std::unordered_map<std::uint64_t, Sum> voxels;
+  voxels.reserve(8192);
+  const double inv = 1.0 / p.voxel_size;
+  const double ifx = 1.0 / camera.fx, ify = 1.0 / camera.fy;
+  *valid = 0;
+  for (int y = y0; y < y1; ++y) {
+    const float* row = depth.metres.ptr<float>(y);
+    const double ry = (y - camera.cy) * ify;
+    for (int x = x0; x < x1; ++x) {
+      const double z = row[x];
+      if (!std::isfinite(z) || z < p.min_depth || z > p.max_depth) continue;
+      ++*valid;
+      const double px = (x - camera.cx) * ifx * z, py = ry * z;
+      // 21 bits per axis, offset so that +-10 km of voxels stay positive.
+      const auto key = [](double c) { return static_cast<std::uint64_t>(std::floor(c) + 1048576.0) & 0x1FFFFF; };
+      const std::uint64_t k = key(px * inv) << 42 | key(py * inv) << 21 | key(z * inv);
+      Sum& s = voxels[k];
+      s.x += px;
+      s.y += py;
+      s.z += z;
+      ++s.n;
+    }
+  }
+  auto cloud = std::make_shared<Cloud>();
+  cloud->reserve(voxels.size());
+  for (const auto& [key, s] : voxels)
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(s.x / s.n), static_cast<float>(s.y / s.n),
+                                   static_cast<float>(s.z / s.n)));
+  return cloud;
+}
+
+// Least-squares plane of the kept points (centroid + the covariance's smallest eigenvector),
+// oriented towards the camera, with in-plane axes from `up` (or the PCA's).
+LeafPlane fit_leaf_plane(const Cloud& cloud, const MeasurementParams& p) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& q : cloud) mean += Eigen::Vector3d(q.x, q.y, q.z);
+  mean /= static_cast<double>(cloud.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& q : cloud) {
+    const Eigen::Vector3d r = Eigen::Vector3d(q.x, q.y, q.z) - mean;
+    cov += r * r.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
+  LeafPlane plane;
+  plane.origin = mean;
+  plane.n = eig.eigenvectors().col(0).normalized();
+  if (plane.n.dot(mean) > 0) plane.n = -plane.n;  // towards the camera at the origin
+  plane.d = -plane.n.dot(mean);
+  Eigen::Vector3d v = p.up - p.up.dot(plane.n) * plane.n;
+  if (v.norm() < 1e-3 * std::max(p.up.norm(), 1e-12) || p.up.norm() < 1e-9) {
+    v = eig.eigenvectors().col(2);                   // the larger in-plane spread is the height
+    if (v.dot(Eigen::Vector3d(0, -1, 0)) < 0) v = -v;  // image up, for want of better
+  }
+  plane.v = v.normalized();
+  plane.u = plane.v.cross(plane.n);  // right as seen from the camera (n towards it)
+  return plane;
+}
+
+}  // namespace
+
+std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& camera, const Box& door_box,
+                                            const Box* handle_box, const MeasurementParams& params,
+                                            std::string* why) {
+  if (!check_inputs(depth, camera, door_box, why)) return std::nullopt;
+  int valid = 0;
+  const Cloud::Ptr voxels = voxel_cloud(depth, camera, door_box, params, &valid);
+  if (static_cast<int>(voxels->size()) < std::max(params.min_inliers, 3)) {
+    if (why)
+      *why = std::to_string(voxels->size()) + " voxels from " + std::to_string(valid) +
+             " depth pixels in the box, below min_inliers " + std::to_string(params.min_inliers);
+    return std::nullopt;
+  }
+
+  // RANSAC plane (2.4.2), tight threshold; PCL's own least-squares refinement is left off
+  // because the plane is refitted after the outlier removal anyway.
+  pcl::SACSegmentation<pcl::PointXYZ> sac;
+  sac.setModelType(pcl::SACMODEL_PLANE);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setDistanceThreshold(params.plane_threshold);
+  sac.setMaxIterations(params.ransac_iterations);
+  sac.setOptimizeCoefficients(false);
+  sac.setInputCloud(voxels);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  sac.segment(inliers, coefficients);
+  const int count = static_cast<int>(inliers.indices.size());
+  const double fraction = static_cast<double>(count) / static_cast<double>(voxels->size());
+  if (count < params.min_inliers || fraction < params.min_inlier_fraction) {
+    if (why) {
+      *why = std::to_string(count) + " of " + std::to_string(voxels->size()) + " points on the plane, below ";
+      *why += count < params.min_inliers ? "min_inliers " + std::to_string(params.min_inliers)
+                                         : "min_inlier_fraction " + std::to_string(params.min_inlier_fraction);
+    }
+    return std::nullopt;
+  }
+
+  // Statistical outlier removal (2.4.3) on the plane's points.
+  auto plane_points = std::make_shared<Cloud>(*voxels, inliers.indices);
+  Cloud kept;
+  if (static_cast<int>(plane_points->size()) > params.outlier_neighbours) {
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    sor.setInputCloud(plane_points);
+    sor.setMeanK(params.outlier_neighbours);
+    sor.setStddevMulThresh(params.outlier_stddev);
+    sor.filter(kept);
+  } else {
+    kept = *plane_points;
+  }
+  if (kept.size() < 3) {
+    fail(why, "no points left after the outlier removal");
+    return std::nullopt;
+  }
+  const LeafPlane plane = fit_leaf_plane(kept, params);
+
+  // The box in the plane (2.4.4): the kept points' extent along u and v ...
+  double s0 = 1e300, s1 = -1e300, t0 = 1e300, t1 = -1e300;
+  for (const auto& q : kept) {
+    const Eigen::Vector2d st = plane.in_plane(Eigen::Vector3d(q.x, q.y, q.z));
+    s0 = std::min(s0, st.x());
+    s1 = std::max(s1, st.x());
+    t0 = std::min(t0, st.y());
+    t1 = std::max(t1, st.y());
+  }
+  DoorMeasurement m;
+  // ... or, refined, each side on the leaf's depth step, else on the box side's ray.
+  if (params.refine_edges) {
+    const double xm = 0.5 * (door_box.x0 + door_box.x1) - 0.5, ym = 0.5 * (door_box.y0 + door_box.y1) - 0.5;
+    const auto side_coordinate = [&](BoxSide side, double fallback_pixel) -> std::optional<double> {
+      const std::optional<double> found = find_leaf_edge(depth, camera, plane, door_box, side, params);
+      const double pixel = found.value_or(fallback_pixel);
+      const bool vertical = side == BoxSide::kLeft || side == BoxSide::kRight;
+      const auto hit = vertical ? plane.ray_hit(camera, pixel, ym) : plane.ray_hit(camera, xm, pixel);
+      if (!hit) return std::nullopt;
+      if (found) ++m.edges_found;
+      const Eigen::Vector2d st = plane.in_plane(*hit);
+      return vertical ? st.x() : st.y();
+    };
+    // Box sides are pixel boundaries; in the pixel-centre convention of the rays they are at
+    // x0 - 0.5 and x1 - 0.5.
+    const auto l = side_coordinate(BoxSide::kLeft, door_box.x0 - 0.5);
+    const auto r = side_coordinate(BoxSide::kRight, door_box.x1 - 0.5);
+    const auto t = side_coordinate(BoxSide::kTop, door_box.y0 - 0.5);
+    const auto b = side_coordinate(BoxSide::kBottom, door_box.y1 - 0.5);
+    if (l && r && *r > *l) s0 = *l, s1 = *r;
+    if (t && b && *t > *b) t0 = *b, t1 = *t;
+  }
+
+  m.width = s1 - s0;
+  m.height = t1 - t0;
+  m.center = plane.at(0.5 * (s0 + s1), 0.5 * (t0 + t1));
+  m.normal = plane.n;
+  m.corners = {plane.at(s0, t1), plane.at(s1, t1), plane.at(s1, t0), plane.at(s0, t0)};
+  m.inliers = count;
+  m.inlier_fraction = fraction;
+  m.range = m.center.norm();
+  const double margin = params.border_margin;
+  m.complete = door_box.x0 >= margin && door_box.y0 >= margin && door_box.x1 <= camera.width - margin &&
+               door_box.y1 <= camera.height - margin;
+  if (handle_box) {
+    m.handle = handle_centre(depth, camera, plane, *handle_box, params);
+    if (!m.handle) {
+      m.handle = plane.ray_hit(camera, 0.5 * (handle_box->x0 + handle_box->x1) - 0.5,
+                               0.5 * (handle_box->y0 + handle_box->y1) - 0.5);
+      m.handle_on_plane = m.handle.has_value();
+    }
+  }
+  return m;
+}
+
+}  // namespace lintel::fusion
