@@ -24,6 +24,7 @@ foreach(family laser doorway image stereo fusion detect)
   endif()
 endforeach()
 add_subdirectory(sim)
+add_subdirectory(batch)
 add_subdirectory(groundtruth)
 # Hand-eye calibration tests (tests/calibration/), when the calibration library is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibration/CMakeLists.txt AND TARGET lintel_calibration)

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/lintel/commands.hpp"
+#include "apps/lintel/commands_batch.hpp"
 #include "nodes/register_all.hpp"
 
 namespace {
@@ -115,6 +116,8 @@ int main(int argc, char** argv) {
                         "replace a groundtruth.json not written by lintel groundtruth (kept as .bak)");
   groundtruth->add_flag("-q,--quiet", groundtruth_args.quiet, "no progress line");
 
+  const cli::BatchCommands batch_commands(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -126,6 +129,7 @@ int main(int argc, char** argv) {
   register_all(registry);
   try {
     if (*run) return cli::run(registry, run_args);
+    if (batch_commands.selected()) return batch_commands.run(registry, argc, argv);
     if (*validate) return cli::validate(registry, validate_args);
     if (*graph) return cli::graph_dot(registry, graph_args, graph_output);
     if (*nodes) return cli::nodes(registry, markdown, nodes_output);

@@ -1,0 +1,88 @@
+// Throughput of `lintel batch` (apps/lintel/batch.hpp, docs/batch.md): the wheelchair depth
+// pipeline (pipelines/wheelchair_kinect.yaml: depth cloud -> base frame -> doorway.detect)
+// over 4 simulated sequences of the default corridor scenario (different noise seeds,
+// FRAMES frames each, 640x480 Kinect depth), in frames per second of wall time:
+//   BM_Batch/jobs:1   one item at a time on one thread (the baseline: a plain loop of
+//                     `lintel run` over the datasets does the same work)
+//   BM_Batch/jobs:2   two items side by side on a task arena of concurrency 2
+// Each iteration is a fresh batch (new output folder: no item is skipped), including the
+// manifest writes, the atomic renames and the SHA-256 of every results file. The speed-up is
+// the ratio of the two frames/s figures.
+//   ./build/bench_batch --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+// Figures and the command that produced them: docs/benchmarks.md.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "apps/lintel/batch.hpp"
+#include "nodes/register_all.hpp"
+#include "sim/simulate.hpp"
+
+#ifndef LINTEL_SOURCE_DIR
+#define LINTEL_SOURCE_DIR "."
+#endif
+
+namespace {
+
+using namespace lintel;
+namespace fs = std::filesystem;
+
+constexpr int kItems = 4;
+constexpr int kFrames = 12;
+
+const fs::path& datasets() {
+  static const fs::path dir = [] {
+    const fs::path root = fs::temp_directory_path() / "lintel-bench-batch" / "datasets";
+    for (int i = 0; i < kItems; ++i) {
+      const fs::path out = root / ("corridor_" + std::to_string(i));
+      if (fs::exists(out / "frames.csv")) continue;
+      sim::SimOptions options;
+      options.frames = kFrames;
+      options.seed = static_cast<std::uint64_t>(i + 1);
+      sim::simulate(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/default.yaml", out.string(), options);
+    }
+    return root;
+  }();
+  return dir;
+}
+
+const graph::Registry& registry() {
+  static const graph::Registry r = [] {
+    graph::Registry reg;
+    register_all(reg);
+    return reg;
+  }();
+  return r;
+}
+
+void BM_Batch(benchmark::State& state) {
+  const int jobs = static_cast<int>(state.range(0));
+  batch::Options options;
+  options.pipeline = std::string(LINTEL_SOURCE_DIR) + "/pipelines/wheelchair_kinect.yaml";
+  options.inputs = datasets().string();
+  options.jobs = jobs;
+  options.version = "bench";
+  const fs::path out_root = fs::temp_directory_path() / "lintel-bench-batch" / ("out_jobs" + std::to_string(jobs));
+  std::size_t frames = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    fs::remove_all(out_root);
+    options.out = out_root.string();
+    state.ResumeTiming();
+    const batch::Summary summary = batch::run_batch(registry(), options, batch::Hooks{});
+    if (!summary.all_ok() || summary.ok != kItems) {
+      state.SkipWithError("a batch item failed");
+      return;
+    }
+    frames += summary.frames;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(frames));
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Batch)->ArgName("jobs")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
