@@ -13,7 +13,11 @@ repo="$(pwd)"
 started_at=$(date +%s)
 
 fail() { echo "ci_slurm: FAILED: $*" >&2; exit 1; }
-[ "$(id -u)" -eq 0 ] || fail "run as root (it starts munged, slurmctld and slurmd)"
+if [ "$(id -u)" -ne 0 ]; then
+  # munged, slurmctld and slurmd need root.
+  command -v sudo >/dev/null 2>&1 || fail "run as root (it starts munged, slurmctld and slurmd)"
+  exec sudo -E bash "$0" "$@"
+fi
 lintel="$(realpath "${LINTEL:-build/lintel}" 2>/dev/null || true)"
 [ -x "$lintel" ] || fail "no lintel binary at ${LINTEL:-build/lintel}: build first (scripts/setup.sh) or set LINTEL"
 

@@ -26,8 +26,9 @@ out="$3"
 shift 3
 
 : "${SLURM_ARRAY_TASK_ID:?submit as a job array: sbatch --array=0-(N-1) ...}"
-# SLURM_ARRAY_TASK_COUNT is the number of tasks; with --array=0-7 the shards are 0/8 .. 7/8.
-count="${SLURM_ARRAY_TASK_COUNT:-$((SLURM_ARRAY_TASK_MAX + 1))}"
+# The shard count is the number of array tasks: --array=0-7 gives shards 0/8 .. 7/8. When
+# resubmitting single tasks (--array=7) set LINTEL_SHARDS=8, as Slurm then counts one task.
+count="${LINTEL_SHARDS:-${SLURM_ARRAY_TASK_COUNT:-$((SLURM_ARRAY_TASK_MAX + 1))}}"
 lintel="${LINTEL:-lintel}"
 jobs="${SLURM_CPUS_PER_TASK:-1}"
 
