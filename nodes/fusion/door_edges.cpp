@@ -27,10 +27,12 @@ double median(std::vector<double>& values) {
   return *mid;
 }
 
-// Whether the image line (a column when `vertical`, else a row) at `index`, sampled between
-// `from` and `to` (the other coordinate), lies on the leaf plane.
-bool on_leaf(const Depth& depth, const Camera& camera, const LeafPlane& plane, bool vertical, int index,
-             int from, int to, const MeasurementParams& params, std::vector<double>& scratch) {
+// The median offset from the plane of the image line (a column when `vertical`, else a row) at
+// `index`, sampled between `from` and `to` (the other coordinate); nullopt when the line is
+// mostly holes (the dark gap, a window, out of range), which is not leaf either.
+std::optional<double> line_offset(const Depth& depth, const Camera& camera, const LeafPlane& plane,
+                                  bool vertical, int index, int from, int to,
+                                  const MeasurementParams& params, std::vector<double>& scratch) {
   scratch.clear();
   const int count = to - from + 1;
   const int step = std::max(1, count / 120);
@@ -42,9 +44,8 @@ bool on_leaf(const Depth& depth, const Camera& camera, const LeafPlane& plane, b
     if (z <= 0.0f) continue;
     scratch.push_back(plane.offset(back_project(camera, {x, y}, z)));
   }
-  // A line that is mostly holes (the dark gap, a window, out of range) is not leaf either.
-  if (samples == 0 || static_cast<double>(scratch.size()) < 0.3 * samples) return false;
-  return std::abs(median(scratch)) <= params.edge_step;
+  if (samples == 0 || static_cast<double>(scratch.size()) < 0.3 * samples) return std::nullopt;
+  return median(scratch);
 }
 
 }  // namespace
@@ -58,8 +59,9 @@ std::optional<Eigen::Vector3d> LeafPlane::ray_hit(const Camera& camera, double x
   return t * dir;
 }
 
-std::optional<double> find_leaf_edge(const Depth& depth, const Camera& camera, const LeafPlane& plane,
-                                     const Box& box, BoxSide side, const MeasurementParams& params) {
+std::optional<double> find_leaf_edge(const Depth& depth, const Camera& camera,
+                                     const LeafPlane& plane, const Box& box, BoxSide side,
+                                     const MeasurementParams& params) {
   const int width = depth.metres.cols, height = depth.metres.rows;
   const bool vertical = side == BoxSide::kLeft || side == BoxSide::kRight;  // scan over columns
   const double extent = vertical ? box.x1 - box.x0 : box.y1 - box.y0;
@@ -76,31 +78,44 @@ std::optional<double> find_leaf_edge(const Depth& depth, const Camera& camera, c
   if (to < from) return std::nullopt;
 
   // Box coordinates are pixel boundaries: the side at x0 lies between columns x0 - 1 and x0.
-  const double edge = side == BoxSide::kLeft ? box.x0 : side == BoxSide::kRight ? box.x1
-                      : side == BoxSide::kTop ? box.y0 : box.y1;
+  const double edge = side == BoxSide::kLeft    ? box.x0
+                      : side == BoxSide::kRight ? box.x1
+                      : side == BoxSide::kTop   ? box.y0
+                                                : box.y1;
   const int outward = side == BoxSide::kLeft || side == BoxSide::kTop ? -1 : 1;
   const double mid = vertical ? 0.5 * (box.x0 + box.x1) : 0.5 * (box.y0 + box.y1);
   const int size = vertical ? width : height;
   // Start inside the box, but not past its middle.
   double start = edge - outward * window;
-  if (outward < 0) start = std::min(start, mid); else start = std::max(start, mid);
+  if (outward < 0)
+    start = std::min(start, mid);
+  else
+    start = std::max(start, mid);
   int index = static_cast<int>(std::lround(start));
   const int stop = static_cast<int>(std::lround(edge + outward * window));
   if (index < 0 || index >= size) return std::nullopt;
   std::vector<double> scratch;
-  if (!on_leaf(depth, camera, plane, vertical, index, from, to, params, scratch)) return std::nullopt;
+  // The step is measured against the leaf line where the scan starts, not against the plane
+  // itself: a plane tilted by half a degree (a few floor voxels in the fit) is 1 cm off at the
+  // far end of a 2 m leaf, but only a few millimetres across the search window.
+  const std::optional<double> reference =
+      line_offset(depth, camera, plane, vertical, index, from, to, params, scratch);
+  if (!reference || std::abs(*reference) > 2 * params.edge_step) return std::nullopt;
   while (true) {
     const int next = index + outward;
-    if (next < 0 || next >= size) return std::nullopt;         // the leaf runs out of the image
-    if ((next - stop) * outward > 0) return std::nullopt;      // no step within the window
-    if (!on_leaf(depth, camera, plane, vertical, next, from, to, params, scratch))
+    if (next < 0 || next >= size) return std::nullopt;     // the leaf runs out of the image
+    if ((next - stop) * outward > 0) return std::nullopt;  // no step within the window
+    const std::optional<double> offset =
+        line_offset(depth, camera, plane, vertical, next, from, to, params, scratch);
+    if (!offset || std::abs(*offset - *reference) > params.edge_step)
       return index + 0.5 * outward;  // between the last leaf line and the first one off it
     index = next;
   }
 }
 
-std::optional<Eigen::Vector3d> handle_centre(const Depth& depth, const Camera& camera, const LeafPlane& plane,
-                                             const Box& handle_box, const MeasurementParams& params) {
+std::optional<Eigen::Vector3d> handle_centre(const Depth& depth, const Camera& camera,
+                                             const LeafPlane& plane, const Box& handle_box,
+                                             const MeasurementParams& params) {
   const int width = depth.metres.cols, height = depth.metres.rows;
   const int x0 = std::clamp(static_cast<int>(std::floor(handle_box.x0)), 0, width);
   const int x1 = std::clamp(static_cast<int>(std::ceil(handle_box.x1)), 0, width);
@@ -113,12 +128,17 @@ std::optional<Eigen::Vector3d> handle_centre(const Depth& depth, const Camera& c
       if (z <= 0.0f) continue;
       const Eigen::Vector3d p = back_project(camera, {x, y}, z);
       const double off = plane.offset(p);
-      if (off < params.handle_min_offset || off > params.handle_max_offset) continue;
+      const double sigma = params.axial_sigma_a + params.axial_sigma_b *
+                                                      (z - params.axial_sigma_z0) *
+                                                      (z - params.axial_sigma_z0);
+      if (off < std::max(params.handle_min_offset, params.handle_sigmas * sigma) ||
+          off > params.handle_max_offset)
+        continue;
       xs.push_back(p.x());
       ys.push_back(p.y());
       zs.push_back(p.z());
     }
-  if (xs.empty()) return std::nullopt;
+  if (static_cast<int>(xs.size()) < std::max(1, params.handle_min_points)) return std::nullopt;
   // The per-axis median, not the mean: a few pixels of the leaf edge or of a hand on the lever
   // that pass the offset test do not drag it.
   return Eigen::Vector3d(median(xs), median(ys), median(zs));

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
+#include <vector>
 
 #include "nodes/fusion/door_plane.hpp"
 
@@ -42,17 +43,18 @@ bool check_inputs(const Depth& depth, const Camera& camera, const Box& box, std:
   if (!camera.known || !(camera.fx > 0) || !(camera.fy > 0))
     return fail(why, "camera intrinsics unknown or not positive");
   if (camera.width != depth.metres.cols || camera.height != depth.metres.rows)
-    return fail(why, "depth is " + std::to_string(depth.metres.cols) + "x" + std::to_string(depth.metres.rows) +
-                         ", camera " + std::to_string(camera.width) + "x" + std::to_string(camera.height));
-  if (!std::isfinite(box.x0) || !std::isfinite(box.x1) || !std::isfinite(box.y0) || !std::isfinite(box.y1) ||
-      box.x1 <= box.x0 || box.y1 <= box.y0)
+    return fail(why, "depth is " + std::to_string(depth.metres.cols) + "x" +
+                         std::to_string(depth.metres.rows) + ", camera " +
+                         std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  if (!std::isfinite(box.x0) || !std::isfinite(box.x1) || !std::isfinite(box.y0) ||
+      !std::isfinite(box.y1) || box.x1 <= box.x0 || box.y1 <= box.y0)
     return fail(why, "empty or non-finite door box");
   return true;
 }
 
 // Back-projected depth of the (shrunk) box, voxelised into per-voxel centroids (2.4.1).
-Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box, const MeasurementParams& p,
-                       int* valid) {
+Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
+                       const MeasurementParams& p, int* valid) {
   const double sx = p.box_shrink * (box.x1 - box.x0), sy = p.box_shrink * (box.y1 - box.y0);
   const int x0 = std::clamp(static_cast<int>(std::floor(box.x0 + sx)), 0, depth.metres.cols);
   const int x1 = std::clamp(static_cast<int>(std::ceil(box.x1 - sx)), 0, depth.metres.cols);
@@ -76,7 +78,9 @@ Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
       ++*valid;
       const double px = (x - camera.cx) * ifx * z, py = ry * z;
       // 21 bits per axis, offset so that +-10 km of voxels stay positive.
-      const auto key = [](double c) { return static_cast<std::uint64_t>(std::floor(c) + 1048576.0) & 0x1FFFFF; };
+      const auto key = [](double c) {
+        return static_cast<std::uint64_t>(std::floor(c) + 1048576.0) & 0x1FFFFF;
+      };
       const std::uint64_t k = key(px * inv) << 42 | key(py * inv) << 21 | key(z * inv);
       Sum& s = voxels[k];
       s.x += px;
@@ -112,7 +116,7 @@ LeafPlane fit_leaf_plane(const Cloud& cloud, const MeasurementParams& p) {
   plane.d = -plane.n.dot(mean);
   Eigen::Vector3d v = p.up - p.up.dot(plane.n) * plane.n;
   if (v.norm() < 1e-3 * std::max(p.up.norm(), 1e-12) || p.up.norm() < 1e-9) {
-    v = eig.eigenvectors().col(2);                   // the larger in-plane spread is the height
+    v = eig.eigenvectors().col(2);                     // the larger in-plane spread is the height
     if (v.dot(Eigen::Vector3d(0, -1, 0)) < 0) v = -v;  // image up, for want of better
   }
   plane.v = v.normalized();
@@ -122,9 +126,9 @@ LeafPlane fit_leaf_plane(const Cloud& cloud, const MeasurementParams& p) {
 
 }  // namespace
 
-std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& camera, const Box& door_box,
-                                            const Box* handle_box, const MeasurementParams& params,
-                                            std::string* why) {
+std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& camera,
+                                            const Box& door_box, const Box* handle_box,
+                                            const MeasurementParams& params, std::string* why) {
   if (!check_inputs(depth, camera, door_box, why)) return std::nullopt;
   int valid = 0;
   const Cloud::Ptr voxels = voxel_cloud(depth, camera, door_box, params, &valid);
@@ -135,12 +139,24 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
     return std::nullopt;
   }
 
-  // RANSAC plane (2.4.2), tight threshold; PCL's own least-squares refinement is left off
-  // because the plane is refitted after the outlier removal anyway.
+  // RANSAC plane (2.4.2), tight threshold: plane_threshold, or plane_sigmas axial noise sigmas
+  // at the crop's median depth when that is larger (beyond ~2.5 m for a structured-light
+  // sensor), else the noise alone pushes most voxels out. PCL's own least-squares refinement is
+  // left off because the plane is refitted after the outlier removal anyway.
+  std::vector<float> depths;
+  depths.reserve(voxels->size());
+  for (const auto& q : *voxels) depths.push_back(q.z);
+  std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2),
+                   depths.end());
+  const double z_median = depths[depths.size() / 2];
+  const double sigma = params.axial_sigma_a + params.axial_sigma_b *
+                                                  (z_median - params.axial_sigma_z0) *
+                                                  (z_median - params.axial_sigma_z0);
+  const double threshold = std::max(params.plane_threshold, params.plane_sigmas * sigma);
   pcl::SACSegmentation<pcl::PointXYZ> sac;
   sac.setModelType(pcl::SACMODEL_PLANE);
   sac.setMethodType(pcl::SAC_RANSAC);
-  sac.setDistanceThreshold(params.plane_threshold);
+  sac.setDistanceThreshold(threshold);
   sac.setMaxIterations(params.ransac_iterations);
   sac.setOptimizeCoefficients(false);
   sac.setInputCloud(voxels);
@@ -151,9 +167,11 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
   const double fraction = static_cast<double>(count) / static_cast<double>(voxels->size());
   if (count < params.min_inliers || fraction < params.min_inlier_fraction) {
     if (why) {
-      *why = std::to_string(count) + " of " + std::to_string(voxels->size()) + " points on the plane, below ";
-      *why += count < params.min_inliers ? "min_inliers " + std::to_string(params.min_inliers)
-                                         : "min_inlier_fraction " + std::to_string(params.min_inlier_fraction);
+      *why = std::to_string(count) + " of " + std::to_string(voxels->size()) +
+             " points on the plane, below ";
+      *why += count < params.min_inliers
+                  ? "min_inliers " + std::to_string(params.min_inliers)
+                  : "min_inlier_fraction " + std::to_string(params.min_inlier_fraction);
     }
     return std::nullopt;
   }
@@ -174,7 +192,17 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
     fail(why, "no points left after the outlier removal");
     return std::nullopt;
   }
-  const LeafPlane plane = fit_leaf_plane(kept, params);
+  LeafPlane plane = fit_leaf_plane(kept, params);
+  // A least-squares fit to the inliers of a RANSAC plane keeps that plane's tilt (the inlier
+  // band truncates the noise unevenly where the two planes part): refit to the voxels near the
+  // current plane a few times, which settles on the plane the points are symmetric about.
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    Cloud band;
+    for (const auto& q : *voxels)
+      if (std::abs(plane.offset(Eigen::Vector3d(q.x, q.y, q.z))) <= threshold) band.push_back(q);
+    if (band.size() < 3) break;
+    plane = fit_leaf_plane(band, params);
+  }
 
   // The box in the plane (2.4.4): the kept points' extent along u and v ...
   double s0 = 1e300, s1 = -1e300, t0 = 1e300, t1 = -1e300;
@@ -188,12 +216,15 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
   DoorMeasurement m;
   // ... or, refined, each side on the leaf's depth step, else on the box side's ray.
   if (params.refine_edges) {
-    const double xm = 0.5 * (door_box.x0 + door_box.x1) - 0.5, ym = 0.5 * (door_box.y0 + door_box.y1) - 0.5;
+    const double xm = 0.5 * (door_box.x0 + door_box.x1) - 0.5,
+                 ym = 0.5 * (door_box.y0 + door_box.y1) - 0.5;
     const auto side_coordinate = [&](BoxSide side, double fallback_pixel) -> std::optional<double> {
-      const std::optional<double> found = find_leaf_edge(depth, camera, plane, door_box, side, params);
+      const std::optional<double> found =
+          find_leaf_edge(depth, camera, plane, door_box, side, params);
       const double pixel = found.value_or(fallback_pixel);
       const bool vertical = side == BoxSide::kLeft || side == BoxSide::kRight;
-      const auto hit = vertical ? plane.ray_hit(camera, pixel, ym) : plane.ray_hit(camera, xm, pixel);
+      const auto hit =
+          vertical ? plane.ray_hit(camera, pixel, ym) : plane.ray_hit(camera, xm, pixel);
       if (!hit) return std::nullopt;
       if (found) ++m.edges_found;
       const Eigen::Vector2d st = plane.in_plane(*hit);
@@ -218,8 +249,8 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
   m.inlier_fraction = fraction;
   m.range = m.center.norm();
   const double margin = params.border_margin;
-  m.complete = door_box.x0 >= margin && door_box.y0 >= margin && door_box.x1 <= camera.width - margin &&
-               door_box.y1 <= camera.height - margin;
+  m.complete = door_box.x0 >= margin && door_box.y0 >= margin &&
+               door_box.x1 <= camera.width - margin && door_box.y1 <= camera.height - margin;
   if (handle_box) {
     m.handle = handle_centre(depth, camera, plane, *handle_box, params);
     if (!m.handle) {

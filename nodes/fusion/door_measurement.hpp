@@ -29,6 +29,13 @@ struct MeasurementParams {
   double outlier_stddev = 1.0;
   double handle_min_offset = 0.01;  // m in front of the leaf plane for handle points
   double handle_max_offset = 0.12;  // m
+  // Axial depth noise sigma(z) = a + b (z - z0)^2 (Nguyen et al. 2012; the thesis's 2.5.3):
+  // a handle point must stand handle_sigmas sigmas off the leaf, so that noise on a bare leaf
+  // is not taken for a handle, and at least handle_min_points must do so.
+  double axial_sigma_a = 0.0012, axial_sigma_b = 0.0019, axial_sigma_z0 = 0.4;  // m, 1/m, m
+  double handle_sigmas = 3.0;
+  double plane_sigmas = 1.5;  // the RANSAC threshold is at least this many sigmas at the crop's median depth
+  int handle_min_points = 5;
   // World up expressed in the camera frame: the box's vertical axis is the in-plane direction
   // closest to it (height along it, width across). Zero -> the in-plane PCA axes instead (the
   // axis with the larger spread is taken as the height). The default suits a level camera.

@@ -49,7 +49,8 @@ constexpr const char* kExample = R"(- id: measure
 class MeasureDoorNode final : public graph::Node {
  public:
   explicit MeasureDoorNode(const graph::Params& p)
-      : door_class_(p.get_string("door_class")), handle_class_(p.get_string("handle_class")),
+      : door_class_(p.get_string("door_class")),
+        handle_class_(p.get_string("handle_class")),
         min_score_(p.get_double("min_score")) {
     params_.box_shrink = p.get_double("box_shrink");
     params_.min_depth = p.get_double("min_depth_m");
@@ -77,14 +78,17 @@ class MeasureDoorNode final : public graph::Node {
     const auto camera = ctx.get(kCamera);
     const auto boxes = ctx.get(kBoxes);
     const auto pose = ctx.get(kPose);
-    if (!camera->known) throw graph::NodeError("the camera's intrinsics are unknown; fusion.measure_door needs them");
+    if (!camera->known)
+      throw graph::NodeError("the camera's intrinsics are unknown; fusion.measure_door needs them");
     const Box* door_box = best(*boxes, door_class_, nullptr);
     Doors doors;
     if (door_box != nullptr) {
       const Box* handle_box = best(*boxes, handle_class_, door_box);
-      const Eigen::Isometry3d T = (pose ? pose->T : Eigen::Isometry3d::Identity()) * camera->T_base_camera;
+      const Eigen::Isometry3d T =
+          (pose ? pose->T : Eigen::Isometry3d::Identity()) * camera->T_base_camera;
       MeasurementParams params = params_;
-      params.up = T.linear().transpose() * Eigen::Vector3d::UnitZ();  // world (or base) up, camera frame
+      params.up =
+          T.linear().transpose() * Eigen::Vector3d::UnitZ();  // world (or base) up, camera frame
       if (const auto m = measure_door(*depth, *camera, *door_box, handle_box, params))
         doors.push_back(to_door(*m, T, door_box->score));
     }
@@ -118,7 +122,8 @@ class MeasureDoorNode final : public graph::Node {
     if (m.handle) {
       Handle handle;
       handle.position = T * *m.handle;
-      handle.axis = T.linear() * (m.corners[1] - m.corners[0]).normalized();  // along the leaf, horizontal
+      handle.axis =
+          T.linear() * (m.corners[1] - m.corners[0]).normalized();  // along the leaf, horizontal
       handle.cue = "geometry";
       handle.score = m.handle_on_plane ? 0.5 : 1.0;
       door.handle = handle;
@@ -146,11 +151,13 @@ graph::NodeSpec measure_door_spec() {
       .param_string("door_class", "door", "class name of the door boxes")
       .param_string("handle_class", "handle", "class name of the handle boxes")
       .param_double("min_score", 0.0, "", 0, 1, "boxes scoring below this are ignored")
-      .param_double("box_shrink", d.box_shrink, "", 0, 0.4, "fraction of the box trimmed on each side before cropping")
+      .param_double("box_shrink", d.box_shrink, "", 0, 0.4,
+                    "fraction of the box trimmed on each side before cropping")
       .param_double("min_depth_m", d.min_depth, "m", 0, 100, "nearer depth returns are ignored")
       .param_double("max_depth_m", d.max_depth, "m", 0, 100, "farther depth returns are ignored")
       .param_double("voxel_size_m", d.voxel_size, "m", 0.001, 1, "voxel grid leaf size (2.4.1)")
-      .param_double("plane_threshold_m", d.plane_threshold, "m", 0.001, 0.5, "RANSAC plane inlier distance (2.4.2)")
+      .param_double("plane_threshold_m", d.plane_threshold, "m", 0.001, 0.5,
+                    "RANSAC plane inlier distance (2.4.2)")
       .param_int("ransac_iterations", d.ransac_iterations, "", 1, 100000, "RANSAC iterations")
       .param_double("min_inlier_fraction", d.min_inlier_fraction, "", 0, 1,
                     "fewer plane inliers (of the voxels) skip the frame, e.g. a person in front")
@@ -159,12 +166,16 @@ graph::NodeSpec measure_door_spec() {
                  "statistical outlier removal: neighbours per point (2.4.3)")
       .param_double("outlier_stddev", d.outlier_stddev, "", 0, 100,
                     "statistical outlier removal: standard deviation multiplier")
-      .param_double("handle_min_offset_m", d.handle_min_offset, "m", 0, 1, "handle points stand at least this far in front of the leaf")
+      .param_double("handle_min_offset_m", d.handle_min_offset, "m", 0, 1,
+                    "handle points stand at least this far in front of the leaf")
       .param_double("handle_max_offset_m", d.handle_max_offset, "m", 0, 1, "and at most this far")
       .param_bool("refine_edges", d.refine_edges,
-                  "place the sides on the leaf's depth steps (casing, wall, gap) instead of the plane points' extent")
-      .param_double("edge_step_m", d.edge_step, "m", 0.001, 0.5, "offset from the leaf plane that ends the leaf")
-      .param_double("edge_search", d.edge_search, "", 0.01, 1, "fraction of the box size searched either side of each box side")
+                  "place the sides on the leaf's depth steps (casing, wall, gap) instead of the "
+                  "plane points' extent")
+      .param_double("edge_step_m", d.edge_step, "m", 0.001, 0.5,
+                    "offset from the leaf plane that ends the leaf")
+      .param_double("edge_search", d.edge_search, "", 0.01, 1,
+                    "fraction of the box size searched either side of each box side")
       .example(kExample)
       .make<MeasureDoorNode>();
 }
