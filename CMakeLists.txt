@@ -41,6 +41,12 @@ if(LINTEL_SANITIZE)
   # Keep the same allocator on both sides of the library boundary.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
+if(LINTEL_FUZZ)
+  # libFuzzer targets (fuzz/): everything in this build gets coverage instrumentation plus
+  # ASan/UBSan; only the fuzz executables link the libFuzzer driver (-fsanitize=fuzzer).
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LINTEL_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
@@ -67,6 +73,9 @@ endif()
 add_subdirectory(apps/lintel)
 add_subdirectory(apps/example_data)
 add_subdirectory(docs/examples)
+if(LINTEL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(LINTEL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)

@@ -6,8 +6,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <list>
 #include <mutex>
+#include <thread>
 
 namespace lintel::graph {
 namespace {
@@ -38,6 +43,24 @@ struct Timing {
   std::vector<double> ms;
 };
 
+// One node call in progress, watched by the watchdog (only when a node timeout is set).
+struct ActiveCall {
+  std::size_t node = 0;
+  std::uint64_t seq = 0;
+  std::int64_t frame = 0;
+  std::string source;
+  Clock::time_point begin;
+  bool timed_out = false;  // set by the watchdog, under Impl::active_mutex
+  Clock::time_point timed_out_at;
+  std::shared_ptr<const Failure> failure;  // the timeout failure, once timed out
+};
+
+std::string seconds_text(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", s);
+  return text;
+}
+
 }  // namespace
 
 struct Executor::Impl {
@@ -64,6 +87,46 @@ struct Executor::Impl {
   std::vector<FrameFailure> failures;
   std::shared_ptr<const Failure> abort_failure;
 
+  // Watchdog (node_timeout_s > 0): calls in progress, and the thread that checks them.
+  double node_timeout_s = 0;
+  std::atomic<bool> timed_out{false};
+  std::mutex active_mutex;
+  std::list<ActiveCall> active;
+  std::mutex watch_mutex;
+  std::condition_variable watch_cv;
+  bool watch_done = false;
+
+  // Registers a call with the watchdog for its lifetime; end() says whether it timed out.
+  class CallWatch {
+   public:
+    CallWatch(Impl& impl, std::size_t node, const FrameInfo& frame) : impl_(impl) {
+      if (impl_.node_timeout_s <= 0) return;
+      std::lock_guard lock(impl_.active_mutex);
+      it_ = impl_.active.insert(impl_.active.end(),
+                                ActiveCall{node, frame.seq, frame.frame, frame.source,
+                                           Clock::now(), false, {}, nullptr});
+      on_ = true;
+    }
+    ~CallWatch() { end(); }
+    CallWatch(const CallWatch&) = delete;
+    CallWatch& operator=(const CallWatch&) = delete;
+    // The timeout failure when the watchdog fired for this call, else null.
+    std::shared_ptr<const Failure> end() {
+      if (!on_) return failure_;
+      std::lock_guard lock(impl_.active_mutex);
+      if (it_->timed_out) failure_ = it_->failure;
+      impl_.active.erase(it_);
+      on_ = false;
+      return failure_;
+    }
+
+   private:
+    Impl& impl_;
+    std::list<ActiveCall>::iterator it_;
+    bool on_ = false;
+    std::shared_ptr<const Failure> failure_;
+  };
+
   // Final stage state (serial node).
   std::size_t frames_done = 0;
   std::size_t frames_failed = 0;
@@ -73,6 +136,7 @@ struct Executor::Impl {
   Impl(const Plan& p, RunOptions o) : plan(p), options(std::move(o)), timings(p.nodes.size()) {
     max_in_flight = options.max_in_flight.value_or(plan.max_in_flight);
     on_error = options.on_error.value_or(plan.on_error);
+    node_timeout_s = options.node_timeout_s.value_or(plan.node_timeout_s);
     nodes.resize(plan.nodes.size());
     Diagnostics problems;
     for (std::size_t i = 0; i < plan.nodes.size(); ++i) {
@@ -99,13 +163,71 @@ struct Executor::Impl {
     std::lock_guard lock(failures_mutex);
     failures.push_back({in.seq, in.frame ? in.frame->frame : 0,
                         in.frame ? in.frame->source : std::string(), node.id, message});
-    if (on_error == OnError::Abort && in.seq < abort_seq.load()) {
-      abort_seq.store(in.seq);  // under failures_mutex: only lowered
-      auto reason = std::make_shared<Failure>();
-      reason->text = "run aborted after " + failure->text;
-      abort_failure = reason;
-      aborted.store(true);
+    if (on_error == OnError::Abort) abort_at(in.seq, *failure);
+  }
+
+  // Under failures_mutex: frames after `seq` are discarded from now on.
+  void abort_at(std::uint64_t seq, const Failure& failure) {
+    if (seq >= abort_seq.load()) return;
+    abort_seq.store(seq);  // only lowered
+    auto reason = std::make_shared<Failure>();
+    reason->text = "run aborted after " + failure.text;
+    abort_failure = reason;
+    aborted.store(true);
+  }
+
+  // Watchdog thread, under active_mutex: `call` just went over the limit. The run stops
+  // (whatever on_error says): a node that slow is a fault, not a bad frame.
+  void record_timeout(ActiveCall& call) {
+    const PlanNode& node = plan.nodes[call.node];
+    const std::string message =
+        "exceeded the node timeout of " + seconds_text(node_timeout_s) + " s (node_timeout_s)";
+    auto failure = std::make_shared<Failure>();
+    failure->text = "node '" + node.id + "' (" + node.spec->type + "): " + message;
+    call.failure = failure;
+    std::lock_guard lock(failures_mutex);
+    failures.push_back({call.seq, call.frame, call.source, node.id, message});
+    timed_out.store(true);
+    abort_at(call.seq, *failure);
+    aborted.store(true);
+  }
+
+  void watchdog() {
+    const auto limit = std::chrono::duration<double>(node_timeout_s);
+    const auto grace = std::chrono::duration<double>(std::max(0.0, options.hang_grace_s));
+    const auto poll = std::chrono::duration<double>(std::clamp(node_timeout_s / 10, 0.001, 0.05));
+    std::unique_lock lock(watch_mutex);
+    while (!watch_cv.wait_for(lock, poll, [this] { return watch_done; })) {
+      const auto now = Clock::now();
+      std::optional<FrameFailure> hung;
+      {
+        std::lock_guard active_lock(active_mutex);
+        for (ActiveCall& call : active) {
+          if (!call.timed_out && now - call.begin > limit) {
+            call.timed_out = true;
+            call.timed_out_at = now;
+            record_timeout(call);
+          }
+          if (call.timed_out && now - call.timed_out_at > grace && !hung)
+            hung = FrameFailure{call.seq, call.frame, call.source, plan.nodes[call.node].id,
+                                call.failure->text};
+        }
+      }
+      if (hung) hard_stop(*hung);
     }
+  }
+
+  // A timed-out call never returned: nothing can finish the graph, so end the process.
+  [[noreturn]] void hard_stop(const FrameFailure& hung) {
+    if (options.on_hang) options.on_hang(hung);
+    std::string where = "frame " + std::to_string(hung.frame);
+    if (!hung.source.empty()) where += " (" + hung.source + ")";
+    std::fprintf(stderr,
+                 "lintel: %s: %s, and has not returned %s s later; stopping the process "
+                 "(outputs are not committed)\n",
+                 where.c_str(), hung.message.c_str(), seconds_text(options.hang_grace_s).c_str());
+    std::fflush(stderr);
+    std::_Exit(1);
   }
 
   std::shared_ptr<const Failure> current_abort_failure() {
@@ -136,7 +258,16 @@ struct Executor::Impl {
     try {
       SourceContext ctx(*plan.nodes[0].spec, *frame, out->packets.data());
       const auto begin = Clock::now();
-      if (!source->next(ctx)) {
+      CallWatch watch(*this, 0, *frame);
+      const bool more = source->next(ctx);
+      if (auto timeout = watch.end()) {  // the watchdog has recorded it and stopped the run
+        out->frame = frame;
+        out->packets.assign(out->packets.size(), Packet{});
+        out->failure = std::move(timeout);
+        frame->seq = next_seq++;
+        return out;
+      }
+      if (!more) {
         fc.stop();
         return {};
       }
@@ -187,6 +318,7 @@ struct Executor::Impl {
     for (std::size_t p = 0; p < input_slots.size(); ++p)
       inputs[p] = input_slots[p] < 0 ? nullptr : &in->packets[static_cast<std::size_t>(input_slots[p])];
     const std::shared_ptr<const Failure> failure = out->failure ? out->failure : in->failure;
+    CallWatch watch(*this, node_index, *in->frame);
     try {
       ProcessContext ctx(spec, *in->frame, inputs, out->packets.data(),
                          failure ? &failure->text : nullptr);
@@ -197,10 +329,15 @@ struct Executor::Impl {
       out->failure = failure;
     } catch (const std::exception& e) {
       out->packets.assign(out->packets.size(), Packet{});
-      record_failure(node_index, *out, e.what(), out->failure);
+      if (!watch.end()) record_failure(node_index, *out, e.what(), out->failure);
     } catch (...) {
       out->packets.assign(out->packets.size(), Packet{});
-      record_failure(node_index, *out, "unknown exception", out->failure);
+      if (!watch.end()) record_failure(node_index, *out, "unknown exception", out->failure);
+    }
+    // Came back after the watchdog fired: the result is discarded, the failure is recorded.
+    if (auto timeout = watch.end()) {
+      out->packets.assign(out->packets.size(), Packet{});
+      out->failure = std::move(timeout);
     }
     return out;
   }
@@ -234,6 +371,8 @@ RunReport Executor::Impl::run() {
   if (options.threads > tbb::this_task_arena::max_concurrency())
     allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   tbb::task_arena arena(threads);
+  std::thread watchdog_thread;
+  if (node_timeout_s > 0) watchdog_thread = std::thread([this] { watchdog(); });
   arena.execute([this] {
     flow::graph g;  // constructed inside the arena so its tasks run there
     std::vector<std::unique_ptr<flow::graph_node>> owned;
@@ -346,8 +485,18 @@ RunReport Executor::Impl::run() {
     owned.clear();  // nodes go before the graph they belong to
   });
 
+  if (watchdog_thread.joinable()) {
+    {
+      std::lock_guard lock(watch_mutex);
+      watch_done = true;
+    }
+    watch_cv.notify_all();
+    watchdog_thread.join();
+  }
+
   RunReport report;
   report.aborted = aborted.load();
+  report.timed_out = timed_out.load();
   report.interrupted = stopped_early;
   for (std::size_t i = 1; i < nodes.size(); ++i) {
     try {

@@ -49,6 +49,16 @@ struct RunOptions {
   // Called from the final stage, at most every progress_interval_s and once at the end.
   std::function<void(const Progress&)> on_progress;
   double progress_interval_s = 1.0;
+  // Watchdog (overrides the pipeline's node_timeout_s; 0 = no limit): a node, or the source,
+  // that spends longer than this on one frame fails the run with "exceeded the node timeout
+  // of T s" for that node and frame, whatever on_error says. If that call still has not
+  // returned hang_grace_s later, the graph can never drain (a running C++ call cannot be
+  // cancelled): on_hang is called from the watchdog thread, then the failure is printed to
+  // stderr and the process ends with std::_Exit(1) -- sinks never commit, so outputs stay
+  // *.partial.
+  std::optional<double> node_timeout_s;
+  double hang_grace_s = 2.0;
+  std::function<void(const FrameFailure&)> on_hang;
 };
 
 struct RunReport {
@@ -56,7 +66,8 @@ struct RunReport {
   std::size_t failed_frames = 0;  // of those, frames with a failure (skipped or aborted)
   std::vector<FrameFailure> failures;  // one per failing node and frame, in the order seen
   std::vector<std::string> finish_errors;  // sinks that could not commit their output
-  bool aborted = false;      // on_error: abort after a failure
+  bool aborted = false;      // on_error: abort after a failure, or a node timeout
+  bool timed_out = false;    // a node exceeded node_timeout_s (aborted is set too)
   bool interrupted = false;  // request_stop() before the source was exhausted
   std::size_t peak_in_flight = 0;
   double wall_s = 0;

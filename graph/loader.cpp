@@ -1,4 +1,5 @@
 // Pipeline YAML loader: vars, includes, robot profiles and overrides (docs/architecture.md).
+#include <cmath>
 #include <filesystem>
 #include <regex>
 #include <set>
@@ -79,7 +80,7 @@ class Loader {
     if (!loaded) return doc_;
     const YAML::Node& root = *loaded;
     if (!check_keys(root, {"version", "name", "doc", "vars", "max_in_flight", "on_error",
-                            "source", "nodes", "outputs"},
+                            "node_timeout_s", "source", "nodes", "outputs"},
                     path, "pipeline", diagnostics_))
       return doc_;
     read_header(root, path);
@@ -122,6 +123,19 @@ class Loader {
         diagnostics_.error(loc_of(limit, file),
                            "max_in_flight must be an integer >= 1, got '" + limit.Scalar() + "'");
       }
+    }
+    if (const auto timeout = root["node_timeout_s"]) {
+      bool good = false;
+      try {
+        const double seconds = timeout.as<double>();
+        good = std::isfinite(seconds) && seconds >= 0;
+        if (good) doc_.node_timeout_s = seconds;
+      } catch (const YAML::Exception&) {
+      }
+      if (!good)
+        diagnostics_.error(loc_of(timeout, file),
+                           "node_timeout_s must be a number of seconds >= 0 (0: no limit), got '" +
+                               timeout.Scalar() + "'");
     }
     if (const auto policy = root["on_error"]) {
       const std::string value = policy.Scalar();

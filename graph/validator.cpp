@@ -320,10 +320,15 @@ class Validator {
         }
       const auto seen = std::find(path.begin(), path.end(), next);
       if (seen != path.end()) {
+        std::vector<std::size_t> cycle(path.rbegin(), std::make_reverse_iterator(seen));
+        // A long cycle (e.g. a generated pipeline) is named by its first few nodes.
+        constexpr std::size_t kShown = 6;
         std::string text;
-        for (auto it = path.rbegin(); it != std::make_reverse_iterator(seen); ++it)
-          text += nodes_[*it].decl->id + " -> ";
+        for (std::size_t k = 0; k < cycle.size() && k < kShown; ++k)
+          text += nodes_[cycle[k]].decl->id + " -> ";
+        if (cycle.size() > kShown) text += "... -> ";
         text += nodes_[path.back()].decl->id;
+        if (cycle.size() > kShown) text += " (" + std::to_string(cycle.size()) + " nodes)";
         diagnostics_.error(nodes_[next].decl->loc, "cycle: " + text);
         return;
       }
@@ -392,6 +397,7 @@ class Validator {
     plan.name = doc_.name;
     plan.max_in_flight = doc_.max_in_flight;
     plan.on_error = doc_.on_error;
+    plan.node_timeout_s = doc_.node_timeout_s;
     std::map<std::string, std::size_t> position;
     std::vector<std::size_t> sorted = order;
     // The source has no inputs, so it is among the first; put it at index 0.

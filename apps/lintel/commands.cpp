@@ -176,6 +176,7 @@ int run(const graph::Registry& registry, const RunArgs& args) {
   options.max_in_flight = args.max_in_flight;
   if (!args.on_error.empty())
     options.on_error = args.on_error == "abort" ? graph::OnError::Abort : graph::OnError::Skip;
+  options.node_timeout_s = args.node_timeout_s;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   if (!args.quiet) {
     options.progress_interval_s = tty ? 0.5 : 10.0;
@@ -222,7 +223,11 @@ int run(const graph::Registry& registry, const RunArgs& args) {
                 report.wall_s > 0 ? static_cast<double>(report.frames) / report.wall_s : 0.0);
   std::cerr << "lintel: " << report.frames << " frames, " << report.failed_frames << " failed, "
             << timing;
-  if (report.aborted) std::cerr << "; aborted (on_error: abort)";
+  if (report.timed_out) {
+    std::cerr << "; aborted (node timeout)";
+  } else if (report.aborted) {
+    std::cerr << "; aborted (on_error: abort)";
+  }
   if (report.interrupted) std::cerr << "; interrupted";
   if (has_results) {
     if (report.complete() && report.finish_errors.empty()) {

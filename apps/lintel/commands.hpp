@@ -31,6 +31,7 @@ struct RunArgs {
   int threads = 0;
   std::optional<std::int64_t> max_in_flight;
   std::string on_error;
+  std::optional<double> node_timeout_s;  // --node-timeout: overrides the pipeline's
 };
 
 struct SimArgs {

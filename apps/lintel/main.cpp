@@ -45,6 +45,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   run->add_option("--on-error", run_args.on_error, "skip (default) or abort on a failed frame")
       ->check(CLI::IsMember({"skip", "abort"}));
+  run->add_option("--node-timeout", run_args.node_timeout_s,
+                  "fail the run when one node takes longer than S seconds on one frame "
+                  "(default: the pipeline's node_timeout_s; 0: no limit)")
+      ->check(CLI::Range(0.0, 1e9));
   run->add_flag("-q,--quiet", run_args.quiet, "no progress line");
 
   cli::PipelineArgs validate_args;
