@@ -26,6 +26,8 @@ endforeach()
 add_subdirectory(sim)
 add_subdirectory(batch)
 add_subdirectory(groundtruth)
+# Bad input, faults and fuzz-finding regressions (docs/robustness.md).
+add_subdirectory(robustness)
 # Hand-eye calibration tests (tests/calibration/), when the calibration library is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibration/CMakeLists.txt AND TARGET lintel_calibration)
   add_subdirectory(calibration)

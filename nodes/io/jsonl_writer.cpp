@@ -174,6 +174,9 @@ JsonlWriter::JsonlWriter(fs::path path) : path_(std::move(path)) {
                            ": cannot create folder: " + ec.message());
   out_.open(partial_path(), std::ios::out | std::ios::trunc);
   if (!out_) throw graph::NodeError(partial_path().string() + ": cannot open for writing");
+  // A results file left by an earlier run must not survive a run that then aborts: beside
+  // the new <path>.partial it would look like this run's complete output.
+  fs::remove(path_, ec);
 }
 
 fs::path JsonlWriter::partial_path() const {

@@ -71,7 +71,15 @@ void check_pcd_header(const std::filesystem::path& file) {
 template <class PointT>
 graph::Packet convert(const pcl::PCLPointCloud2& blob) {
   auto cloud = std::make_shared<pcl::PointCloud<PointT>>();
-  pcl::fromPCLPointCloud2(blob, *cloud);
+  // PCL 1.13's fromPCLPointCloud2 takes &points[0] even of an empty cloud (undefined
+  // behaviour, found by fuzz/fuzz_pcd): an empty file gives an empty cloud without it.
+  if (blob.width == 0 || blob.height == 0) {
+    cloud->width = 0;
+    cloud->height = 1;
+    cloud->is_dense = true;
+  } else {
+    pcl::fromPCLPointCloud2(blob, *cloud);
+  }
   return graph::Packet{std::shared_ptr<const void>(std::move(cloud)),
                        &graph::port_type<pcl::PointCloud<PointT>>()};
 }
