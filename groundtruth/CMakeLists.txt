@@ -13,6 +13,8 @@ add_library(lintel_groundtruth
   svg_plot.cpp
   report.cpp
   report_plots.cpp
+  track_eval.cpp
+  track_report.cpp
   eval.cpp
   convert_common.cpp
   convert_images.cpp

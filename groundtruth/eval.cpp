@@ -13,6 +13,7 @@
 #include "groundtruth/doorway_eval.hpp"
 #include "groundtruth/report.hpp"
 #include "groundtruth/report_plots.hpp"
+#include "groundtruth/track_eval.hpp"
 #include "nodes/io/dataset.hpp"
 
 namespace lintel::groundtruth {
@@ -39,8 +40,9 @@ void check_options(const EvalOptions& o) {
   if (!(o.min_visible >= 0 && o.min_visible <= 1))
     throw EvalError("option min_visible must be within 0..1");
   for (const std::string& m : o.metrics)
-    if (m != "doorways" && m != "doors" && m != "boxes")
-      throw EvalError("unknown metrics section '" + m + "' (doorways, doors or boxes)");
+    if (m != "doorways" && m != "doors" && m != "boxes" && m != "tracking")
+      throw EvalError("unknown metrics section '" + m + "' (doorways, doors, boxes or tracking)");
+  if (o.track_last_frames < 1) throw EvalError("option track_last_frames must be >= 1");
 }
 
 std::string list_some(const std::vector<std::int64_t>& frames) {
@@ -242,6 +244,7 @@ struct RunScore {
   GroundTruth gt;
   std::optional<DoorwayResult> doorways;
   std::optional<DoorResult> doors;
+  std::optional<TrackResult> tracking;
 };
 
 RunScore score_run(const fs::path& folder, const Predictions& predictions,
@@ -253,6 +256,9 @@ RunScore score_run(const fs::path& folder, const Predictions& predictions,
     score.doorways = evaluate_doorways(score.gt, paired.frames, options);
   if (!score.gt.doors.empty() && options.wants("doors"))
     score.doors = evaluate_doors(score.gt, paired.frames, options);
+  if (options.wants("tracking"))
+    score.tracking = evaluate_tracking(score.gt, paired.frames, options,
+                                       predictions.file.string(), warnings);
   if (score.gt.doors.empty() && score.gt.doorways.empty())
     warnings.push_back((folder / "groundtruth.json").string() + ": lists no doors and no doorways");
   return score;
@@ -304,6 +310,7 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
   std::optional<DoorwayResult> doorways;
   std::optional<DoorResult> doors;
   GroundTruth all_doors;  // every run's doors, ids prefixed with the scenario
+  std::vector<TrackResult> tracking;  // one per run, labelled with the scenario
   int lines = 0, failed = 0;
   for (const EvalRun& run : runs) {
     const fs::path folder = ground_truth_folder(run.gt);
@@ -323,6 +330,10 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
                                    {"frames", {{"ground_truth", score.gt.frames.size()},
                                                {"results", predictions.frames.size()},
                                                {"failed", failed_frames(predictions)}}}});
+    if (score.tracking) {
+      score.tracking->label = scenario;
+      tracking.push_back(std::move(*score.tracking));
+    }
     if (score.doorways) {
       if (doorways) merge_doorways(*doorways, *score.doorways);
       else doorways = std::move(score.doorways);
@@ -344,6 +355,59 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
   markdown += "\n";
   std::vector<NamedPlot> plots;
   add_3d_sections(doorways, doors, all_doors, options, result, markdown, plots);
+  if (options.wants("tracking")) result.json["tracking"] = nlohmann::json::array();
+  for (const TrackResult& t : tracking) {
+    result.json["tracking"].push_back(tracking_json(t));
+    markdown += tracking_markdown(t);
+    add_tracking_plots(t, plots);
+  }
+  finish(result, markdown, plots, options);
+  return result;
+}
+
+// Labelled runs (e.g. one per re-projection strategy on the same dataset): the tracking
+// metric of each and the comparison table of thesis Fig. 3.24. Only tracking is scored.
+EvalResult evaluate_labelled(const std::vector<EvalRun>& runs, const EvalOptions& options) {
+  EvalResult result;
+  result.json = {{"format", "lintel-eval"}, {"version", 1}, {"runs", nlohmann::json::array()}};
+  EvalOptions tracking_only = options;
+  tracking_only.metrics = {"tracking"};
+  std::vector<TrackResult> tracks;
+  std::set<std::string> labels;
+  for (const EvalRun& run : runs) {
+    if (run.label.empty())
+      throw EvalError(run.pred + ": give every results file a label (LABEL=FILE) or none");
+    if (!labels.insert(run.label).second)
+      throw EvalError("label '" + run.label + "' is given twice (" + run.pred + ")");
+    const fs::path folder = ground_truth_folder(run.gt);
+    if (!fs::is_regular_file(folder / "groundtruth.json"))
+      throw EvalError(run.gt + ": comparing labelled runs needs a groundtruth.json");
+    const Predictions predictions = read_predictions(run.pred);
+    std::vector<std::string> warnings;
+    warn_failed(predictions, warnings);
+    RunScore score = score_run(folder, predictions, tracking_only, warnings);
+    for (const std::string& w : warnings) result.warnings.push_back(run.label + ": " + w);
+    score.tracking->label = run.label;
+    result.json["runs"].push_back({{"label", run.label}, {"ground_truth", run.gt},
+                                   {"results", run.pred},
+                                   {"frames", {{"ground_truth", score.gt.frames.size()},
+                                               {"results", predictions.frames.size()},
+                                               {"failed", failed_frames(predictions)}}},
+                                   {"tracking", tracking_json(*score.tracking)}});
+    tracks.push_back(std::move(*score.tracking));
+  }
+  std::string markdown = "# lintel eval\n\n" + std::to_string(runs.size()) +
+                         " labelled runs compared (tracking):\n\n";
+  for (const EvalRun& run : runs)
+    markdown += "- " + run.label + ": `" + run.gt + "` ← `" + run.pred + "`\n";
+  markdown += "\n";
+  markdown += tracking_comparison_markdown(tracks);
+  result.json["tracking_comparison"] = tracking_comparison_json(tracks);
+  std::vector<NamedPlot> plots;
+  for (const TrackResult& t : tracks) {
+    markdown += tracking_markdown(t);
+    add_tracking_plots(t, plots);
+  }
   finish(result, markdown, plots, options);
   return result;
 }
@@ -351,12 +415,16 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
 }  // namespace
 
 bool EvalOptions::wants(const std::string& section) const {
-  return metrics.empty() || std::find(metrics.begin(), metrics.end(), section) != metrics.end();
+  const bool named = std::find(metrics.begin(), metrics.end(), section) != metrics.end();
+  if (section == "tracking") return named;  // only when asked for
+  return metrics.empty() || named;
 }
 
 EvalResult evaluate(const std::vector<EvalRun>& runs, const EvalOptions& options) {
   check_options(options);
   if (runs.empty()) throw EvalError("nothing to score: give a ground truth and a results file");
+  if (std::any_of(runs.begin(), runs.end(), [](const EvalRun& r) { return !r.label.empty(); }))
+    return evaluate_labelled(runs, options);
   if (runs.size() > 1) return evaluate_suite(runs, options);
   return evaluate(runs.front().gt, runs.front().pred, options);
 }
@@ -384,6 +452,11 @@ EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const Ev
                              {"failed", failed}};
     result.json["scenario"] = score.gt.scenario;
     add_3d_sections(score.doorways, score.doors, score.gt, options, result, markdown, plots);
+    if (score.tracking) {
+      result.json["tracking"] = tracking_json(*score.tracking);
+      markdown += tracking_markdown(*score.tracking);
+      add_tracking_plots(*score.tracking, plots);
+    }
     if (has_labels && options.wants("boxes")) {
       score_boxes(read_dataset_labels(folder), predictions, options, true, result, markdown);
     } else if (options.wants("boxes")) {

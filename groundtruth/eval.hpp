@@ -4,12 +4,15 @@
 //   doors      door found, handle found, handle within the caging-grasp tolerance
 //              (laser paper, section VI)
 //   door state width, height, centre, normal and handle errors over frames (Kalman thesis, ch. 3)
+//   tracking   one tracked target door over frames: errors, convergence, target switches,
+//              re-projection strategies compared (Kalman thesis, 3.5.2, 3.5.3, 3.7.2)
 //   boxes      per-class precision, recall, F1 at IoU >= 0.5 (Kalman thesis, section 3.3.2)
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lintel::groundtruth {
@@ -48,11 +51,16 @@ struct EvalOptions {
   // Sensor whose pose gives viewing distance and angle; empty: the sensor whose files the
   // results' `source` names, else the first of cloud, depth, color, left, right.
   std::string sensor;
-  // Sections to score: any of "doorways", "doors", "boxes"; empty: every section the ground
-  // truth has objects for (a doorway pipeline run on a scene with doors need not print an
-  // all-zero doors table).
+  // Sections to score: any of "doorways", "doors", "boxes", "tracking"; empty: every section
+  // the ground truth has objects for (a doorway pipeline run on a scene with doors need not
+  // print an all-zero doors table), except "tracking", which is scored only when named.
   std::vector<std::string> metrics;
   bool wants(const std::string& section) const;
+  // Tracking: the ground-truth door id the tracker follows; empty: the door nearest the first
+  // predicted door centre. The handle is also averaged over the last `track_last_frames`
+  // frames that have a handle estimate.
+  std::string track_target;
+  int track_last_frames = 10;
 };
 
 struct EvalResult {
@@ -69,13 +77,19 @@ EvalResult evaluate(const std::string& gt, const std::string& pred, const EvalOp
 
 // One ground truth with the results of a pipeline run on it.
 struct EvalRun {
+  EvalRun(std::string gt_path, std::string pred_path, std::string run_label = "")
+      : gt(std::move(gt_path)), pred(std::move(pred_path)), label(std::move(run_label)) {}
   std::string gt;
   std::string pred;
+  std::string label;  // e.g. a re-projection strategy; see evaluate(runs) below
 };
 
 // Several runs (e.g. every scenario of a paper's grid) scored as one set of tables: rows per
 // scenario and totals over all. Each ground truth must hold a groundtruth.json; door ids in
 // the per-door sections are prefixed with the scenario. One run: the same as above.
+// Labelled runs (every run has a label, e.g. conservative=a.jsonl, bold=b.jsonl on one
+// dataset): the tracking metric per run and one comparison table, a row per label (thesis
+// Fig. 3.24).
 EvalResult evaluate(const std::vector<EvalRun>& runs, const EvalOptions& options);
 
 }  // namespace lintel::groundtruth

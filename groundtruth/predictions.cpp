@@ -1,6 +1,9 @@
 #include "groundtruth/predictions.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include "groundtruth/eval.hpp"
@@ -26,6 +29,59 @@ PredictedHandle read_handle(const JsonFields& f, const nlohmann::json& h, const 
   return handle;
 }
 
+// The tracker extension is optional and read leniently: every malformed field is left unset
+// and noted, so one odd value does not stop the evaluation (the tracking metric warns).
+PredictedTrack read_track(const nlohmann::json& t, const std::string& path) {
+  PredictedTrack track;
+  if (!t.is_object()) {
+    track.problems.push_back(path + ": must be an object, not " + std::string(t.type_name()));
+    return track;
+  }
+  auto bad = [&](const char* key, const std::string& what) {
+    track.problems.push_back(path + "." + key + ": " + what + "; ignored");
+  };
+  auto text = [&](const char* key, std::string& out) {
+    const auto it = t.find(key);
+    if (it == t.end() || it->is_null()) return;
+    if (it->is_string()) out = it->get<std::string>();
+    else bad(key, "must be a string, not " + std::string(it->type_name()));
+  };
+  text("status", track.status);
+  text("strategy", track.strategy);
+  text("hinge", track.hinge);
+  static const char* const kStatuses[] = {"init", "updated", "predicted", "suspended", "lost"};
+  if (!track.status.empty() &&
+      std::find(std::begin(kStatuses), std::end(kStatuses), track.status) == std::end(kStatuses)) {
+    bad("status", "'" + track.status + "' is not init, updated, predicted, suspended or lost");
+    track.status.clear();
+  }
+  if (const auto it = t.find("iou"); it != t.end() && !it->is_null()) {
+    const double v = it->is_number() ? it->get<double>() : std::nan("");
+    if (std::isfinite(v) && v >= 0 && v <= 1) track.iou = v;
+    else bad("iou", "must be a number within 0..1 or null");
+  }
+  if (const auto it = t.find("measurements"); it != t.end() && !it->is_null()) {
+    if (it->is_number_integer() && it->get<std::int64_t>() >= 0)
+      track.measurements = it->get<std::int64_t>();
+    else bad("measurements", "must be an integer >= 0");
+  }
+  if (const auto it = t.find("complete"); it != t.end() && !it->is_null()) {
+    if (it->is_boolean()) track.complete = it->get<bool>();
+    else bad("complete", "must be true or false");
+  }
+  if (const auto it = t.find("updated_blocks"); it != t.end() && !it->is_null()) {
+    if (!it->is_array()) {
+      bad("updated_blocks", "must be an array of strings");
+    } else {
+      for (const auto& block : *it) {
+        if (block.is_string()) track.updated_blocks.push_back(block.get<std::string>());
+        else bad("updated_blocks", "must be an array of strings");
+      }
+    }
+  }
+  return track;
+}
+
 PredictedDoor read_door(const JsonFields& f, const nlohmann::json& d, const std::string& path) {
   PredictedDoor door;
   door.center = f.vec3(f.require(d, "center", path), path + ".center");
@@ -36,6 +92,8 @@ PredictedDoor read_door(const JsonFields& f, const nlohmann::json& d, const std:
   door.score = score_of(f, d, path);
   if (const auto* handle = f.optional(d, "handle"); handle != nullptr && !handle->is_null())
     door.handle = read_handle(f, *handle, path + ".handle");
+  if (const auto* track = f.optional(d, "track"); track != nullptr && !track->is_null())
+    door.track = read_track(*track, path + ".track");
   return door;
 }
 

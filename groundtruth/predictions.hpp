@@ -19,6 +19,19 @@ struct PredictedHandle {
   double score = 0;
 };
 
+// Extension `doors[].track` of a door tracker (docs/evaluation.md, "Tracking"): read leniently,
+// a malformed field is left unset and named in `problems` (the tracking metric warns).
+struct PredictedTrack {
+  std::string status;    // init | updated | predicted | suspended | lost; empty when not given
+  std::optional<double> iou;  // selected box vs re-projected validation box; null: none
+  std::optional<std::int64_t> measurements;  // updates so far
+  std::string strategy;  // conservative | bold | aggressive | dummy
+  std::string hinge;     // left | right | unknown
+  std::optional<bool> complete;
+  std::vector<std::string> updated_blocks;  // "door", "handle"
+  std::vector<std::string> problems;        // "doors[0].track.iou: must be a number or null"
+};
+
 struct PredictedDoor {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
@@ -26,6 +39,7 @@ struct PredictedDoor {
   std::string state;
   double score = 0;
   std::optional<PredictedHandle> handle;
+  std::optional<PredictedTrack> track;  // trackers only
 };
 
 struct PredictedDoorway {

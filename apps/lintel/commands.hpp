@@ -44,8 +44,10 @@ struct SimArgs {
 
 struct EvalArgs {
   std::vector<std::string> gt;    // one per run
-  std::vector<std::string> pred;  // the same count
+  std::vector<std::string> pred;  // the same count, or several for one gt; LABEL=FILE labels
   std::vector<std::string> metrics;
+  std::string target;  // tracking: ground-truth door id
+  int last_frames = 10;
   std::string report_dir;
   double iou = 0.5;
 };

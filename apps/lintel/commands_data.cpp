@@ -44,13 +44,29 @@ int eval(const EvalArgs& args) {
   options.report_dir = args.report_dir;
   options.iou_threshold = args.iou;
   options.metrics = args.metrics;
-  if (args.gt.size() != args.pred.size()) {
+  options.track_target = args.target;
+  options.track_last_frames = args.last_frames;
+  // Several results for one ground truth compare tracker runs (e.g. re-projection strategies):
+  // LABEL=FILE, or the file's stem as label.
+  const bool compare = args.gt.size() == 1 && args.pred.size() > 1;
+  if (args.gt.size() != args.pred.size() && !compare) {
     std::cerr << "lintel eval: error: " << args.gt.size() << " --gt but " << args.pred.size()
-              << " --pred; give one results file per ground truth, in the same order\n";
+              << " --pred; give one results file per ground truth, in the same order, or one "
+                 "ground truth and several results files to compare\n";
     return kExitConfig;
   }
   std::vector<groundtruth::EvalRun> runs;
-  for (std::size_t i = 0; i < args.gt.size(); ++i) runs.push_back({args.gt[i], args.pred[i]});
+  for (std::size_t i = 0; i < args.pred.size(); ++i) {
+    groundtruth::EvalRun run{args.gt[compare ? 0 : i], args.pred[i], ""};
+    const std::size_t eq = run.pred.find('=');
+    if (eq != std::string::npos && eq > 0 && run.pred.find('/') > eq) {
+      run.label = run.pred.substr(0, eq);
+      run.pred.erase(0, eq + 1);
+    } else if (compare) {
+      run.label = std::filesystem::path(run.pred).stem().string();
+    }
+    runs.push_back(run);
+  }
   try {
     const groundtruth::EvalResult result = groundtruth::evaluate(runs, options);
     constexpr std::size_t kShownWarnings = 5;

@@ -82,12 +82,22 @@ int main(int argc, char** argv) {
                    "dataset folder with groundtruth.json, or an image folder with YOLO labels; "
                    "repeat --gt/--pred to score several runs (e.g. a scenario grid) as one table")
       ->required();
-  eval->add_option("--pred", eval_args.pred, "results file (JSON Lines), one per --gt")->required();
+  eval->add_option("--pred", eval_args.pred,
+                   "results file (JSON Lines), one per --gt; several for one --gt (or LABEL=FILE) "
+                   "compare tracker runs, e.g. --pred bold=b.jsonl")
+      ->required();
   eval->add_option("--report", eval_args.report_dir, "write report.md, report.json and SVG plots here");
   eval->add_option("--metrics", eval_args.metrics,
-                   "score only these sections: doorways, doors, boxes (default: all that apply)")
+                   "score only these sections: doorways, doors, boxes, tracking (default: all "
+                   "that apply except tracking)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"doorways", "doors", "boxes"}));
+      ->check(CLI::IsMember({"doorways", "doors", "boxes", "tracking"}));
+  eval->add_option("--target", eval_args.target,
+                   "tracking: ground-truth door id of the target (default: the door nearest the "
+                   "first predicted door centre)");
+  eval->add_option("--last-frames", eval_args.last_frames,
+                   "tracking: average the handle error over this many last frames (default 10)")
+      ->check(CLI::Range(1, 1000000));
   eval->add_option("--iou", eval_args.iou, "IoU threshold for image boxes")->check(CLI::Range(0.05, 1.0));
 
   cli::ConvertArgs convert_args;
