@@ -334,7 +334,8 @@ Summary Runner::run() {
   {
     graph::Diagnostics diagnostics;
     const std::string probe_input = all.front().input;
-    if (!item_plan(registry_, options_, probe_input, out_ / ".tmp" / "check", "check", diagnostics))
+    // Loading and validating only: nothing is written to the staging path given here.
+    if (!item_plan(registry_, options_, probe_input, out_ / ".tmp" / ".check", all.front().name, diagnostics))
       throw BatchError(diagnostics.format() + options_.pipeline + ": the pipeline has errors");
   }
 
@@ -398,7 +399,6 @@ Summary Runner::run() {
   }
   finished_.store(true);
   monitor_thread.join();
-  fs::remove_all(out_ / ".tmp" / "check", ec);
   if (fatal_) std::rethrow_exception(fatal_);
   if (hooks_.on_progress) hooks_.on_progress(live());
 

@@ -103,7 +103,9 @@ nlohmann::json read_json(const fs::path& file) { return nlohmann::json::parse(re
 
 std::map<std::string, std::string> statuses(const fs::path& manifest) {
   std::map<std::string, std::string> out;
-  for (const auto& item : read_json(manifest)["items"]) out[item["name"]] = item["status"];
+  const nlohmann::json json = read_json(manifest);  // kept alive for the loop
+  for (const auto& item : json.at("items"))
+    out[item.at("name").get<std::string>()] = item.at("status").get<std::string>();
   return out;
 }
 
