@@ -3,8 +3,16 @@
 #include "nodes/register_all.hpp"
 
 namespace lintel {
-namespace detect {}  // namespace detect
+namespace detect {
+graph::NodeSpec box_file_spec();        // box_file_node.cpp
+graph::NodeSpec onnx_spec();            // onnx_detector.cpp
+graph::NodeSpec handle_heatmap_spec();  // handle_heatmap.cpp
+}  // namespace detect
 
-void register_detect(graph::Registry& registry) { (void)registry; }
+void register_detect(graph::Registry& registry) {
+  registry.add(detect::box_file_spec());
+  registry.add(detect::onnx_spec());
+  registry.add(detect::handle_heatmap_spec());
+}
 
 }  // namespace lintel
