@@ -54,7 +54,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io filters search kdtree octree features sample_consensus segmentation surface)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d dnn)
 find_package(apriltag REQUIRED)
 find_package(Ceres REQUIRED)
 

@@ -4,8 +4,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 # Test-only data from the Debian archive: visp-images-data (~75 MB; real and rendered AprilTag
-# images with reference corners and poses, tests/groundtruth/test_tag_detector.cpp).
-test_packages=(visp-images-data)
+# images with reference corners and poses, tests/groundtruth/test_tag_detector.cpp) and
+# python3-onnx (~2 MB; the detect tests write their small ONNX models with it,
+# tests/detect/make_onnx_models.py).
+test_packages=(visp-images-data python3-onnx)
 for package in "${test_packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
     sudo=""

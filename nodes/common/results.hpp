@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <optional>
 #include <string>
@@ -21,6 +22,10 @@ struct Handle {
   // detector does not say. `points`: the points the handle was fitted to (0: not given).
   std::string cue;
   int points = 0;
+  // The handle frame's rotation into the results frame, when the detector measures it
+  // (detect.handle_heatmap: x along the lever, so `axis` = orientation * x); written as
+  // "orientation": [qx, qy, qz, qw].
+  std::optional<Eigen::Quaterniond> orientation;
 };
 
 // Attributes of a door candidate (laser paper, section IV: A = width, height, min/max,

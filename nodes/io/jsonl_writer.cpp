@@ -37,6 +37,12 @@ ordered_json handle_json(const Handle& handle, const std::string& field) {
   out["score"] = finite(handle.score, field + ".score");
   if (!handle.cue.empty()) out["cue"] = handle.cue;
   if (handle.points > 0) out["points"] = handle.points;
+  if (handle.orientation) {
+    const Eigen::Quaterniond& q = *handle.orientation;
+    const std::string where = field + ".orientation";
+    out["orientation"] = ordered_json::array(
+        {finite(q.x(), where), finite(q.y(), where), finite(q.z(), where), finite(q.w(), where)});
+  }
   return out;
 }
 
