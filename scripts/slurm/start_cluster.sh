@@ -11,7 +11,8 @@
 #
 # The node is described for containers: processes are tracked by walking /proc
 # (proctrack/linuxproc) and tasks are not bound (task/none), so no cgroup file system is
-# needed. munge's key is created when missing (/etc/munge/munge.key, as Debian does).
+# needed; the daemons talk over 127.0.0.1, so the host name need not resolve. munge's key
+# is created when missing (/etc/munge/munge.key, as Debian does).
 set -euo pipefail
 
 state="${1:-/tmp/lintel-slurm}"
@@ -55,7 +56,7 @@ memory_mb="$(awk '/MemTotal/ {print int($2 / 1024 * 0.9)}' /proc/meminfo)"
 cat >"$state/slurm.conf" <<EOF
 # Single-node cluster written by scripts/slurm/start_cluster.sh
 ClusterName=lintel
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
@@ -83,7 +84,7 @@ InactiveLimit=0
 MinJobAge=300
 KillWait=5
 Waittime=0
-NodeName=$host CPUs=$cpus RealMemory=$memory_mb State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$memory_mb State=UNKNOWN
 PartitionName=batch Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$state/slurm.conf"
