@@ -148,14 +148,15 @@ TEST(HandleHeatmap, NoDepthAtThePeakGivesABoxButNoHandle) {
   LINTEL_REQUIRE_ONNX_WRITER();
   lintel::testing::TempDir dir;
   const auto model = dir.path() / "heat.onnx";
-  const json peaks = json::array({{{"x", 50.0}, {"y", 50.0}, {"sigma", 2.0}, {"quaternion", {0, 0, 0, 1}}}});
+  const json peaks = json::array(
+      {{{"x", 50.0}, {"y", 50.0}, {"sigma", 2.0}, {"amplitude", 0.9}, {"quaternion", {0, 0, 0, 1}}}});
   ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nchw", peaks)), "");
   cv::Mat holes(kImageH, kImageW, CV_32FC1, cv::Scalar(0));
   const Outputs out = run(model, "", std::make_shared<const Depth>(Depth{holes}));
   EXPECT_TRUE(out.handles.empty());
   EXPECT_EQ(out.boxes.size(), 1u);
   // Below min_score: nothing at all.
-  const Outputs weak = run(model, "min_score: 1.0", depth_image(image_pixel(50, 50)));
+  const Outputs weak = run(model, "min_score: 0.95", depth_image(image_pixel(50, 50)));
   EXPECT_TRUE(weak.boxes.empty());
 }
 

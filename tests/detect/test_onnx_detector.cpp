@@ -27,7 +27,14 @@ const std::vector<Anchor> kAnchors = {
     {150, 140, 100, 80, 0.9, 0.1, 0.8},  // a handle on the same spot: another class survives
     {250, 200, 40, 40, 0.2, 0.2, 0.0},   // below the 0.25 threshold in both layouts
     {100, 20, 40, 20, 0.9, 0.9, 0.0},    // wholly in the letterbox border (rows 0-40): dropped
-    {0, 0, 0, 0, 0, 0, 0},               // empty anchor
+    // Empty anchors, so that N (26) exceeds 5 + C and the layout is not ambiguous: with 7
+    // anchors, [1, 7, 7] would fit both layouts (real models have thousands of anchors).
+    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
 };
 
 std::string v5_spec() {
@@ -158,6 +165,9 @@ TEST(OnnxDetector, LoadErrorsNameTheFile) {
 }
 
 TEST(YoloDecode, LayoutFromShapeAndClassCount) {
+  // Both fit [1, 6, 7] with 2 classes: the longer axis is taken as the anchors.
+  EXPECT_EQ(detect_layout({1, 6, 7}, 2), YoloLayout::V8);
+  EXPECT_EQ(detect_layout({1, 26, 7}, 2), YoloLayout::V5);
   EXPECT_EQ(detect_layout({1, 25200, 85}, 80), YoloLayout::V5);
   EXPECT_EQ(detect_layout({1, 84, 8400}, 80), YoloLayout::V8);
   EXPECT_EQ(detect_layout({1, 84, 8400}, 0), YoloLayout::V8);
