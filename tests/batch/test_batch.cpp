@@ -178,6 +178,11 @@ TEST(Batch, JobsOneAndTwoGiveIdenticalFiles) {
   const auto one = results(dir.path() / "j1");
   EXPECT_EQ(one.size(), 4u);
   EXPECT_EQ(one, results(dir.path() / "j2"));
+  // An item's results are exactly those of `lintel run` on the same dataset.
+  const fs::path single = dir.path() / "single.jsonl";
+  const Result run = lintel({"run", pipeline(), "--input", (inputs / "seq_2").string(), "--output", single.string(), "-q"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(read_text(single), one.at("seq_2/results.jsonl"));
   // No wall-clock field in the results: every line has exactly the schema's keys.
   for (const auto& line : read_lines(dir.path() / "j1" / "seq_0" / "results.jsonl")) {
     const auto record = nlohmann::json::parse(line);
