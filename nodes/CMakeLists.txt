@@ -16,6 +16,7 @@ set(LINTEL_NODE_SOURCES
   io/image_frames.cpp
   io/image_source.cpp
   io/stereo_source.cpp
+  io/rgbd_source.cpp
   io/overlay_sink.cpp
   io/register.cpp)
 include(cloud/sources.cmake)

@@ -9,6 +9,7 @@ graph::NodeSpec jsonl_sink_spec();      // jsonl_sink.cpp
 graph::NodeSpec image_source_spec();    // image_source.cpp
 graph::NodeSpec stereo_source_spec();   // stereo_source.cpp
 graph::NodeSpec overlay_sink_spec();    // overlay_sink.cpp
+graph::NodeSpec rgbd_source_spec();     // rgbd_source.cpp
 }  // namespace io
 
 void register_io(graph::Registry& registry) {
@@ -18,6 +19,7 @@ void register_io(graph::Registry& registry) {
   registry.add(io::image_source_spec());
   registry.add(io::stereo_source_spec());
   registry.add(io::overlay_sink_spec());
+  registry.add(io::rgbd_source_spec());
 }
 
 }  // namespace lintel
