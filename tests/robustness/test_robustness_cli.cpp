@@ -11,6 +11,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "tests/helpers.hpp"
 
@@ -267,25 +268,33 @@ TEST(BadDatasets, DuplicateFrameIsAConfigErrorNamingBothLines) {
       << r.err;
 }
 
-TEST(BadDatasets, GapsInFrameNumbersAreKeptAndMissingFilesFailTheirFrame) {
+TEST(BadDatasets, GapsInFrameNumbersAreKept) {
   TempDir dir;
-  write_cloud_dataset(dir, {"0,0,cloud/a.pcd", "5,0.5,cloud/a.pcd", "6,0.6,cloud/gone.pcd",
-                            "9,0.9,"});
+  write_cloud_dataset(dir, {"0,0,cloud/a.pcd", "5,0.5,cloud/a.pcd", "9,0.9,cloud/a.pcd"});
   const fs::path out = dir.path() / "r.jsonl";
   const auto r = lintel(dir, "run pipelines/cloud_preprocess.yaml -q --input " +
                                  (dir.path() / "ds").string() + " --output " + out.string());
   ASSERT_TRUE(r.exited);
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   const auto lines = read_jsonl(out);
-  ASSERT_EQ(lines.size(), 4u);
+  ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0]["frame"], 0);
   EXPECT_EQ(lines[1]["frame"], 5);
-  EXPECT_FALSE(lines[1].contains("error"));
-  EXPECT_EQ(lines[2]["frame"], 6);
-  ASSERT_TRUE(lines[2].contains("error"));
-  EXPECT_NE(lines[2]["error"].get<std::string>().find("gone.pcd"), std::string::npos);
-  EXPECT_EQ(lines[3]["frame"], 9);
-  EXPECT_TRUE(lines[3].contains("error"));  // the row names no cloud file
+  EXPECT_EQ(lines[2]["frame"], 9);
+}
+
+TEST(BadDatasets, MissingFileIsAConfigErrorNamingTheRow) {
+  TempDir dir;
+  write_cloud_dataset(dir, {"0,0,cloud/a.pcd", "1,0.1,cloud/a.pcd", "2,0.2,cloud/gone.pcd"});
+  const fs::path out = dir.path() / "r.jsonl";
+  const auto r = lintel(dir, "run pipelines/cloud_preprocess.yaml -q --input " +
+                                 (dir.path() / "ds").string() + " --output " + out.string());
+  ASSERT_TRUE(r.exited);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("frames.csv:4: cloud file 'cloud/gone.pcd' does not exist"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Faults, ThrowingNodeNamesNodeAndFrame) {
