@@ -38,6 +38,21 @@ struct DoorAttributes {
   bool wall_seen = false;  // the opening angle was measured against the wall's plane
 };
 
+// What a door tracker (fusion.door_tracker, docs/fusion.md "Tracker") says about its target
+// in this frame: the results extension `doors[].track` (docs/formats.md).
+struct DoorTrack {
+  std::string status = "init";     // init | updated | predicted | suspended | lost
+  std::optional<double> iou;       // selected detection vs validation box; none: no such pair
+  int measurements = 0;            // measurements the filter has taken so far
+  std::string strategy;            // conservative | bold | aggressive | dummy
+  std::string hinge = "unknown";   // left | right | unknown (as seen from the front)
+  bool complete = false;           // the whole leaf was in view this frame
+  std::vector<std::string> updated_blocks;  // "door", "handle": updated this frame
+  std::vector<std::string> gated_blocks;    // refused by the innovation gate this frame
+  Eigen::Vector3d handle_in_door = Eigen::Vector3d::Zero();  // m: normal, lateral, up
+  bool handle_known = false;
+};
+
 struct Door {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
@@ -49,6 +64,7 @@ struct Door {
   double score = 0;
   std::optional<Handle> handle;
   std::optional<DoorAttributes> attributes;  // detectors that measure them (laser.doors)
+  std::optional<DoorTrack> track;            // trackers (fusion.door_tracker)
 };
 
 struct Doorway {

@@ -46,6 +46,21 @@ ordered_json handle_json(const Handle& handle, const std::string& field) {
   return out;
 }
 
+ordered_json track_json(const DoorTrack& track, const std::string& field) {
+  ordered_json out;
+  out["status"] = track.status;
+  out["iou"] = track.iou ? ordered_json(finite(*track.iou, field + ".iou")) : ordered_json();
+  out["measurements"] = track.measurements;
+  out["strategy"] = track.strategy;
+  out["hinge"] = track.hinge;
+  out["complete"] = track.complete;
+  out["updated_blocks"] = track.updated_blocks;
+  out["gated_blocks"] = track.gated_blocks;
+  out["handle_in_door"] = track.handle_known ? vec3(track.handle_in_door, field + ".handle_in_door")
+                                             : ordered_json();
+  return out;
+}
+
 ordered_json door_json(const Door& door, const std::string& field) {
   ordered_json out;
   out["center"] = vec3(door.center, field + ".center");
@@ -73,6 +88,7 @@ ordered_json door_json(const Door& door, const std::string& field) {
                          {"right_edge_height", finite(a.right_edge_height, where)},
                          {"wall_seen", a.wall_seen}};
   }
+  if (door.track) out["track"] = track_json(*door.track, field + ".track");
   return out;
 }
 

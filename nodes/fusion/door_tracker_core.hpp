@@ -1,0 +1,65 @@
+// The per-frame logic of fusion.door_tracker (Kalman thesis, Fig. 2.1), without the graph:
+// predict -> validation box from the state (2.6) -> box selection (2.3, 3.7.2) -> door
+// measurement (2.4, measure_door) -> camera to world by odometry -> block-wise Kalman update
+// with the suspension rules of 3.5.1 (2.5) -> the target door in the current base frame.
+// Used by the node (door_tracker.cpp) and by the tests and benchmarks directly.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+
+#include "nodes/common/image_types.hpp"
+#include "nodes/common/results.hpp"
+#include "nodes/fusion/box_selector.hpp"
+#include "nodes/fusion/door_measurement.hpp"
+#include "nodes/fusion/kalman.hpp"
+
+namespace lintel::fusion {
+
+struct TrackerParams {
+  Strategy strategy = Strategy::Conservative;
+  double iou_threshold = 0.5;
+  std::optional<Box> initial_roi;  // pixels of the first frame; none: best-scoring detection
+  KalmanParams kalman;
+  NoiseModelParams noise;
+  MeasurementParams measurement;
+  double near_m = 0.05;            // near plane of the re-projection
+  double margin_px = 2.0;          // corners this close to the border count as leaving the image
+  int lost_after = 30;             // frames without an update after which the target is "lost"
+  bool handle_needs_complete_door = true;  // thesis 3.5.1
+  double hinge_min_offset = 0.1;   // m of handle offset from the centre line to call the hinge side
+  std::string door_class = "door", handle_class = "handle";
+};
+
+struct TrackerFrame {
+  std::optional<Door> door;  // the target in the current base frame, with `track`; none before init
+  Boxes boxes;               // selected door (and handle) box, and the validation box
+  std::string note;          // why nothing was measured this frame, when nothing was
+};
+
+class DoorTracker {
+ public:
+  explicit DoorTracker(TrackerParams params);
+
+  // One frame. `camera` must be known and `depth` its size (the node checks both).
+  TrackerFrame step(const Boxes& detections, const Depth& depth, const Camera& camera,
+                    const Eigen::Isometry3d& T_world_base);
+
+  const DoorKalman& filter() const { return filter_; }
+  int measurements() const { return measurements_; }
+
+ private:
+  std::array<Eigen::Vector3d, 4> corners_world() const;  // gt order: hinge-bottom, latch-bottom, ...
+  std::string hinge() const;
+  Door door_in_base(const Eigen::Isometry3d& T_base_world) const;
+
+  TrackerParams params_;
+  DoorKalman filter_;
+  int measurements_ = 0;
+  int frames_since_update_ = 0;
+  double last_score_ = 0;
+  Eigen::Vector3d reference_normal_ = Eigen::Vector3d::UnitX();
+};
+
+}  // namespace lintel::fusion
