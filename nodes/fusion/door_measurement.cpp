@@ -3,6 +3,7 @@
 // plane with a tight threshold (2.4.2; too few inliers -> the frame is skipped, e.g. a person
 // in front), statistical outlier removal (2.4.3), then the box in the plane (2.4.4).
 // Departures: the voxel grid is a hash grid over the crop (no full-frame cloud, no PCL copy);
+// the outlier removal searches neighbours in a grid in the plane, not a k-d tree;
 // the plane is refitted by least squares to the kept points; the box axes are the plane normal
 // and the in-plane direction closest to world up (params.up), not free PCA axes, because a door
 // is upright and a PCA of a partly seen leaf turns with what is seen; and with refine_edges the
@@ -12,7 +13,6 @@
 #include "nodes/fusion/door_measurement.hpp"
 
 #include <pcl/ModelCoefficients.h>
-#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -95,6 +96,85 @@ Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
     cloud->push_back(pcl::PointXYZ(static_cast<float>(s.x / s.n), static_cast<float>(s.y / s.n),
                                    static_cast<float>(s.z / s.n)));
   return cloud;
+}
+
+// Statistical outlier removal as pcl::StatisticalOutlierRemoval defines it (a point goes when
+// the mean distance to its k nearest neighbours exceeds the mean of those over all points by
+// stddev_mul standard deviations), with the neighbours searched in a 2D grid in the RANSAC
+// plane (cells of one voxel, 5 x 5 cells around the point) instead of a k-d tree: the points
+// are voxel centroids of a plane, ~1-2 per cell, so the k = 20 nearest lie within 2 cells for
+// any point that is not itself isolated (and an isolated point only gets a larger mean, which
+// is what the filter looks for). A tenth of the k-d tree's time on ~9000 points.
+Cloud statistical_outlier_removal(const Cloud& points, const Eigen::Vector3d& normal, int k,
+                                  double stddev_mul, double cell) {
+  const Eigen::Vector3d helper =
+      std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d a = normal.cross(helper).normalized(), b = normal.cross(a);
+  const std::size_t n = points.size();
+  std::vector<int> cs(n), ct(n);
+  int s_min = std::numeric_limits<int>::max(), t_min = s_min,
+      s_max = std::numeric_limits<int>::min(), t_max = s_max;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d p(points[i].x, points[i].y, points[i].z);
+    cs[i] = static_cast<int>(std::floor(p.dot(a) / cell));
+    ct[i] = static_cast<int>(std::floor(p.dot(b) / cell));
+    s_min = std::min(s_min, cs[i]), s_max = std::max(s_max, cs[i]);
+    t_min = std::min(t_min, ct[i]), t_max = std::max(t_max, ct[i]);
+  }
+  const int cols = s_max - s_min + 1, rows = t_max - t_min + 1;
+  // Counting sort of the points by cell.
+  std::vector<int> start(static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows) + 1, 0),
+      order(n);
+  const auto cell_of = [&](std::size_t i) {
+    return static_cast<std::size_t>(ct[i] - t_min) * static_cast<std::size_t>(cols) +
+           static_cast<std::size_t>(cs[i] - s_min);
+  };
+  for (std::size_t i = 0; i < n; ++i) ++start[cell_of(i) + 1];
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    order[static_cast<std::size_t>(fill[cell_of(i)]++)] = static_cast<int>(i);
+
+  std::vector<double> mean_distance(n), squared;
+  constexpr int kReach = 2;
+  for (std::size_t i = 0; i < n; ++i) {
+    squared.clear();
+    const Eigen::Vector3f p = points[i].getVector3fMap();
+    for (int t = std::max(ct[i] - kReach, t_min); t <= std::min(ct[i] + kReach, t_max); ++t)
+      for (int s = std::max(cs[i] - kReach, s_min); s <= std::min(cs[i] + kReach, s_max); ++s) {
+        const std::size_t c = static_cast<std::size_t>(t - t_min) * static_cast<std::size_t>(cols) +
+                              static_cast<std::size_t>(s - s_min);
+        for (int j = start[c]; j < start[c + 1]; ++j)
+          if (static_cast<std::size_t>(order[static_cast<std::size_t>(j)]) != i)
+            squared.push_back((points[static_cast<std::size_t>(order[static_cast<std::size_t>(j)])]
+                                   .getVector3fMap() -
+                               p)
+                                  .squaredNorm());
+      }
+    if (squared.empty()) {
+      mean_distance[i] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const std::size_t take = std::min(squared.size(), static_cast<std::size_t>(k));
+    std::partial_sort(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(take),
+                      squared.end());
+    double sum = 0;
+    for (std::size_t j = 0; j < take; ++j) sum += std::sqrt(squared[j]);
+    mean_distance[i] = sum / static_cast<double>(take);
+  }
+  double sum = 0, sum_sq = 0;
+  int finite = 0;
+  for (const double d : mean_distance)
+    if (std::isfinite(d)) sum += d, sum_sq += d * d, ++finite;
+  Cloud kept;
+  if (finite == 0) return kept;
+  const double mean = sum / finite;
+  const double stddev = std::sqrt(std::max(0.0, sum_sq / finite - mean * mean));
+  const double limit = mean + stddev_mul * stddev;
+  kept.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (mean_distance[i] <= limit) kept.push_back(points[i]);
+  return kept;
 }
 
 // Least-squares plane of the kept points (centroid + the covariance's smallest eigenvector),
@@ -177,16 +257,16 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
   }
 
   // Statistical outlier removal (2.4.3) on the plane's points.
-  auto plane_points = std::make_shared<Cloud>(*voxels, inliers.indices);
+  const Cloud plane_points(*voxels, inliers.indices);
   Cloud kept;
-  if (static_cast<int>(plane_points->size()) > params.outlier_neighbours) {
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-    sor.setInputCloud(plane_points);
-    sor.setMeanK(params.outlier_neighbours);
-    sor.setStddevMulThresh(params.outlier_stddev);
-    sor.filter(kept);
+  if (static_cast<int>(plane_points.size()) > params.outlier_neighbours) {
+    const Eigen::Vector3d sac_normal(coefficients.values[0], coefficients.values[1],
+                                     coefficients.values[2]);
+    kept = statistical_outlier_removal(plane_points, sac_normal.normalized(),
+                                       params.outlier_neighbours, params.outlier_stddev,
+                                       params.voxel_size);
   } else {
-    kept = *plane_points;
+    kept = plane_points;
   }
   if (kept.size() < 3) {
     fail(why, "no points left after the outlier removal");
