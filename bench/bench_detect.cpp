@@ -3,7 +3,8 @@
 //   BM_LintelDecodeNms/C   detect::decode_yolo + detect::non_max_suppression (detect.onnx)
 //   BM_OpenCvBaseline/C    the straightforward OpenCV loop: cv::transpose to [8400, 4 + C],
 //                          cv::minMaxLoc over each row's class scores, cv::Rect2d boxes,
-//                          cv::dnn::NMSBoxesBatched (class-wise)
+//                          cv::dnn::NMSBoxes with boxes shifted by class (class-wise NMS;
+//                          OpenCV 4.6 has no NMSBoxesBatched)
 // The synthetic output has 40 objects, each seen by ~15 neighbouring anchors with jittered boxes
 // and scores (what a trained head produces), and low scores elsewhere; both paths keep the same
 // 40 boxes (checked once before timing).
@@ -71,7 +72,6 @@ std::size_t opencv_decode(const cv::Mat& out) {
   cv::transpose(view, anchors);  // [8400, 4 + C]
   std::vector<cv::Rect2d> boxes;
   std::vector<float> scores;
-  std::vector<int> ids;
   for (int a = 0; a < anchors.rows; ++a) {
     const cv::Mat row = anchors.row(a);
     double best = 0;
@@ -79,12 +79,13 @@ std::size_t opencv_decode(const cv::Mat& out) {
     cv::minMaxLoc(row.colRange(4, rows), nullptr, &best, nullptr, &where);
     if (best < kThreshold) continue;
     const float* v = row.ptr<float>();
-    boxes.emplace_back(v[0] - v[2] / 2, v[1] - v[3] / 2, v[2], v[3]);
+    // Class-wise NMS in one call (OpenCV 4.6 has no NMSBoxesBatched): shift each class's boxes
+    // far apart so that boxes of different classes never overlap.
+    boxes.emplace_back(v[0] - v[2] / 2 + 8192.0 * where.x, v[1] - v[3] / 2, v[2], v[3]);
     scores.push_back(static_cast<float>(best));
-    ids.push_back(where.x);
   }
   std::vector<int> kept;
-  cv::dnn::NMSBoxesBatched(boxes, scores, ids, kThreshold, kNmsIou, kept);
+  cv::dnn::NMSBoxes(boxes, scores, kThreshold, kNmsIou, kept);
   return kept.size();
 }
 
