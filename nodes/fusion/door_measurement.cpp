@@ -103,8 +103,8 @@ Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
 // stddev_mul standard deviations), with the neighbours searched in a 2D grid in the RANSAC
 // plane (cells of one voxel, 5 x 5 cells around the point) instead of a k-d tree: the points
 // are voxel centroids of a plane, ~1-2 per cell, so the k = 20 nearest lie within 2 cells for
-// any point that is not itself isolated (and an isolated point only gets a larger mean, which
-// is what the filter looks for). A tenth of the k-d tree's time on ~9000 points.
+// any point that is not itself isolated (missing neighbours count at the search radius, so an
+// isolated point still gets a large mean). A tenth of the k-d tree's time on ~9000 points.
 Cloud statistical_outlier_removal(const Cloud& points, const Eigen::Vector3d& normal, int k,
                                   double stddev_mul, double cell) {
   const Eigen::Vector3d helper =
@@ -151,16 +151,13 @@ Cloud statistical_outlier_removal(const Cloud& points, const Eigen::Vector3d& no
                                p)
                                   .squaredNorm());
       }
-    if (squared.empty()) {
-      mean_distance[i] = std::numeric_limits<double>::infinity();
-      continue;
-    }
+    // Neighbours beyond the 5 x 5 cells are at least kReach cells away: the missing ones count
+    // with that distance, so an isolated point gets the large mean a k-d tree would give it.
     const std::size_t take = std::min(squared.size(), static_cast<std::size_t>(k));
-    std::partial_sort(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(take),
-                      squared.end());
-    double sum = 0;
+    std::partial_sort(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(take), squared.end());
+    double sum = static_cast<double>(static_cast<std::size_t>(k) - take) * kReach * cell;
     for (std::size_t j = 0; j < take; ++j) sum += std::sqrt(squared[j]);
-    mean_distance[i] = sum / static_cast<double>(take);
+    mean_distance[i] = sum / static_cast<double>(k);
   }
   double sum = 0, sum_sq = 0;
   int finite = 0;
