@@ -27,6 +27,62 @@ std::string field_names(const pcl::PCLPointCloud2& blob) {
   return names.empty() ? "none" : names;
 }
 
+// Walks a binary_compressed block's LZF stream (literal runs and back-references) without
+// writing anything and returns the number of bytes it decodes to, or -1 when a run or a
+// reference leaves the input or the output. PCL 1.13 trusts the block's sizes and stream: a
+// huge declared size makes it allocate and clear that much (fuzz/fuzz_pcd: a 520 MB memset
+// for a 180-byte file), a malformed stream overflows its buffer (ASan heap-buffer-overflow).
+long long lzf_decoded_size(const std::string& data, std::size_t out_limit) {
+  std::size_t ip = 0, op = 0;
+  while (ip < data.size()) {
+    const unsigned ctrl = static_cast<unsigned char>(data[ip++]);
+    if (ctrl < 32) {
+      const std::size_t run = ctrl + 1;
+      if (ip + run > data.size() || op + run > out_limit) return -1;
+      ip += run;
+      op += run;
+      continue;
+    }
+    std::size_t length = ctrl >> 5;
+    if (length == 7) {
+      if (ip >= data.size()) return -1;
+      length += static_cast<unsigned char>(data[ip++]);
+    }
+    if (ip >= data.size()) return -1;
+    const std::size_t back = ((ctrl & 0x1fu) << 8) + static_cast<unsigned char>(data[ip++]) + 1;
+    length += 2;
+    if (back > op || op + length > out_limit) return -1;
+    op += length;
+  }
+  return static_cast<long long>(op);
+}
+
+// binary_compressed: [compressed size][uncompressed size] (uint32 LE), then the LZF block,
+// which must decode to exactly POINTS x the bytes of one point.
+void check_compressed_block(const std::filesystem::path& file, std::istream& in,
+                            std::size_t point_bytes, std::size_t points) {
+  unsigned char sizes[8];
+  if (!in.read(reinterpret_cast<char*>(sizes), 8))
+    throw graph::NodeError(file.string() + ": truncated PCD file (no binary_compressed block)");
+  auto u32 = [&](int at) {
+    return static_cast<std::size_t>(sizes[at]) | static_cast<std::size_t>(sizes[at + 1]) << 8 |
+           static_cast<std::size_t>(sizes[at + 2]) << 16 |
+           static_cast<std::size_t>(sizes[at + 3]) << 24;
+  };
+  const std::size_t compressed = u32(0), uncompressed = u32(4);
+  const std::size_t expected = point_bytes * points;
+  if (uncompressed != expected)
+    throw graph::NodeError(file.string() + ": corrupt PCD file (binary_compressed block holds " +
+                           std::to_string(uncompressed) + " bytes, the header's " +
+                           std::to_string(points) + " points need " + std::to_string(expected) +
+                           ")");
+  std::string data(compressed, '\0');
+  if (compressed > 0 && !in.read(data.data(), static_cast<std::streamsize>(compressed)))
+    throw graph::NodeError(file.string() + ": truncated PCD file (binary_compressed block)");
+  if (lzf_decoded_size(data, expected) != static_cast<long long>(expected))
+    throw graph::NodeError(file.string() + ": corrupt PCD file (bad binary_compressed data)");
+}
+
 // PCL 1.13's PCDReader crashes (segfault) on files whose header is not a PCD header, e.g.
 // a text file renamed to .pcd, so the header is checked here first: every line up to DATA
 // must be a comment or a known keyword, and the keywords PCL needs must all be there.
@@ -37,6 +93,8 @@ void check_pcd_header(const std::filesystem::path& file) {
                                                   "COUNT",   "WIDTH",  "HEIGHT", "VIEWPOINT",
                                                   "POINTS",  "DATA"};
   std::set<std::string> seen;
+  std::vector<long long> sizes, counts;
+  long long points = -1;
   std::string line;
   int line_number = 0;
   // A real header is a few hundred bytes; the limit stops a binary file from being read whole.
@@ -52,6 +110,12 @@ void check_pcd_header(const std::filesystem::path& file) {
                              ": not a PCD file (unexpected header line '" + line.substr(0, 40) +
                              "')");
     seen.insert(keyword);
+    if (keyword == "SIZE" || keyword == "COUNT") {
+      auto& values = keyword == "SIZE" ? sizes : counts;
+      values.clear();
+      for (long long v = 0; words >> v;) values.push_back(v);
+    }
+    if (keyword == "POINTS" && !(words >> points)) points = -1;
     if (keyword == "DATA") {
       std::string encoding;
       words >> encoding;
@@ -61,6 +125,20 @@ void check_pcd_header(const std::filesystem::path& file) {
       for (const char* required : {"FIELDS", "SIZE", "TYPE", "WIDTH", "POINTS"}) {
         if (seen.count(required) == 0)
           throw graph::NodeError(file.string() + ": PCD header has no " + required + " line");
+      }
+      if (encoding == "binary_compressed") {
+        // Sizes PCL would accept: positive, at most 8 bytes, counts 1..2^20 (fields per point).
+        long long point_bytes = 0;
+        bool sane = points >= 0 && points <= (1LL << 31) && !sizes.empty();
+        for (std::size_t f = 0; sane && f < sizes.size(); ++f) {
+          const long long count = f < counts.size() ? counts[f] : 1;
+          sane = sizes[f] >= 1 && sizes[f] <= 8 && count >= 1 && count <= (1LL << 20);
+          point_bytes += sizes[f] * count;
+        }
+        if (!sane)
+          throw graph::NodeError(file.string() + ": corrupt PCD header (SIZE/COUNT/POINTS)");
+        check_compressed_block(file, in, static_cast<std::size_t>(point_bytes),
+                               static_cast<std::size_t>(points));
       }
       return;
     }

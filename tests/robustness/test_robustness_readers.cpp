@@ -78,5 +78,84 @@ TEST(FuzzFindings, EmptyPcdLoadsAsAnEmptyCloud) {
   EXPECT_THROW(io::load_pcd(file, io::PointType::XYZI), graph::NodeError);  // no intensity
 }
 
+// The header of fuzz findings 2 and 3: three xyz points, binary_compressed.
+const std::string kCompressedHeader =
+    "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n";
+
+std::string from_hex(const std::string& hex) {
+  std::string bytes;
+  for (std::size_t i = 0; i + 1 < hex.size(); i += 2)
+    bytes.push_back(static_cast<char>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  return bytes;
+}
+
+std::string load_error(const std::filesystem::path& file) {
+  try {
+    io::load_pcd(file, io::PointType::XYZ);
+  } catch (const graph::NodeError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Fuzz finding 2 (fuzz_pcd, crash-cde02d77, the exact file): COUNT 2 1 1 makes a point 16
+// bytes, but the binary_compressed block says 36 bytes for 3 points; PCL warned ("Data
+// corruption?") and went on to unpack 48 bytes from a 36-byte buffer (ASan heap-buffer-overflow
+// in memcpy under PCDReader::readBodyBinary). The declared size must now match the header, and
+// the LZF stream must decode to exactly that many bytes.
+TEST(FuzzFindings, CompressedBlockOfTheWrongSizeIsRejected) {
+  TempDir dir;
+  const auto file = dir.write(
+      "overflow.pcd",
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 2 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "VIEWPOINT YPE0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n" +
+          from_hex("26000000240000001f00ffffffffffffffff00003f000000400000a0400000803e0000404000"
+                   "00c04003000080bf"));
+  const std::string error = load_error(file);
+  EXPECT_NE(error.find("overflow.pcd: corrupt PCD file (binary_compressed block holds 36 bytes, "
+                       "the header's 3 points need 48)"),
+            std::string::npos)
+      << error;
+}
+
+// An LZF back-reference before the start of the output is refused before PCL sees it.
+TEST(FuzzFindings, MalformedCompressedStreamIsRejected) {
+  TempDir dir;
+  // 36 bytes declared; the stream starts with a back-reference (ctrl 0x40) into nothing.
+  const auto file = dir.write("bad_lzf.pcd", kCompressedHeader + from_hex("0400000024000000400300"
+                                                                          "0000"));
+  const std::string error = load_error(file);
+  EXPECT_NE(error.find("bad_lzf.pcd: corrupt PCD file (bad binary_compressed data)"),
+            std::string::npos)
+      << error;
+}
+
+// Fuzz finding 3 (fuzz_pcd, timeout-ca3f3ca8): the block claimed 301,989,924 bytes
+// uncompressed for three points; PCL allocated and cleared that much (a timeout under ASan, a
+// memory bomb in general). The declared size must now equal POINTS x the point size.
+TEST(FuzzFindings, CompressedBlockSizeMustMatchTheHeader) {
+  TempDir dir;
+  const auto file = dir.write(
+      "huge.pcd", kCompressedHeader + from_hex("26000000240000121f0000803f000080400000003f0000"
+                                               "00400000a0400000803e000040400000c04003000080bf"));
+  const std::string error = load_error(file);
+  EXPECT_NE(error.find("huge.pcd: corrupt PCD file (binary_compressed block holds 301989924 "
+                       "bytes, the header's 3 points need 36)"),
+            std::string::npos)
+      << error;
+}
+
+// A valid binary_compressed file (LZF literal runs, fields stored one after the other) still
+// loads, with its values.
+TEST(FuzzFindings, ValidCompressedPcdStillLoads) {
+  const auto file = std::filesystem::path(LINTEL_SOURCE_DIR) /
+                    "fuzz/corpus/fuzz_pcd/binary_compressed_xyz.pcd";
+  const auto cloud = graph::packet_as<CloudXYZ>(io::load_pcd(file, io::PointType::XYZ), "cloud");
+  ASSERT_EQ(cloud->size(), 3u);
+  EXPECT_FLOAT_EQ((*cloud)[1].x, 4.0f);
+  EXPECT_FLOAT_EQ((*cloud)[2].z, -1.0f);
+}
+
 }  // namespace
 }  // namespace lintel::testing
