@@ -118,40 +118,99 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
   std::vector<Block> updated, gated;
   if (m) {
     const Eigen::Vector3d centre = T_world_camera * m->center;
-    const Eigen::Vector3d normal = (T_world_camera.linear() * m->normal).normalized();
-    const bool complete = m->complete && (!was_initialised || validation.corners_inside);
+    Eigen::Vector3d normal = (T_world_camera.linear() * m->normal).normalized();
+    // Which sides of the leaf are in view (thesis 3.5.1, refined per dimension): a side is cut
+    // when the selected box or the re-projected state reaches that image border.
+    const double margin = std::max(params_.margin_px, params_.measurement.border_margin);
+    auto cut = [&](const std::optional<Box>& b, int side) {
+      if (!b) return false;
+      switch (side) {
+        case 0: return b->x0 <= margin;
+        case 1: return b->x1 >= camera.width - margin;
+        case 2: return b->y0 <= margin;
+        default: return b->y1 >= camera.height - margin;
+      }
+    };
+    bool side_cut[4];
+    for (int k = 0; k < 4; ++k) side_cut[k] = cut(selection.door, k) || cut(validation.box, k);
+    const bool lateral_ok = !side_cut[0] && !side_cut[1];
+    const bool vertical_ok = !side_cut[2] && !side_cut[3];
+    const bool complete = lateral_ok && vertical_ok && (!was_initialised || validation.corners_inside);
     track.complete = complete;
     const double extent = std::max(0.1, std::min(m->width, m->height));
-    const MeasurementSigmas sigmas = measurement_sigmas(m->range, m->inliers, extent, params_.noise);
-    StateMeasurement z;
-    z.R = covariance_of(sigmas, normal);
-    z.normal = normal;
+    const MeasurementSigmas sig = measurement_sigmas(m->range, m->inliers, extent, params_.noise);
     if (!was_initialised) {
-      if (complete) {
-        z.centre = centre;
-        z.size = Eigen::Vector2d(m->height, m->width);
-        filter_.initialise(z);  // x0 = z0, P0 = sigma^2 I (eq. 2.11-2.12)
-        reference_normal_ = filter_.normal();
-        updated = {Block::Centre, Block::Normal, Block::Size};
-      } else {
-        out.note = "the first measurement must see the whole leaf";
+      StateMeasurement z;
+      z.R = covariance_of(sig, normal);
+      z.normal = normal;
+      z.centre = centre;
+      z.size = Eigen::Vector2d(m->height, m->width);
+      filter_.initialise(z);  // x0 = z0, P0 = sigma^2 I (eq. 2.11-2.12)
+      // What the first view could not see starts as unknown.
+      const Eigen::Matrix3d D = door_rotation(filter_.normal());
+      const double big = filter_.unset_sigma() * filter_.unset_sigma();
+      DoorCovariance extra = DoorCovariance::Zero();
+      if (!lateral_ok) {
+        extra.block<3, 3>(0, 0) += big * D.col(1) * D.col(1).transpose();
+        extra(7, 7) += big;
       }
+      if (!vertical_ok) {
+        extra.block<3, 3>(0, 0) += big * D.col(2) * D.col(2).transpose();
+        extra(6, 6) += big;
+      }
+      filter_.inflate(extra);
+      reference_normal_ = filter_.normal();
+      updated = {Block::Centre, Block::Normal, Block::Size};
     } else {
-      if (complete) {  // size and position only while the whole leaf is in view (3.5.1)
-        z.centre = centre;
-        z.size = Eigen::Vector2d(m->height, m->width);
+      if (normal.dot(filter_.normal()) < 0) normal = -normal;
+      const Eigen::Matrix3d D = door_rotation(filter_.normal());
+      // Rows: normal (3), centre along the normal (always: the plane), centre across and width
+      // while both side edges are in view, centre up and height while top and bottom are.
+      std::vector<std::pair<Eigen::Matrix<double, 1, 11>, std::pair<double, double>>> rows;
+      auto row = [&](int col, double value, double sigma) {
+        Eigen::Matrix<double, 1, 11> h = Eigen::Matrix<double, 1, 11>::Zero();
+        h(col) = 1;
+        rows.push_back({h, {value, sigma}});
+      };
+      auto centre_row = [&](int axis, double sigma) {
+        Eigen::Matrix<double, 1, 11> h = Eigen::Matrix<double, 1, 11>::Zero();
+        h.segment<3>(0) = D.col(axis).transpose();
+        rows.push_back({h, {D.col(axis).dot(centre), sigma}});
+      };
+      for (int i = 0; i < 3; ++i) row(3 + i, normal(i), sig.normal);
+      centre_row(0, sig.centre_normal);
+      std::vector<Block> blocks{Block::Normal, Block::Centre};
+      if (lateral_ok) {
+        centre_row(1, sig.centre_plane);
+        row(7, m->width, sig.size);
+        blocks.push_back(Block::Size);
       }
-      const UpdateResult r = filter_.update(z);
+      if (vertical_ok) {
+        centre_row(2, sig.centre_plane);
+        row(6, m->height, sig.size);
+        if (blocks.back() != Block::Size) blocks.push_back(Block::Size);
+      }
+      const int n = static_cast<int>(rows.size());
+      Eigen::MatrixXd H(n, 11);
+      Eigen::VectorXd z(n);
+      Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
+      for (int i = 0; i < n; ++i) {
+        H.row(i) = rows[i].first;
+        z(i) = rows[i].second.first;
+        R(i, i) = rows[i].second.second * rows[i].second.second;
+      }
+      const UpdateResult r = filter_.update_rows(H, z, R, blocks);
       updated = r.updated;
       gated = r.gated;
     }
-    // The handle, in the door frame of the updated state (docs/fusion.md: departure).
+    // The handle, in the door frame of the updated state (docs/fusion.md: departure); it needs
+    // the leaf's side edges in view (its lateral offset is from the centre line).
     const bool door_ok = filter_.initialised() && !has(gated, Block::Normal);
-    if (door_ok && m->handle && (complete || !params_.handle_needs_complete_door)) {
+    if (door_ok && m->handle && (lateral_ok || !params_.handle_needs_complete_door)) {
       const Eigen::Matrix3d D = door_rotation(filter_.normal());
       StateMeasurement zh;
       zh.handle = D.transpose() * (T_world_camera * *m->handle - filter_.centre());
-      zh.R = z.R;
+      zh.R = covariance_of(sig, normal);
       const UpdateResult r = filter_.update(zh);
       updated.insert(updated.end(), r.updated.begin(), r.updated.end());
       gated.insert(gated.end(), r.gated.begin(), r.gated.end());

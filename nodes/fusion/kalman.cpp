@@ -161,6 +161,35 @@ UpdateResult DoorKalman::update(const StateMeasurement& z_in) {
   return result;
 }
 
+UpdateResult DoorKalman::update_rows(const Eigen::MatrixXd& H, const Eigen::VectorXd& z,
+                                     const Eigen::MatrixXd& R, const std::vector<Block>& blocks) {
+  if (!initialised_) throw std::logic_error("door filter: update before initialise");
+  UpdateResult result;
+  if (H.rows() == 0) return result;
+  const Eigen::VectorXd innovation = z - H * x_;
+  if (!innovation.allFinite()) {
+    result.gated = blocks;
+    return result;
+  }
+  const Eigen::MatrixXd S = H * P_ * H.transpose() + R;
+  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
+  const double d2 = innovation.dot(S_ldlt.solve(innovation));
+  result.mahalanobis2.push_back(d2);
+  if (!std::isfinite(d2) || (params_.gate_chi2 > 0 && d2 > params_.gate_chi2)) {
+    result.gated = blocks;
+    return result;
+  }
+  const Eigen::MatrixXd K = S_ldlt.solve(H * P_).transpose();
+  x_ += K * innovation;
+  const Eigen::MatrixXd I_KH = DoorCovariance::Identity() - K * H;
+  P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  const double n = x_.segment<3>(3).norm();
+  if (n > 1e-9) x_.segment<3>(3) /= n;
+  result.updated = blocks;
+  return result;
+}
+
 Eigen::Matrix3d door_rotation(const Eigen::Vector3d& normal_in) {
   Eigen::Vector3d n = normal_in.normalized();
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - n.dot(Eigen::Vector3d::UnitZ()) * n;

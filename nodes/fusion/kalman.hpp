@@ -76,6 +76,15 @@ class DoorKalman {
   // The measured normal is flipped first when it points against the state's.
   UpdateResult update(const StateMeasurement& z);
 
+  // A general linear update z = H x + v, v ~ N(0, R), gated as one group (the tracker's door
+  // rows: the centre along chosen door-frame axes, the normal, width and height separately).
+  // `blocks` are the state blocks the rows touch (reported in the result).
+  UpdateResult update_rows(const Eigen::MatrixXd& H, const Eigen::VectorXd& z, const Eigen::MatrixXd& R,
+                           const std::vector<Block>& blocks);
+  // Adds to P (e.g. unset_sigma^2 along a dimension the first measurement could not see).
+  void inflate(const DoorCovariance& extra) { P_ += extra; }
+  double unset_sigma() const { return params_.unset_sigma; }
+
   const DoorState& x() const { return x_; }
   const DoorCovariance& P() const { return P_; }
   bool handle_known() const { return handle_known_; }
