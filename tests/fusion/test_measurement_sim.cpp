@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -54,7 +55,12 @@ TEST(FusionSim, ApproachScenarioMeasurement) {
   command += LINTEL_SOURCE_DIR;
   command += " && ";
   command += LINTEL_BINARY;
-  command += " sim sim/scenarios/thesis_approach_incomplete_door.yaml --frames 12 --quiet --out ";
+  // LINTEL_FUSION_SIM_FRAMES=60 runs the whole scenario (docs/fusion.md, "Accuracy").
+  const char* frames_env = std::getenv("LINTEL_FUSION_SIM_FRAMES");
+  const int scenario_frames = frames_env != nullptr ? std::max(2, std::atoi(frames_env)) : 12;
+  command += " sim sim/scenarios/thesis_approach_incomplete_door.yaml --quiet --frames ";
+  command += std::to_string(scenario_frames);
+  command += " --out ";
   command += data.string();
   command += " > /dev/null 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
@@ -72,6 +78,7 @@ TEST(FusionSim, ApproachScenarioMeasurement) {
                               "{path: " + testing::quoted(data) + "}");
   graph::NodeHarness measure(node_registry(), "fusion.measure_door", "{}");
   int complete = 0, frames = 0;
+  double sum_width = 0, sum_height = 0, sum_centre = 0;
   while (source.next()) {
     const auto camera = source.output<Camera>("camera");
     const auto pose = source.output<Pose>("T_world_base");
@@ -111,10 +118,16 @@ TEST(FusionSim, ApproachScenarioMeasurement) {
     }
     if (!in_view) continue;
     ++complete;
+    sum_width += std::abs(d.width - width), sum_height += std::abs(d.height - height);
+    sum_centre += (d.center - centre).norm();
     EXPECT_NEAR(d.height, height, 0.03) << "frame " << frames - 1;
     EXPECT_LT((d.center - centre).norm(), 0.04) << "frame " << frames - 1;
   }
-  EXPECT_EQ(frames, 12);
+  EXPECT_EQ(frames, scenario_frames);
+  if (complete > 0)
+    std::cout << complete << " complete frames of " << frames << ": mean abs width error "
+              << sum_width / complete << " m, height " << sum_height / complete << " m, centre "
+              << sum_centre / complete << " m\n";
   EXPECT_GE(complete, 3);
 }
 
