@@ -126,20 +126,21 @@ void check_pcd_header(const std::filesystem::path& file) {
         if (seen.count(required) == 0)
           throw graph::NodeError(file.string() + ": PCD header has no " + required + " line");
       }
-      if (encoding == "binary_compressed") {
-        // Sizes PCL would accept: positive, at most 8 bytes, counts 1..2^20 (fields per point).
-        long long point_bytes = 0;
-        bool sane = points >= 0 && points <= (1LL << 31) && !sizes.empty();
-        for (std::size_t f = 0; sane && f < sizes.size(); ++f) {
-          const long long count = f < counts.size() ? counts[f] : 1;
-          sane = sizes[f] >= 1 && sizes[f] <= 8 && count >= 1 && count <= (1LL << 20);
-          point_bytes += sizes[f] * count;
-        }
-        if (!sane)
-          throw graph::NodeError(file.string() + ": corrupt PCD header (SIZE/COUNT/POINTS)");
+      // Field sizes 1, 2, 4 or 8 bytes, counts 1..2^20, POINTS >= 0: PCL trusts them (a
+      // negative SIZE made its ASCII reader segfault, fuzz/fuzz_pcd).
+      long long point_bytes = 0;
+      bool sane = points >= 0 && points <= (1LL << 31) && !sizes.empty();
+      for (std::size_t f = 0; sane && f < sizes.size(); ++f) {
+        const long long count = f < counts.size() ? counts[f] : 1;
+        sane = (sizes[f] == 1 || sizes[f] == 2 || sizes[f] == 4 || sizes[f] == 8) && count >= 1 &&
+               count <= (1LL << 20);
+        point_bytes += sizes[f] * count;
+      }
+      if (!sane)
+        throw graph::NodeError(file.string() + ": corrupt PCD header (SIZE/COUNT/POINTS)");
+      if (encoding == "binary_compressed")
         check_compressed_block(file, in, static_cast<std::size_t>(point_bytes),
                                static_cast<std::size_t>(points));
-      }
       return;
     }
   }

@@ -146,6 +146,19 @@ TEST(FuzzFindings, CompressedBlockSizeMustMatchTheHeader) {
       << error;
 }
 
+// Fuzz finding 4 (fuzz_pcd, crash-d52f76bd): `SIZE -4 4 4` made PCL's ASCII reader segfault
+// (ASan SEGV in PCDReader::readBodyASCII). Field sizes must be 1, 2, 4 or 8.
+TEST(FuzzFindings, NegativeFieldSizeIsRejected) {
+  TempDir dir;
+  const auto file = dir.write("negative.pcd",
+                              "VERSION .7\nFIELDS x y z\nSIZE -4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                              "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                              "1 2 3\n0.5 -1 2\nnan nan nan\n");
+  const std::string error = load_error(file);
+  EXPECT_NE(error.find("negative.pcd: corrupt PCD header (SIZE/COUNT/POINTS)"), std::string::npos)
+      << error;
+}
+
 // A valid binary_compressed file (LZF literal runs, fields stored one after the other) still
 // loads, with its values.
 TEST(FuzzFindings, ValidCompressedPcdStillLoads) {
