@@ -2,7 +2,7 @@
 # Regenerates docs/accuracy.md: for each suite (a pipeline and the simulator scenarios that
 # replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
 # score all runs as one set of the paper's tables with `lintel eval`.
-#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_doors (default: all)
+#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_doors kalman (default: all)
 # Work files go to results/accuracy/SUITE/ (datasets, results) and results/accuracy/report_SUITE/. Needs a built tree
 # (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
 # are reproducible.
@@ -67,6 +67,29 @@ for entry in "${REAL_SUITES[@]}"; do
   "$LINTEL" eval --gt "$gt" --pred "$WORK/$suite/results.jsonl" --metrics "$metrics" --report "$WORK/report_$suite" >"$WORK/$suite.md"
   sections+=("$suite|$pipeline|$title")
 done
+
+# The RGB-D Kalman tracker (docs/fusion.md): the five thesis scenarios x the four strategies of
+# thesis 3.7.2 (Fig. 3.24), the simulator's labels as the detector, scored per strategy with the
+# tracking metric against the target door.
+if selected kalman; then
+  : >"$WORK/kalman.md"
+  for strategy in conservative bold aggressive dummy; do
+    eval_args=()
+    for scenario in sim/scenarios/thesis_*.yaml; do
+      name=$(basename "$scenario" .yaml)
+      dir="$WORK/kalman/$name"
+      [[ -d "$dir" ]] || "$LINTEL" sim "$scenario" --out "$dir" --seed "$SEED" --quiet >/dev/null
+      echo "accuracy: kalman: $name $strategy" >&2
+      "$LINTEL" run pipelines/anymal_rgbd_kalman.yaml --input "$dir" --output "$dir.$strategy.jsonl" \
+        --var labels="$dir/labels" --set tracker.strategy="$strategy" --quiet
+      eval_args+=(--gt "$dir" --pred "$dir.$strategy.jsonl")
+    done
+    { echo "## Strategy $strategy"; echo
+      "$LINTEL" eval "${eval_args[@]}" --metrics tracking --target door_target \
+        --report "$WORK/report_kalman_$strategy" | sed 's/^## /### /'; echo; } >>"$WORK/kalman.md"
+  done
+  sections+=("kalman|pipelines/anymal_rgbd_kalman.yaml --set tracker.strategy=S, S = conservative, bold, aggressive, dummy|RGB-D Kalman door tracking (Kalman thesis 3.5, 3.7.2: the five scenarios, four strategies)")
+fi
 
 # docs/accuracy.md keeps one section per suite; a run of some suites replaces only theirs.
 python3 - "$WORK" "${sections[@]}" <<'PY'
