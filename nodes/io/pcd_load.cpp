@@ -76,6 +76,14 @@ void check_compressed_block(const std::filesystem::path& file, std::istream& in,
                            std::to_string(uncompressed) + " bytes, the header's " +
                            std::to_string(points) + " points need " + std::to_string(expected) +
                            ")");
+  // The block must fit in the file: its size field is not trusted for an allocation.
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(file, ec);
+  const auto position = in.tellg();
+  if (ec || position < 0 ||
+      compressed > file_size - static_cast<std::uintmax_t>(position))
+    throw graph::NodeError(file.string() + ": truncated PCD file (binary_compressed block of " +
+                           std::to_string(compressed) + " bytes)");
   std::string data(compressed, '\0');
   if (compressed > 0 && !in.read(data.data(), static_cast<std::streamsize>(compressed)))
     throw graph::NodeError(file.string() + ": truncated PCD file (binary_compressed block)");

@@ -159,6 +159,22 @@ TEST(FuzzFindings, NegativeFieldSizeIsRejected) {
       << error;
 }
 
+// Fuzz finding 5 (fuzz_pcd, timeout-eab4fc48), in the first version of the check above: a
+// block claiming 637,534,208 compressed bytes in a 180-byte file made the check itself
+// allocate that much. The block must now fit in the file before anything is allocated.
+TEST(FuzzFindings, CompressedBlockLargerThanTheFileIsRejected) {
+  TempDir dir;
+  const auto file = dir.write(
+      "long_block.pcd",
+      kCompressedHeader + from_hex("00000026240000001f0000803f000080400000003f00004557500040000"
+                                   "0a0400000803e0000bebfffff3fc003000080bf"));
+  const std::string error = load_error(file);
+  EXPECT_NE(error.find("long_block.pcd: truncated PCD file (binary_compressed block of 637534208 "
+                       "bytes)"),
+            std::string::npos)
+      << error;
+}
+
 // A valid binary_compressed file (LZF literal runs, fields stored one after the other) still
 // loads, with its values.
 TEST(FuzzFindings, ValidCompressedPcdStillLoads) {
