@@ -47,6 +47,12 @@ if(LINTEL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LINTEL_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
+  set(LINTEL_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -Wno-unknown-warning-option
+                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_compile_options(${LINTEL_FUZZ_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
