@@ -283,8 +283,12 @@ class Loader {
       diagnostics_.error(decl.loc, "node has no 'id:'");
     }
     if (const auto type = node["type"]) {
-      decl.type = type.Scalar();
       decl.type_loc = loc_of(type, file);
+      if (type.IsScalar() && !type.Scalar().empty())
+        decl.type = type.Scalar();
+      else
+        diagnostics_.error(decl.type_loc, what + " '" + decl.id +
+                                              "': 'type:' must be a node type name, e.g. cloud.voxel_downsample");
     } else {
       diagnostics_.error(decl.loc, what + " '" + decl.id + "' has no 'type:'");
     }

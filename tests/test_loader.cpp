@@ -78,6 +78,20 @@ TEST(Loader, SetWithUnknownNodeOrBadSyntaxIsAnError) {
   EXPECT_NE(loaded.diagnostics.format().find("did you mean 'add'"), std::string::npos);
 }
 
+// Found by fuzz/fuzz_pipeline: a map as `type:` used to pass validation with no node spec and
+// crash the executor.
+TEST(Loader, TypeThatIsNotANameIsAnError) {
+  TempDir dir;
+  auto loaded = load_text(dir, R"(source: {id: c, type: probe.counter, params: {count: 2}}
+nodes:
+  - {id: a, type: {value: a.value, b: c.value}}
+)");
+  EXPECT_FALSE(loaded.plan);
+  const std::string text = loaded.diagnostics.format();
+  EXPECT_NE(text.find("pipeline.yaml:3:"), std::string::npos) << text;
+  EXPECT_NE(text.find("'type:' must be a node type name"), std::string::npos) << text;
+}
+
 TEST(Loader, UnknownVariableIsReportedWithPosition) {
   TempDir dir;
   auto loaded = load_text(dir, R"(source: {type: probe.counter}
