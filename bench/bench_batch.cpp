@@ -1,7 +1,7 @@
 // Throughput of `lintel batch` (apps/lintel/batch.hpp, docs/batch.md): the wheelchair depth
 // pipeline (pipelines/wheelchair_kinect.yaml: depth cloud -> base frame -> doorway.detect)
-// over 4 simulated sequences of the default corridor scenario (different noise seeds,
-// FRAMES frames each, 640x480 Kinect depth), in frames per second of wall time:
+// over 8 simulated sequences of the default corridor scenario (different noise seeds,
+// 24 frames each, 640x480 Kinect depth), in frames per second of wall time:
 //   BM_Batch/jobs:1   one item at a time on one thread (the baseline: a plain loop of
 //                     `lintel run` over the datasets does the same work)
 //   BM_Batch/jobs:2   two items side by side on a task arena of concurrency 2
@@ -39,12 +39,12 @@ double process_cpu_s() {
 }
 namespace fs = std::filesystem;
 
-constexpr int kItems = 4;
-constexpr int kFrames = 12;
+constexpr int kItems = 8;
+constexpr int kFrames = 24;
 
 const fs::path& datasets() {
   static const fs::path dir = [] {
-    const fs::path root = fs::temp_directory_path() / "lintel-bench-batch" / "datasets";
+    const fs::path root = fs::temp_directory_path() / "lintel-bench-batch" / ("datasets_" + std::to_string(kItems) + "x" + std::to_string(kFrames));
     for (int i = 0; i < kItems; ++i) {
       const fs::path out = root / ("corridor_" + std::to_string(i));
       if (fs::exists(out / "frames.csv")) continue;

@@ -7,7 +7,9 @@
 #include <oneapi/tbb/task_arena.h>
 #include <oneapi/tbb/task_group.h>
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <mutex>
 #include <set>
@@ -118,6 +120,26 @@ std::string failure_text(const graph::RunReport& report) {
   return text.empty() ? std::string("the run did not complete") : text;
 }
 
+// The bytes an item's input holds (a file's size, or the files in a dataset folder), the
+// estimate of its work used to order the items; 0 when it cannot be read.
+std::uintmax_t input_bytes(const std::string& input) {
+  std::error_code ec;
+  if (!fs::is_directory(input, ec)) {
+    const auto size = fs::file_size(input, ec);
+    return ec ? 0 : size;
+  }
+  std::uintmax_t total = 0;
+  for (fs::recursive_directory_iterator it(input, fs::directory_options::skip_permission_denied, ec), end;
+       !ec && it != end; it.increment(ec)) {
+    std::error_code size_ec;
+    if (it->is_regular_file(size_ec)) {
+      const auto size = it->file_size(size_ec);
+      if (!size_ec) total += size;
+    }
+  }
+  return total;
+}
+
 // An exclusive lock on OUT for this manifest, held for the run (two runs writing the same
 // manifest would undo each other's records).
 class OutLock {
@@ -168,6 +190,8 @@ class Runner {
   std::vector<std::atomic<std::size_t>> live_frames_;  // per item position, while running
   std::atomic<bool> stopping_{false};
   std::atomic<bool> finished_{false};
+  std::mutex wake_mutex_;  // with wake_: ends the monitor's wait as soon as the batch is done
+  std::condition_variable wake_;
   std::exception_ptr fatal_;
   Clock::time_point started_;
 };
@@ -195,8 +219,12 @@ void Runner::stop_all() {
 
 void Runner::monitor() {
   auto last = Clock::now();
-  while (!finished_.load()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  for (;;) {
+    {
+      std::unique_lock wait_lock(wake_mutex_);
+      if (wake_.wait_for(wait_lock, std::chrono::milliseconds(100), [this] { return finished_.load(); }))
+        return;
+    }
     if (!stopping_.load() && hooks_.should_stop && hooks_.should_stop()) stop_all();
     if (hooks_.on_progress &&
         std::chrono::duration<double>(Clock::now() - last).count() >= hooks_.progress_interval_s) {
@@ -384,6 +412,11 @@ Summary Runner::run() {
       todo_.push_back(i);
     }
   }
+  // Largest items first: with few items per worker, a large one started last would run alone
+  // at the end (the manifest keeps the sorted order; only the start order changes).
+  std::vector<std::uintmax_t> work(manifest_.items.size(), 0);
+  for (std::size_t i : todo_) work[i] = input_bytes(manifest_.items[i].input);
+  std::stable_sort(todo_.begin(), todo_.end(), [&](std::size_t a, std::size_t b) { return work[a] > work[b]; });
   write_manifest(manifest_path_, manifest_);
 
   std::thread monitor_thread([this] { monitor(); });
@@ -397,7 +430,11 @@ Summary Runner::run() {
       group.wait();
     });
   }
-  finished_.store(true);
+  {
+    std::lock_guard wake_lock(wake_mutex_);
+    finished_.store(true);
+  }
+  wake_.notify_all();
   monitor_thread.join();
   if (fatal_) std::rethrow_exception(fatal_);
   if (hooks_.on_progress) hooks_.on_progress(live());

@@ -33,6 +33,7 @@
 #include "nodes/common/results.hpp"
 #include "nodes/common/types.hpp"
 #include "nodes/fusion/door_tracker_core.hpp"
+#include "nodes/fusion/measurement_params.hpp"
 
 namespace lintel::fusion {
 namespace {
@@ -78,12 +79,10 @@ TrackerParams tracker_params(const graph::Params& p) {
   t.noise.size_floor = p.get_double("size_floor_m");
   t.noise.normal_floor = p.get_double("normal_floor");
   t.noise.handle_floor = p.get_double("handle_floor_m");
-  t.measurement.voxel_size = p.get_double("voxel_m");
-  t.measurement.plane_threshold = p.get_double("plane_threshold_m");
-  t.measurement.min_inlier_fraction = p.get_double("min_inlier_fraction");
-  t.measurement.min_inliers = static_cast<int>(p.get_int("min_inliers"));
-  t.measurement.max_depth = p.get_double("max_depth_m");
-  t.measurement.refine_edges = p.get_bool("refine_edges");
+  t.measurement = read_measurement_params(p);
+  // `voxel_m` is the name this parameter had before the measurement parameters were shared
+  // with fusion.measure_door; it still works until the next release (docs/fusion.md).
+  if (const double old_voxel = p.get_double("voxel_m"); old_voxel > 0) t.measurement.voxel_size = old_voxel;
   t.lost_after = static_cast<int>(p.get_int("lost_after"));
   t.handle_needs_complete_door = p.get_bool("handle_needs_complete_door");
   return t;
@@ -123,9 +122,9 @@ class DoorTrackerNode final : public graph::Node {
 
 graph::NodeSpec door_tracker_spec() {
   const TrackerParams d;
-  return graph::SpecBuilder("fusion.door_tracker",
-                            "Kalman tracking of one target door and its handle from RGB-D detections and odometry.")
-      .input(kBoxesIn)
+  graph::SpecBuilder spec("fusion.door_tracker",
+                          "Kalman tracking of one target door and its handle from RGB-D detections and odometry.");
+  spec.input(kBoxesIn)
       .input(kDepth)
       .input(kCamera)
       .input(kOdometry, /*optional=*/true)
@@ -149,20 +148,15 @@ graph::NodeSpec door_tracker_spec() {
       .param_double("size_floor_m", d.noise.size_floor, "m", 0, 1, "R floor: width/height sigma")
       .param_double("normal_floor", d.noise.normal_floor, "", 0, 1, "R floor: normal component sigma")
       .param_double("handle_floor_m", d.noise.handle_floor, "m", 0, 1, "R floor: handle sigma per axis")
-      .param_double("voxel_m", d.measurement.voxel_size, "m", 1e-3, 1, "measurement voxel grid")
-      .param_double("plane_threshold_m", d.measurement.plane_threshold, "m", 1e-3, 1, "RANSAC inlier distance")
-      .param_double("min_inlier_fraction", d.measurement.min_inlier_fraction, "", 0, 1,
-                    "frames with fewer plane inliers are skipped (occlusion)")
-      .param_int("min_inliers", d.measurement.min_inliers, "", 3, 1000000, "least plane inliers")
-      .param_double("max_depth_m", d.measurement.max_depth, "m", 0.3, 50, "farthest depth used")
-      .param_bool("refine_edges", d.measurement.refine_edges, "place the leaf edges on depth steps")
+      .param_double("voxel_m", 0.0, "m", 0, 1,
+                    "deprecated name of voxel_size_m (0: not set), removed in the next release")
       .param_int("lost_after", d.lost_after, "frames", 1, 100000,
                  "frames without an update after which the status is `lost`")
       .param_bool("handle_needs_complete_door", d.handle_needs_complete_door,
                   "update the handle only while the whole leaf is in view (thesis 3.5.1)")
-      .serial()
-      .example(kExample)
-      .make<DoorTrackerNode>();
+      .serial();
+  add_measurement_params(spec);
+  return spec.example(kExample).make<DoorTrackerNode>();
 }
 
 }  // namespace lintel::fusion

@@ -29,6 +29,7 @@
 #include "nodes/common/results.hpp"
 #include "nodes/common/types.hpp"
 #include "nodes/fusion/door_measurement.hpp"
+#include "nodes/fusion/measurement_params.hpp"
 
 namespace lintel::fusion {
 namespace {
@@ -51,27 +52,8 @@ class MeasureDoorNode final : public graph::Node {
   explicit MeasureDoorNode(const graph::Params& p)
       : door_class_(p.get_string("door_class")),
         handle_class_(p.get_string("handle_class")),
-        min_score_(p.get_double("min_score")) {
-    params_.box_shrink = p.get_double("box_shrink");
-    params_.min_depth = p.get_double("min_depth_m");
-    params_.max_depth = p.get_double("max_depth_m");
-    params_.voxel_size = p.get_double("voxel_size_m");
-    params_.plane_threshold = p.get_double("plane_threshold_m");
-    params_.ransac_iterations = static_cast<int>(p.get_int("ransac_iterations"));
-    params_.min_inlier_fraction = p.get_double("min_inlier_fraction");
-    params_.min_inliers = static_cast<int>(p.get_int("min_inliers"));
-    params_.outlier_neighbours = static_cast<int>(p.get_int("outlier_neighbours"));
-    params_.outlier_stddev = p.get_double("outlier_stddev");
-    params_.handle_min_offset = p.get_double("handle_min_offset_m");
-    params_.handle_max_offset = p.get_double("handle_max_offset_m");
-    params_.refine_edges = p.get_bool("refine_edges");
-    params_.edge_step = p.get_double("edge_step_m");
-    params_.edge_search = p.get_double("edge_search");
-    if (params_.max_depth <= params_.min_depth)
-      throw graph::NodeError("max_depth_m must be larger than min_depth_m");
-    if (params_.handle_max_offset <= params_.handle_min_offset)
-      throw graph::NodeError("handle_max_offset_m must be larger than handle_min_offset_m");
-  }
+        min_score_(p.get_double("min_score")),
+        params_(read_measurement_params(p)) {}
 
   void process(graph::ProcessContext& ctx) override {
     const auto depth = ctx.get(kDepth);
@@ -139,45 +121,19 @@ class MeasureDoorNode final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec measure_door_spec() {
-  const MeasurementParams d;
-  return graph::SpecBuilder("fusion.measure_door",
-                            "Measures the best-scoring door box in one RGB-D frame: plane, size, "
-                            "centre, normal and handle (Kalman thesis 2.4), no filtering.")
-      .input(kDepth)
+  graph::SpecBuilder spec("fusion.measure_door",
+                          "Measures the best-scoring door box in one RGB-D frame: plane, size, "
+                          "centre, normal and handle (Kalman thesis 2.4), no filtering.");
+  spec.input(kDepth)
       .input(kCamera)
       .input(kBoxes)
       .input(kPose, true)
       .output(kDoors)
       .param_string("door_class", "door", "class name of the door boxes")
       .param_string("handle_class", "handle", "class name of the handle boxes")
-      .param_double("min_score", 0.0, "", 0, 1, "boxes scoring below this are ignored")
-      .param_double("box_shrink", d.box_shrink, "", 0, 0.4,
-                    "fraction of the box trimmed on each side before cropping")
-      .param_double("min_depth_m", d.min_depth, "m", 0, 100, "nearer depth returns are ignored")
-      .param_double("max_depth_m", d.max_depth, "m", 0, 100, "farther depth returns are ignored")
-      .param_double("voxel_size_m", d.voxel_size, "m", 0.001, 1, "voxel grid leaf size (2.4.1)")
-      .param_double("plane_threshold_m", d.plane_threshold, "m", 0.001, 0.5,
-                    "RANSAC plane inlier distance (2.4.2)")
-      .param_int("ransac_iterations", d.ransac_iterations, "", 1, 100000, "RANSAC iterations")
-      .param_double("min_inlier_fraction", d.min_inlier_fraction, "", 0, 1,
-                    "fewer plane inliers (of the voxels) skip the frame, e.g. a person in front")
-      .param_int("min_inliers", d.min_inliers, "", 3, 1000000, "fewer plane inliers skip the frame")
-      .param_int("outlier_neighbours", d.outlier_neighbours, "", 1, 1000,
-                 "statistical outlier removal: neighbours per point (2.4.3)")
-      .param_double("outlier_stddev", d.outlier_stddev, "", 0, 100,
-                    "statistical outlier removal: standard deviation multiplier")
-      .param_double("handle_min_offset_m", d.handle_min_offset, "m", 0, 1,
-                    "handle points stand at least this far in front of the leaf")
-      .param_double("handle_max_offset_m", d.handle_max_offset, "m", 0, 1, "and at most this far")
-      .param_bool("refine_edges", d.refine_edges,
-                  "place the sides on the leaf's depth steps (casing, wall, gap) instead of the "
-                  "plane points' extent")
-      .param_double("edge_step_m", d.edge_step, "m", 0.001, 0.5,
-                    "offset from the leaf plane that ends the leaf")
-      .param_double("edge_search", d.edge_search, "", 0.01, 1,
-                    "fraction of the box size searched either side of each box side")
-      .example(kExample)
-      .make<MeasureDoorNode>();
+      .param_double("min_score", 0.0, "", 0, 1, "boxes scoring below this are ignored");
+  add_measurement_params(spec);
+  return spec.example(kExample).make<MeasureDoorNode>();
 }
 
 }  // namespace lintel::fusion

@@ -158,18 +158,30 @@ std::shared_ptr<const Pose> ImageFrameReader::odometry(const ImageFrame& frame) 
   return frame.T_world_base ? std::make_shared<const Pose>(Pose{*frame.T_world_base}) : identity_;
 }
 
-cv::Mat read_bgr_image(const fs::path& file, const Camera& expected) {
+cv::Mat read_image_file(const fs::path& file, const Camera& expected, const ImageKind& kind) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw graph::NodeError(file.string() + ": file does not exist");
   cv::Mat raw;
   try {
     raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    throw graph::NodeError(file.string() + ": cannot decode the image (" + e.what() + ")");
+    throw graph::NodeError(file.string() + ": cannot decode the " + kind.noun + " (" + e.what() + ")");
   }
   if (raw.empty())
-    throw graph::NodeError(file.string() +
-                           ": cannot decode the image (corrupt, truncated or not an image)");
+    throw graph::NodeError(file.string() + ": cannot decode the " + kind.noun +
+                           " (corrupt, truncated or not an image)");
+  if (expected.known && (raw.cols != expected.width || raw.rows != expected.height)) {
+    std::string message = file.string() + ": " + kind.noun + " is ";
+    message += std::to_string(raw.cols) + "x" + std::to_string(raw.rows);
+    message += " but sensor.yaml's " + kind.intrinsics + " say ";
+    message += std::to_string(expected.width) + "x" + std::to_string(expected.height);
+    throw graph::NodeError(message);
+  }
+  return raw;
+}
+
+cv::Mat read_bgr_image(const fs::path& file, const Camera& expected) {
+  const cv::Mat raw = read_image_file(file, expected, {"image", "intrinsics"});
   cv::Mat eight_bit = raw;
   if (raw.depth() == CV_16U) {
     raw.convertTo(eight_bit, CV_8U, 1.0 / 257.0);
@@ -184,13 +196,6 @@ cv::Mat read_bgr_image(const fs::path& file, const Camera& expected) {
     default:
       throw graph::NodeError(file.string() + ": unsupported channel count " +
                              std::to_string(eight_bit.channels()));
-  }
-  if (expected.known && (bgr.cols != expected.width || bgr.rows != expected.height)) {
-    std::string message = file.string() + ": image is ";
-    message += std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows);
-    message += " but sensor.yaml's intrinsics say ";
-    message += std::to_string(expected.width) + "x" + std::to_string(expected.height);
-    throw graph::NodeError(message);
   }
   return bgr;
 }

@@ -62,6 +62,19 @@ class ImageFrameReader {
   std::size_t next_index_ = 0;
 };
 
+// How an image file is named in errors: "image" and "intrinsics", or "depth image" and
+// "depth intrinsics".
+struct ImageKind {
+  std::string noun;
+  std::string intrinsics;
+};
+
+// Reads one image file as it is stored (cv::IMREAD_UNCHANGED). Throws graph::NodeError naming
+// the file when it is missing, unreadable or corrupt, and when `expected` is known and the
+// size differs from its intrinsics.
+cv::Mat read_image_file(const std::filesystem::path& file, const Camera& expected,
+                        const ImageKind& kind);
+
 // Reads one image as 8-bit BGR (grey and 16-bit images are converted; alpha dropped).
 // Throws graph::NodeError naming the file when it is missing, unreadable or corrupt, and
 // when `expected` is known and the size differs from its intrinsics.

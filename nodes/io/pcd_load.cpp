@@ -7,6 +7,10 @@
 #include <pcl/point_types.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -70,6 +74,9 @@ void check_compressed_block(const std::filesystem::path& file, std::istream& in,
            static_cast<std::size_t>(sizes[at + 3]) << 24;
   };
   const std::size_t compressed = u32(0), uncompressed = u32(4);
+  if (points > 0 && point_bytes > 0xffffffffu / points)
+    throw graph::NodeError(file.string() + ": corrupt PCD header (" + std::to_string(points) +
+                           " points do not fit in one binary_compressed block)");
   const std::size_t expected = point_bytes * points;
   if (uncompressed != expected)
     throw graph::NodeError(file.string() + ": corrupt PCD file (binary_compressed block holds " +
@@ -91,9 +98,43 @@ void check_compressed_block(const std::filesystem::path& file, std::istream& in,
     throw graph::NodeError(file.string() + ": corrupt PCD file (bad binary_compressed data)");
 }
 
-// PCL 1.13's PCDReader crashes (segfault) on files whose header is not a PCD header, e.g.
-// a text file renamed to .pcd, so the header is checked here first: every line up to DATA
-// must be a comment or a known keyword, and the keywords PCL needs must all be there.
+// Splits a header line into its words (space or tab separated).
+std::vector<std::string> header_words(const std::string& line) {
+  std::vector<std::string> words;
+  std::istringstream in(line);
+  for (std::string word; in >> word;) words.push_back(word);
+  return words;
+}
+
+// A whole word as an integer (no sign for sizes); nothing may follow the digits.
+bool whole_integer(const std::string& word, long long& value) {
+  const char* end = word.data() + word.size();
+  const auto [ptr, ec] = std::from_chars(word.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
+bool whole_number(const std::string& word) {
+  char* end = nullptr;
+  const double value = std::strtod(word.c_str(), &end);
+  return !word.empty() && end == word.c_str() + word.size() && std::isfinite(value);
+}
+
+// A field name as PCL writes them: letters, digits and '_' (PCL's padding fields are "_").
+bool field_name(const std::string& word) {
+  return !word.empty() && word.size() <= 64 &&
+         std::all_of(word.begin(), word.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+         });
+}
+
+// PCL 1.13's PCDReader trusts its header: a text file renamed to .pcd segfaults it, a
+// negative SIZE segfaults its ASCII reader, a repeated SIZE line after WIDTH overflows the
+// point buffer it sized from the first, and a field name of raw bytes made it read freed
+// memory, and a line holding only "\r" made it dereference null (fuzz/fuzz_pcd, tests/robustness
+// FuzzFindings.*). So the header is parsed strictly here first, as the PCD v0.7 format
+// defines it: every line up to DATA is empty, a comment or one of
+// the keywords, each at most once, FIELDS before SIZE/TYPE/COUNT, each line exactly the
+// values its keyword takes, and WIDTH x HEIGHT = POINTS. Only then does PCL read the file.
 void check_pcd_header(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw graph::NodeError(file.string() + ": cannot open PCD file");
@@ -102,50 +143,109 @@ void check_pcd_header(const std::filesystem::path& file) {
                                                   "POINTS",  "DATA"};
   std::set<std::string> seen;
   std::vector<long long> sizes, counts;
-  long long points = -1;
+  std::vector<std::string> types;
+  std::size_t fields = 0;
+  long long width = -1, height = 1, points = -1;
   std::string line;
   int line_number = 0;
+  auto fail = [&](const std::string& what) {
+    throw graph::NodeError(file.string() + ":" + std::to_string(line_number) +
+                           ": corrupt PCD header (" + what + ")");
+  };
   // A real header is a few hundred bytes; the limit stops a binary file from being read whole.
   constexpr int kMaxHeaderLines = 64;
   while (line_number < kMaxHeaderLines && std::getline(in, line)) {
     ++line_number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string keyword;
-    words >> keyword;
+    if (line.empty()) continue;  // PCL skips empty lines, but not a lone "\r" (it segfaults)
+    if (line.back() == '\r') line.pop_back();
+    if (line.empty() || std::isspace(static_cast<unsigned char>(line[0])) != 0)
+      fail("a line is blank or starts with white space");
+    if (line[0] == '#') continue;
+    const auto words = header_words(line);
+    const std::string keyword = words.empty() ? "" : words[0];
     if (kKeywords.count(keyword) == 0)
       throw graph::NodeError(file.string() + ":" + std::to_string(line_number) +
                              ": not a PCD file (unexpected header line '" + line.substr(0, 40) +
                              "')");
-    seen.insert(keyword);
-    if (keyword == "SIZE" || keyword == "COUNT") {
-      auto& values = keyword == "SIZE" ? sizes : counts;
-      values.clear();
-      for (long long v = 0; words >> v;) values.push_back(v);
-    }
-    if (keyword == "POINTS" && !(words >> points)) points = -1;
-    if (keyword == "DATA") {
-      std::string encoding;
-      words >> encoding;
+    if (!seen.insert(keyword).second) fail(keyword + " given twice");
+    const std::vector<std::string> values(words.begin() + 1, words.end());
+    if (keyword == "VERSION") {
+      if (values.size() != 1 || !whole_number(values[0])) fail("VERSION must be one number");
+    } else if (keyword == "FIELDS") {
+      if (values.empty() || values.size() > 1024 ||
+          !std::all_of(values.begin(), values.end(), field_name))
+        fail("FIELDS must be 1 to 1024 names of letters, digits and '_'");
+      fields = values.size();
+    } else if (keyword == "SIZE" || keyword == "COUNT") {
+      if (fields == 0) fail(keyword + " before FIELDS");
+      if (values.size() != fields)
+        fail(keyword + " has " + std::to_string(values.size()) + " values for " +
+             std::to_string(fields) + " fields");
+      auto& numbers = keyword == "SIZE" ? sizes : counts;
+      for (const auto& word : values) {
+        long long v = 0;
+        if (!whole_integer(word, v)) fail(keyword + " value '" + word + "' is not an integer");
+        if (keyword == "SIZE" && v != 1 && v != 2 && v != 4 && v != 8)
+          fail("SIZE " + word + ": a field has 1, 2, 4 or 8 bytes");
+        if (keyword == "COUNT" && (v < 1 || v > (1LL << 20)))
+          fail("COUNT " + word + ": a field has 1 to 2^20 values");
+        numbers.push_back(v);
+      }
+    } else if (keyword == "TYPE") {
+      if (fields == 0) fail("TYPE before FIELDS");
+      if (values.size() != fields)
+        fail("TYPE has " + std::to_string(values.size()) + " values for " +
+             std::to_string(fields) + " fields");
+      for (const auto& word : values) {
+        if (word != "I" && word != "U" && word != "F") fail("TYPE must be I, U or F");
+        types.push_back(word);
+      }
+    } else if (keyword == "WIDTH" || keyword == "HEIGHT" || keyword == "POINTS") {
+      long long v = 0;
+      if (values.size() != 1 || !whole_integer(values[0], v) || v < 0 || v > (1LL << 31))
+        fail(keyword + " must be one integer from 0 to 2^31");
+      (keyword == "WIDTH" ? width : keyword == "HEIGHT" ? height : points) = v;
+    } else if (keyword == "VIEWPOINT") {
+      if (values.size() != 7 || !std::all_of(values.begin(), values.end(), whole_number))
+        fail("VIEWPOINT must be 7 numbers");
+    } else if (keyword == "DATA") {
+      const std::string encoding = values.size() == 1 ? values[0] : "";
       if (encoding != "ascii" && encoding != "binary" && encoding != "binary_compressed")
         throw graph::NodeError(file.string() + ":" + std::to_string(line_number) +
-                               ": unknown PCD DATA encoding '" + encoding + "'");
+                               ": unknown PCD DATA encoding '" + (values.empty() ? "" : values[0]).substr(0, 40) + "'");
       for (const char* required : {"FIELDS", "SIZE", "TYPE", "WIDTH", "POINTS"}) {
         if (seen.count(required) == 0)
           throw graph::NodeError(file.string() + ": PCD header has no " + required + " line");
       }
-      // Field sizes 1, 2, 4 or 8 bytes, counts 1..2^20, POINTS >= 0: PCL trusts them (a
-      // negative SIZE made its ASCII reader segfault, fuzz/fuzz_pcd).
-      long long point_bytes = 0;
-      bool sane = points >= 0 && points <= (1LL << 31) && !sizes.empty();
-      for (std::size_t f = 0; sane && f < sizes.size(); ++f) {
-        const long long count = f < counts.size() ? counts[f] : 1;
-        sane = (sizes[f] == 1 || sizes[f] == 2 || sizes[f] == 4 || sizes[f] == 8) && count >= 1 &&
-               count <= (1LL << 20);
-        point_bytes += sizes[f] * count;
+      if (width * height != points)
+        fail("WIDTH x HEIGHT = " + std::to_string(width * height) + " but POINTS " +
+             std::to_string(points));
+      long long point_bytes = 0, point_values = 0;
+      for (std::size_t f = 0; f < fields; ++f) {
+        if (types[f] == "F" && sizes[f] != 4 && sizes[f] != 8)
+          fail("field " + std::to_string(f + 1) + " is TYPE F with SIZE " +
+               std::to_string(sizes[f]) + ", floats have 4 or 8 bytes");
+        point_bytes += sizes[f] * (counts.empty() ? 1 : counts[f]);
+        point_values += counts.empty() ? 1 : counts[f];
       }
-      if (!sane)
-        throw graph::NodeError(file.string() + ": corrupt PCD header (SIZE/COUNT/POINTS)");
+      // PCL sizes its point buffer from the header before it looks at the data, so a header
+      // promising more than the file can hold is refused here, before that allocation: binary
+      // data takes POINTS x the point's bytes, ASCII at least a character per value.
+      std::error_code ec;
+      const auto file_size = std::filesystem::file_size(file, ec);
+      const auto position = in.tellg();
+      const auto available = ec || position < 0
+                                 ? 0
+                                 : file_size - static_cast<std::uintmax_t>(position);
+      const auto needed = static_cast<std::uintmax_t>(points) *
+                          static_cast<std::uintmax_t>(encoding == "ascii" ? point_values
+                                                      : encoding == "binary" ? point_bytes
+                                                                             : 0);
+      if (needed > available)
+        throw graph::NodeError(file.string() + ": truncated PCD file (the header's " +
+                               std::to_string(points) + " points need at least " +
+                               std::to_string(needed) + " bytes of " + encoding +
+                               " data, the file has " + std::to_string(available) + ")");
       if (encoding == "binary_compressed")
         check_compressed_block(file, in, static_cast<std::size_t>(point_bytes),
                                static_cast<std::size_t>(points));

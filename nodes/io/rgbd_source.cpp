@@ -105,27 +105,9 @@ class RgbdSource final : public graph::Source {
 
  private:
   cv::Mat read_depth(const std::filesystem::path& file) const {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec))
-      throw graph::NodeError(file.string() + ": file does not exist");
-    cv::Mat raw;
-    try {
-      raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception& e) {
-      throw graph::NodeError(file.string() + ": cannot decode the depth image (" + e.what() + ")");
-    }
-    if (raw.empty())
-      throw graph::NodeError(
-          file.string() + ": cannot decode the depth image (corrupt, truncated or not an image)");
+    cv::Mat raw = read_image_file(file, depth_camera_, {"depth image", "depth intrinsics"});
     if (raw.type() != CV_16UC1)
       throw graph::NodeError(file.string() + ": depth images must be single-channel uint16 PNGs");
-    if (raw.cols != depth_camera_.width || raw.rows != depth_camera_.height) {
-      std::string message = file.string() + ": depth image is ";
-      message += std::to_string(raw.cols) + "x" + std::to_string(raw.rows);
-      message += " but sensor.yaml's depth intrinsics say ";
-      message += std::to_string(depth_camera_.width) + "x" + std::to_string(depth_camera_.height);
-      throw graph::NodeError(message);
-    }
     return raw;
   }
 

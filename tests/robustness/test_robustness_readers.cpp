@@ -99,7 +99,8 @@ std::string load_error(const std::filesystem::path& file) {
   return "";
 }
 
-// Fuzz finding 2 (fuzz_pcd, crash-cde02d77, the exact file): COUNT 2 1 1 makes a point 16
+// Fuzz finding 2 (fuzz_pcd, crash-cde02d77, with its VIEWPOINT line repaired: the strict header
+// check of findings 6 and 7 refuses the mangled one on its own): COUNT 2 1 1 makes a point 16
 // bytes, but the binary_compressed block says 36 bytes for 3 points; PCL warned ("Data
 // corruption?") and went on to unpack 48 bytes from a 36-byte buffer (ASan heap-buffer-overflow
 // in memcpy under PCDReader::readBodyBinary). The declared size must now match the header, and
@@ -109,7 +110,7 @@ TEST(FuzzFindings, CompressedBlockOfTheWrongSizeIsRejected) {
   const auto file = dir.write(
       "overflow.pcd",
       "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 2 1 1\nWIDTH 3\nHEIGHT 1\n"
-      "VIEWPOINT YPE0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n" +
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n" +
           from_hex("26000000240000001f00ffffffffffffffff00003f000000400000a0400000803e0000404000"
                    "00c04003000080bf"));
   const std::string error = load_error(file);
@@ -155,7 +156,9 @@ TEST(FuzzFindings, NegativeFieldSizeIsRejected) {
                               "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
                               "1 2 3\n0.5 -1 2\nnan nan nan\n");
   const std::string error = load_error(file);
-  EXPECT_NE(error.find("negative.pcd: corrupt PCD header (SIZE/COUNT/POINTS)"), std::string::npos)
+  EXPECT_NE(error.find("negative.pcd:3: corrupt PCD header (SIZE -4: a field has 1, 2, 4 or 8 "
+                       "bytes)"),
+            std::string::npos)
       << error;
 }
 
@@ -173,6 +176,118 @@ TEST(FuzzFindings, CompressedBlockLargerThanTheFileIsRejected) {
                        "bytes)"),
             std::string::npos)
       << error;
+}
+
+// Fuzz finding 6 (fuzz_pcd, crash-aacfefe8, the exact file): a field name of raw 0xff bytes
+// made PCL 1.13's PCDReader::read copy from a string its readHeader had already freed (ASan
+// heap-use-after-free inside libpcl_io). Field names must now be letters, digits and '_'.
+TEST(FuzzFindings, FieldNameOfRawBytesIsRejected) {
+  TempDir dir;
+  const auto file = dir.write(
+      "raw_name.pcd",
+      "VERSION .7\nFIELDS x y " + std::string(15, '\xff') +
+          "z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+          "POINTS 1\nDATA binary\nFIELDSxVIEWPOII" +
+          from_hex("0000000000000000f03f000000000000000040000000000000000840"));
+  const std::string error = load_error(file);
+  EXPECT_NE(error.find("raw_name.pcd:2: corrupt PCD header (FIELDS must be 1 to 1024 names of "
+                       "letters, digits and '_')"),
+            std::string::npos)
+      << error;
+}
+
+// Fuzz finding 7 (fuzz_pcd, crash-bb884f31, the exact file): a second, mangled SIZE line after
+// WIDTH ("SIZE 4HEIG0 0 0") changed the field sizes after PCL had sized its point buffer from
+// the first (ASan heap-buffer-overflow in fromPCLPointCloud2). A keyword given twice, and a
+// value that is not a whole number, are now header errors with their line.
+TEST(FuzzFindings, RepeatedOrMangledHeaderLinesAreRejected) {
+  TempDir dir;
+  const auto file = dir.write(
+      "twice.pcd",
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1S x y z\nSIZE 4HEIG0 0 0\nPOINTS 3\nDATA ascii\n1 2 3\n0.5 -1`2\n"
+      "nan nan nan\n");
+  std::string error = load_error(file);
+  EXPECT_NE(error.find("twice.pcd:8: corrupt PCD header (VIEWPOINT must be 7 numbers)"),
+            std::string::npos)
+      << error;
+  const auto repeated = dir.write(
+      "repeated.pcd",
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nSIZE 8 8 8\nPOINTS 3\nDATA ascii\n1 2 3\n0.5 -1 2\nnan nan nan\n");
+  error = load_error(repeated);
+  EXPECT_NE(error.find("repeated.pcd:9: corrupt PCD header (SIZE given twice)"), std::string::npos)
+      << error;
+  const auto mangled = dir.write(
+      "mangled.pcd",
+      "VERSION .7\nFIELDS x y z\nSIZE 4HEIG0 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n1 2 3\n0.5 -1 2\nnan nan nan\n");
+  error = load_error(mangled);
+  EXPECT_NE(error.find("mangled.pcd:3: corrupt PCD header (SIZE value '4HEIG0' is not an "
+                       "integer)"),
+            std::string::npos)
+      << error;
+}
+
+// Fuzz finding 8 (fuzz_pcd, crash-d720e113, the exact file): a header starting with "\r\n\r\r"
+// made PCL 1.13's PCDReader::read dereference null (ASan SEGV inside libpcl_io); a single
+// "\r\n" line before VERSION is enough. Blank lines other than empty ones, and lines starting
+// with white space, are now header errors; CRLF line ends still load.
+TEST(FuzzFindings, CarriageReturnLineIsRejected) {
+  TempDir dir;
+  const std::string body =
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+      "VIEWPOINT 0 3 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  std::string error = load_error(dir.write(
+      "found.pcd", "\r\n\r\rVERSION .7\nFIELDS x yQQQQ z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                   "WIDTH 0\nHEIGHT 2\nVIEWPOINT 0 3 0 1 0 0 0\nPOINTS 0\nDATA ascii\n"));
+  EXPECT_NE(error.find("found.pcd:1: corrupt PCD header (a line is blank or starts with white "
+                       "space)"),
+            std::string::npos)
+      << error;
+  error = load_error(dir.write("indented.pcd", " " + body));
+  EXPECT_NE(error.find("indented.pcd:1: corrupt PCD header (a line is blank"), std::string::npos)
+      << error;
+  const auto empty_lines = dir.write("empty_lines.pcd", "\n# comment\n\n" + body);
+  EXPECT_EQ(graph::packet_as<CloudXYZ>(io::load_pcd(empty_lines, io::PointType::XYZ), "c")->size(),
+            1u);
+  std::string crlf = body;
+  for (std::size_t at = crlf.find('\n'); at != std::string::npos; at = crlf.find('\n', at + 2))
+    crlf.replace(at, 1, "\r\n");
+  const auto windows = dir.write("crlf.pcd", crlf);
+  const auto cloud = graph::packet_as<CloudXYZ>(io::load_pcd(windows, io::PointType::XYZ), "c");
+  ASSERT_EQ(cloud->size(), 1u);
+  EXPECT_FLOAT_EQ((*cloud)[0].z, 3.0f);
+}
+
+// The header's promises are checked against the file before PCL allocates for them: counts
+// that do not match FIELDS, WIDTH x HEIGHT other than POINTS, a float of 2 bytes, and more
+// binary points than bytes in the file.
+TEST(FuzzFindings, HeaderThatDisagreesWithItselfOrTheFileIsRejected) {
+  TempDir dir;
+  const std::string head = "VERSION .7\nFIELDS x y z\n";
+  const std::string tail = "VIEWPOINT 0 0 0 1 0 0 0\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + "SIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       ":3: corrupt PCD header (SIZE has 2 values for 3 fields)"},
+      {head + "SIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\n" + tail + "POINTS 3\nDATA ascii\n",
+       ":9: corrupt PCD header (WIDTH x HEIGHT = 2 but POINTS 3)"},
+      {head + "SIZE 2 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       ":7: corrupt PCD header (field 1 is TYPE F with SIZE 2, floats have 4 or 8 bytes)"},
+      {head + "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1048576\nWIDTH 1000\nPOINTS 1000\nDATA "
+              "binary\n0123456789",
+       ": truncated PCD file (the header's 1000 points need at least 4194312000 bytes of binary "
+       "data, the file has 10)"},
+      {head + "SIZE 4 4 4\nTYPE F F F\nWIDTH 100\nPOINTS 100\nDATA ascii\n1 2 3\n",
+       ": truncated PCD file (the header's 100 points need at least 300 bytes of ascii data, the "
+       "file has 6)"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto file = dir.write("case" + std::to_string(i) + ".pcd", cases[i].first);
+    const std::string error = load_error(file);
+    EXPECT_NE(error.find("case" + std::to_string(i) + ".pcd" + cases[i].second), std::string::npos)
+        << error;
+  }
 }
 
 // A valid binary_compressed file (LZF literal runs, fields stored one after the other) still
