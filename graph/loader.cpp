@@ -257,6 +257,9 @@ class Loader {
     VarScope scope = read_vars(item["vars"], file, vars);
     VarScope defaults = read_vars(sub["vars"], path.string(), {});
     for (auto& [name, value] : defaults) scope.emplace(name, value);
+    if (std::find(doc_.included_files.begin(), doc_.included_files.end(), path.string()) ==
+        doc_.included_files.end())
+      doc_.included_files.push_back(path.string());
     include_stack.push_back(canonical);
     if (const YAML::Node nodes = sub["nodes"]) {
       read_node_list(nodes, path.string(), scope, include_stack);

@@ -48,6 +48,9 @@ struct PipelineDoc {
   OnError on_error = OnError::Skip;
   double node_timeout_s = 0;  // watchdog: longest one node may take on one frame; 0 = no limit
   std::vector<NodeDecl> nodes;  // the source first
+  // Every file pulled in with `include:`, in the order first read (each once): with `file` and
+  // the robot profile, all the text the pipeline came from (lintel batch fingerprints them).
+  std::vector<std::string> included_files;
 };
 
 // One `--set node.param=value`, or a value the application supplies (--input, --output).

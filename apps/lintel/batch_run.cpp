@@ -36,9 +36,10 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
-// What makes two runs' results comparable: the pipeline and robot profile text, the
-// command-line values and the lintel version.
-void fingerprint(const Options& options, Manifest& manifest) {
+// What makes two runs' results comparable: the pipeline, included and robot profile text,
+// the command-line values and the lintel version.
+void fingerprint(const Options& options, const std::vector<std::string>& included_files,
+                 Manifest& manifest) {
   nlohmann::ordered_json parts;
   parts["lintel_version"] = options.version;
   parts["pipeline"] = options.pipeline;
@@ -46,6 +47,10 @@ void fingerprint(const Options& options, Manifest& manifest) {
   parts["robot_profile"] = options.robot_profile;
   parts["robot_profile_sha256"] =
       options.robot_profile.empty() ? std::string() : sha256_hex(read_file(options.robot_profile));
+  nlohmann::ordered_json includes = nlohmann::ordered_json::array();
+  for (const std::string& file : included_files)
+    includes.push_back({{"file", file}, {"sha256", sha256_hex(read_file(file))}});
+  parts["includes"] = includes;
   parts["sets"] = options.sets;
   parts["vars"] = options.vars;
   std::string text;
@@ -55,6 +60,7 @@ void fingerprint(const Options& options, Manifest& manifest) {
     text += parts[key].get<std::string>();
     text += '\n';
   }
+  for (const auto& include : includes) text += "include=" + include["sha256"].get<std::string>() + '\n';
   for (const auto& s : options.sets) text += "set=" + s + '\n';
   for (const auto& v : options.vars) text += "var=" + v + '\n';
   manifest.fingerprint = sha256_hex(text);
@@ -63,7 +69,9 @@ void fingerprint(const Options& options, Manifest& manifest) {
 
 std::string describe_difference(const nlohmann::ordered_json& before, const nlohmann::ordered_json& now) {
   std::string out;
-  for (const char* key : {"lintel_version", "pipeline_sha256", "robot_profile_sha256", "sets", "vars"}) {
+  for (const char* key : {"lintel_version", "pipeline_sha256", "includes", "robot_profile_sha256", "sets", "vars"}) {
+    // Manifests written before includes were fingerprinted had none recorded.
+    if (std::string(key) == "includes" && !before.contains(key) && now[key].empty()) continue;
     if (!before.contains(key) || before[key] != now[key]) {
       out += "\n  ";
       out += key;
@@ -78,7 +86,8 @@ std::string describe_difference(const nlohmann::ordered_json& before, const nloh
 // folder, and ${batch_out} / ${batch_item} for other sinks.
 std::optional<graph::Plan> item_plan(const graph::Registry& registry, const Options& options,
                                      const std::string& input, const fs::path& staging,
-                                     const std::string& name, graph::Diagnostics& diagnostics) {
+                                     const std::string& name, graph::Diagnostics& diagnostics,
+                                     std::vector<std::string>* included_files = nullptr) {
   graph::LoadOptions load;
   load.outputs_sink_type = "io.jsonl_sink";
   const graph::Loc batch_loc{"lintel batch", 0, 0};
@@ -99,6 +108,7 @@ std::optional<graph::Plan> item_plan(const graph::Registry& registry, const Opti
     if (auto o = graph::parse_set(set, diagnostics)) load.overrides.push_back(*o);
   load.overrides.push_back({"", "path", YAML::Node(input), graph::Loc{"--inputs", 0, 0}});
   const graph::PipelineDoc doc = graph::load_pipeline(options.pipeline, load, diagnostics);
+  if (included_files) *included_files = doc.included_files;
   if (diagnostics.has_errors()) return std::nullopt;
   auto plan = graph::validate(doc, registry, diagnostics);
   if (diagnostics.has_errors()) return std::nullopt;
@@ -355,17 +365,19 @@ Summary Runner::run() {
   manifest_.shard = options_.shard;
   manifest_.total_items = all.size();
   manifest_.items_sha256 = sha256_hex(names);
-  fingerprint(options_, manifest_);
 
   // The pipeline is checked once here, so a mistake in it stops the batch instead of
   // failing every item with the same message.
+  std::vector<std::string> included_files;
   {
     graph::Diagnostics diagnostics;
     const std::string probe_input = all.front().input;
     // Loading and validating only: nothing is written to the staging path given here.
-    if (!item_plan(registry_, options_, probe_input, out_ / ".tmp" / ".check", all.front().name, diagnostics))
+    if (!item_plan(registry_, options_, probe_input, out_ / ".tmp" / ".check", all.front().name, diagnostics,
+                   &included_files))
       throw BatchError(diagnostics.format() + options_.pipeline + ": the pipeline has errors");
   }
+  fingerprint(options_, included_files, manifest_);
 
   std::optional<Manifest> previous;
   try {

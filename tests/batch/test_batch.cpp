@@ -249,6 +249,41 @@ TEST(Batch, ChangedParametersAreRefusedUnlessForced) {
   for (const auto& [name, s] : statuses(out / "manifest.json")) EXPECT_EQ(s, "ok") << "redone, not skipped";
 }
 
+// Included pipeline files are part of the fingerprint: editing one is a different pipeline,
+// even though the top-level file is unchanged.
+TEST(Batch, ChangedIncludedFileIsRefused) {
+  TempDir dir;
+  const fs::path inputs = datasets(3, /*corrupt=*/false);
+  const fs::path main = dir.write("main.yaml",
+                                  "version: 1\nsource:\n  id: input\n  type: io.pcd_source\n"
+                                  "  params: {point_type: xyz}\nnodes:\n"
+                                  "  - id: to_base\n    type: cloud.transform\n"
+                                  "    inputs: {cloud: input.cloud, transform: input.T_base_sensor}\n"
+                                  "  - include: detect.yaml\n"
+                                  "outputs:\n  doorways: detect.doorways\n");
+  const std::string detect =
+      "version: 1\nnodes:\n  - id: detect\n    type: doorway.detect\n"
+      "    params: {min_width_m: 0.82}\n"
+      "    inputs: {cloud: to_base.cloud, T_base_sensor: input.T_base_sensor}\n";
+  dir.write("detect.yaml", detect);
+  const fs::path out = dir.path() / "out";
+  const std::vector<std::string> args = {"batch", main.string(), "--inputs", inputs.string(),
+                                         "--out", out.string(), "--quiet"};
+  const Result first = lintel(args);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const Result again = lintel(args);
+  EXPECT_EQ(again.exit_code, 0) << "unchanged: resumes, skipping everything\n" << again.err;
+
+  std::string edited = detect;
+  edited.replace(edited.find("0.82"), 4, "0.70");
+  dir.write("detect.yaml", edited);
+  const Result refused = lintel(args);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("different pipeline, parameters"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("includes"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("detect.yaml"), std::string::npos) << refused.err;
+}
+
 TEST(Batch, BadArgumentsGiveClearErrors) {
   TempDir dir;
   const fs::path inputs = datasets(3, /*corrupt=*/false);
