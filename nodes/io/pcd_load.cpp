@@ -1,6 +1,7 @@
 #include "nodes/io/pcd_load.hpp"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -10,10 +11,12 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "nodes/common/types.hpp"
 
@@ -125,6 +128,34 @@ bool field_name(const std::string& word) {
          std::all_of(word.begin(), word.end(), [](char c) {
            return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
          });
+}
+
+// PCL 1.13's PCDReader does not stop at the DATA line: it goes on reading lines as header
+// until one is not, skipping empty ones and trimming white space, and it matches keywords by
+// prefix. Binary data whose first line starts with "FIELDS" (or SIZE, COUNT, ...) therefore
+// redefines the fields after the point buffer was sized (fuzz/fuzz_pcd: heap-buffer-overflow,
+// heap-use-after-free inside libpcl_io). Refuses a file whose data PCL would read as header.
+void check_data_is_not_header(const std::filesystem::path& file, std::streamoff data_start) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(data_start);
+  static const std::vector<std::string> kPclKeywords = {
+      "#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
+      "VIEWPOINT", "POINTS", "DATA"};
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto first = std::find_if(line.begin(), line.end(), [](char c) {
+      return std::isspace(static_cast<unsigned char>(c)) == 0;
+    });
+    const std::string_view rest = std::string_view(line).substr(static_cast<std::size_t>(first - line.begin()));
+    for (const auto& keyword : kPclKeywords) {
+      if (rest.substr(0, keyword.size()) == keyword)
+        throw graph::NodeError(file.string() +
+                               ": corrupt PCD file (the data after the DATA line starts with '" +
+                               keyword + "', which PCL would read as more header)");
+    }
+    return;
+  }
 }
 
 // PCL 1.13's PCDReader trusts its header: a text file renamed to .pcd segfaults it, a
@@ -246,6 +277,7 @@ void check_pcd_header(const std::filesystem::path& file) {
                                std::to_string(points) + " points need at least " +
                                std::to_string(needed) + " bytes of " + encoding +
                                " data, the file has " + std::to_string(available) + ")");
+      check_data_is_not_header(file, static_cast<std::streamoff>(position));
       if (encoding == "binary_compressed")
         check_compressed_block(file, in, static_cast<std::size_t>(point_bytes),
                                static_cast<std::size_t>(points));
@@ -253,6 +285,47 @@ void check_pcd_header(const std::filesystem::path& file) {
     }
   }
   throw graph::NodeError(file.string() + ": not a PCD file (no DATA line in the header)");
+}
+
+// PCL's conversion copies a field only when its type matches the point type's exactly, so a
+// PCD with 8-byte (double) x, y, z would load as zeros. Double fields are narrowed to floats
+// here, in place of the blob, before the conversion.
+void narrow_doubles(pcl::PCLPointCloud2& blob) {
+  const bool any = std::any_of(blob.fields.begin(), blob.fields.end(), [](const pcl::PCLPointField& f) {
+    return f.datatype == pcl::PCLPointField::FLOAT64;
+  });
+  if (!any) return;
+  std::vector<pcl::PCLPointField> fields = blob.fields;
+  std::uint32_t offset = 0;
+  for (auto& f : fields) {
+    if (f.datatype == pcl::PCLPointField::FLOAT64) f.datatype = pcl::PCLPointField::FLOAT32;
+    f.offset = offset;
+    offset += pcl::getFieldSize(f.datatype) * std::max<std::uint32_t>(f.count, 1);
+  }
+  const std::size_t points = static_cast<std::size_t>(blob.width) * blob.height;
+  std::vector<std::uint8_t> data(points * offset);
+  for (std::size_t p = 0; p < points; ++p) {
+    const std::uint8_t* in = blob.data.data() + p * blob.point_step;
+    std::uint8_t* out = data.data() + p * offset;
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      const pcl::PCLPointField& from = blob.fields[k];
+      const std::uint32_t count = std::max<std::uint32_t>(from.count, 1);
+      if (from.datatype == pcl::PCLPointField::FLOAT64) {
+        for (std::uint32_t c = 0; c < count; ++c) {
+          double value = 0;
+          std::memcpy(&value, in + from.offset + 8 * c, 8);
+          const float narrowed = static_cast<float>(value);
+          std::memcpy(out + fields[k].offset + 4 * c, &narrowed, 4);
+        }
+      } else {
+        std::memcpy(out + fields[k].offset, in + from.offset, pcl::getFieldSize(from.datatype) * count);
+      }
+    }
+  }
+  blob.fields = std::move(fields);
+  blob.point_step = offset;
+  blob.row_step = offset * blob.width;
+  blob.data = std::move(data);
 }
 
 template <class PointT>
@@ -313,6 +386,9 @@ graph::Packet load_pcd(const std::filesystem::path& file, PointType type) {
       throw graph::NodeError(file.string() + ": PCD file has no '" + axis +
                              "' field (fields: " + field_names(blob) + ")");
   }
+  if (blob.data.size() < static_cast<std::size_t>(blob.width) * blob.height * blob.point_step)
+    throw graph::NodeError(file.string() + ": corrupt PCD file (less data than WIDTH x HEIGHT points)");
+  narrow_doubles(blob);
   switch (type) {
     case PointType::XYZ:
       return convert<pcl::PointXYZ>(blob);

@@ -260,6 +260,36 @@ TEST(FuzzFindings, CarriageReturnLineIsRejected) {
   EXPECT_FLOAT_EQ((*cloud)[0].z, 3.0f);
 }
 
+// Fuzz finding 9 (fuzz_pcd, crash-3e16423d, the exact file): binary data whose first line
+// starts with "FIELDS". PCL 1.13's reader does not stop at DATA; it reads on while lines look
+// like header (by prefix, skipping empty lines), so the data redefined the fields (ASan
+// allocation-size-too-big, and earlier heap-use-after-free, in PCDReader::read). Such data is
+// now refused; binary data that does not look like header still loads.
+TEST(FuzzFindings, DataThatPclWouldReadAsHeaderIsRejected) {
+  TempDir dir;
+  const std::string header =
+      "VERSION .7\nFIELDS x y z\nSIZE 8 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary\n";
+  std::string error = load_error(dir.write(
+      "found.pcd",
+      header + "FIELDS" +
+          from_hex("0000000065a5f5d9ffffffdbc43b3b4649454c532e0a204f364e494649454c44532078565f5f5f5f"
+                   "5f5f5f5f4445203320340000803e000040400000c04003000080bf")));
+  EXPECT_NE(error.find("found.pcd: corrupt PCD file (the data after the DATA line starts with "
+                       "'FIELDS', which PCL would read as more header)"),
+            std::string::npos)
+      << error;
+  error = load_error(dir.write("after_blank.pcd", header + "\n\n  SIZE" + std::string(44, 'a')));
+  EXPECT_NE(error.find("starts with 'SIZE'"), std::string::npos) << error;
+  // 3 points of 16 bytes: x = 1.0 (double), y = 2, z = 3 (float), no newline in the data.
+  std::string point = from_hex("000000000000f03f0000004000004040");
+  const auto file = dir.write("binary.pcd", header + point + point + point);
+  const auto cloud = graph::packet_as<CloudXYZ>(io::load_pcd(file, io::PointType::XYZ), "c");
+  ASSERT_EQ(cloud->size(), 3u);
+  EXPECT_FLOAT_EQ((*cloud)[2].x, 1.0f);
+  EXPECT_FLOAT_EQ((*cloud)[2].z, 3.0f);
+}
+
 // The header's promises are checked against the file before PCL allocates for them: counts
 // that do not match FIELDS, WIDTH x HEIGHT other than POINTS, a float of 2 bytes, and more
 // binary points than bytes in the file.
