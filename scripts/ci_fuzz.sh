@@ -8,12 +8,15 @@
 #
 # Environment: LINTEL_FUZZ_BUILD (default build-fuzz), LINTEL_FUZZ_SECONDS (per target, default
 # 25), LINTEL_FUZZ_OUT (corpus copies and artifacts, default $build/fuzz-run), LINTEL_JOBS (2),
-# LINTEL_FUZZ_TARGETS (space-separated subset; default all that were built).
+# LINTEL_FUZZ_TARGETS (space-separated subset; default all that were built), LINTEL_FUZZ_SEED
+# (libFuzzer -seed, default 1: CI replays the same mutation sequence, so a clean run stays clean
+# for the same code and corpus; 0 = a random seed, for searching).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${LINTEL_FUZZ_BUILD:-build-fuzz}
 seconds=${LINTEL_FUZZ_SECONDS:-25}
 jobs=${LINTEL_JOBS:-2}
+seed=${LINTEL_FUZZ_SEED:-1}
 out=${LINTEL_FUZZ_OUT:-$build/fuzz-run}
 start=$(date +%s)
 
@@ -46,7 +49,7 @@ for target in $targets; do
   log="$out/$target.log"
   echo "== $target: ${seconds} s"
   set +e
-  "$build/fuzz/$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+  "$build/fuzz/$target" "$corpus" -max_total_time="$seconds" -seed="$seed" -rss_limit_mb=2048 -timeout=10 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$out/artifacts/$target/" \
     >"$log" 2>&1
   status=$?
