@@ -23,7 +23,15 @@ CC=gcc CXX=g++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLINTEL
 cmake --build "$build" -j"$jobs"
 built=$(date +%s)
 
-export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=0:strict_string_checks=1:check_initialization_order=1:print_summary=1"
+# alloc_dealloc_mismatch=0: Debian's PCL is built as C++14 and exports
+# -DEIGEN_HAS_CXX17_OVERALIGN=0, so its classes with Eigen members (SampleConsensusModel*, ...)
+# get Eigen's class-specific operator new (aligned_malloc = malloc here) inside libpcl, while
+# lintel's C++20 code, where the deleting destructors are instantiated, has Eigen's C++17 path
+# and frees them with the global operator delete. ASan reports "malloc vs operator delete" on
+# every SACSegmentation / ProjectInliers destruction (tests PclBaseline.*, DoorTracker*). At run
+# time both ends are malloc/free (EIGEN_MALLOC_ALREADY_ALIGNED: x86-64 glibc, SSE alignment), so
+# it is harmless here; it would not be with AVX's 32-byte alignment. docs/robustness.md.
+export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=0:strict_string_checks=1:check_initialization_order=1:alloc_dealloc_mismatch=0:print_summary=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/sanitize/lsan.supp:print_suppressions=0"
 # Each test gets its own timeout; the sanitizer makes everything 2-4x slower than Release.
