@@ -139,7 +139,7 @@ void check_data_is_not_header(const std::filesystem::path& file, std::streamoff 
   std::ifstream in(file, std::ios::binary);
   in.seekg(data_start);
   static const std::vector<std::string> kPclKeywords = {
-      "#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
+      "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
       "VIEWPOINT", "POINTS", "DATA"};
   std::string line;
   while (std::getline(in, line)) {
@@ -148,6 +148,9 @@ void check_data_is_not_header(const std::filesystem::path& file, std::streamoff 
       return std::isspace(static_cast<unsigned char>(c)) == 0;
     });
     const std::string_view rest = std::string_view(line).substr(static_cast<std::size_t>(first - line.begin()));
+    // PCL skips a comment and reads on, harmlessly for the data (it starts after DATA); binary
+    // data often begins with a '#' byte.
+    if (!rest.empty() && rest[0] == '#') continue;
     for (const auto& keyword : kPclKeywords) {
       if (rest.substr(0, keyword.size()) == keyword)
         throw graph::NodeError(file.string() +

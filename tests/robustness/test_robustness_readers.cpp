@@ -281,6 +281,15 @@ TEST(FuzzFindings, DataThatPclWouldReadAsHeaderIsRejected) {
       << error;
   error = load_error(dir.write("after_blank.pcd", header + "\n\n  SIZE" + std::string(44, 'a')));
   EXPECT_NE(error.find("starts with 'SIZE'"), std::string::npos) << error;
+  // Binary data starting with '#' (0x23, e.g. the first byte of a float) is a comment to PCL,
+  // which then reads on: it loads (found by the batch benchmark on simulated clouds).
+  const std::string hash_first = "#" + from_hex("0a0000000000f03f00000040000040") +
+                                 from_hex("000000000000f03f0000004000004040") +
+                                 from_hex("000000000000f03f0000004000004040");
+  const auto commented = dir.write("hash_first.pcd", header + hash_first);
+  EXPECT_EQ(graph::packet_as<CloudXYZ>(io::load_pcd(commented, io::PointType::XYZ), "c")->size(), 3u);
+  error = load_error(dir.write("hash_then_size.pcd", header + "#\nSIZE" + std::string(43, 'a')));
+  EXPECT_NE(error.find("starts with 'SIZE'"), std::string::npos) << error;
   // 3 points of 16 bytes: x = 1.0 (double), y = 2, z = 3 (float), no newline in the data.
   std::string point = from_hex("000000000000f03f0000004000004040");
   const auto file = dir.write("binary.pcd", header + point + point + point);
