@@ -65,9 +65,10 @@ long long lzf_decoded_size(const std::string& data, std::size_t out_limit) {
 }
 
 // binary_compressed: [compressed size][uncompressed size] (uint32 LE), then the LZF block,
-// which must decode to exactly POINTS x the bytes of one point.
+// which must decode to exactly POINTS x the bytes of one point. `available`: the bytes of the
+// file after the DATA line, where `in` stands.
 void check_compressed_block(const std::filesystem::path& file, std::istream& in,
-                            std::size_t point_bytes, std::size_t points) {
+                            std::uintmax_t available, std::size_t point_bytes, std::size_t points) {
   unsigned char sizes[8];
   if (!in.read(reinterpret_cast<char*>(sizes), 8))
     throw graph::NodeError(file.string() + ": truncated PCD file (no binary_compressed block)");
@@ -86,12 +87,9 @@ void check_compressed_block(const std::filesystem::path& file, std::istream& in,
                            std::to_string(uncompressed) + " bytes, the header's " +
                            std::to_string(points) + " points need " + std::to_string(expected) +
                            ")");
-  // The block must fit in the file: its size field is not trusted for an allocation.
-  std::error_code ec;
-  const auto file_size = std::filesystem::file_size(file, ec);
-  const auto position = in.tellg();
-  if (ec || position < 0 ||
-      compressed > file_size - static_cast<std::uintmax_t>(position))
+  // The block must fit in the file after its two sizes: its size field is not trusted for an
+  // allocation.
+  if (available < 8 || compressed > available - 8)
     throw graph::NodeError(file.string() + ": truncated PCD file (binary_compressed block of " +
                            std::to_string(compressed) + " bytes)");
   std::string data(compressed, '\0');
@@ -135,9 +133,9 @@ bool field_name(const std::string& word) {
 // prefix. Binary data whose first line starts with "FIELDS" (or SIZE, COUNT, ...) therefore
 // redefines the fields after the point buffer was sized (fuzz/fuzz_pcd: heap-buffer-overflow,
 // heap-use-after-free inside libpcl_io). Refuses a file whose data PCL would read as header.
-void check_data_is_not_header(const std::filesystem::path& file, std::streamoff data_start) {
-  std::ifstream in(file, std::ios::binary);
-  in.seekg(data_start);
+// Reads from `in` at the start of the data and leaves it there.
+void check_data_is_not_header(const std::filesystem::path& file, std::istream& in) {
+  const std::streampos data_start = in.tellg();
   static const std::vector<std::string> kPclKeywords = {
       "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
       "VIEWPOINT", "POINTS", "DATA"};
@@ -157,18 +155,20 @@ void check_data_is_not_header(const std::filesystem::path& file, std::streamoff 
                                ": corrupt PCD file (the data after the DATA line starts with '" +
                                keyword + "', which PCL would read as more header)");
     }
-    return;
+    break;
   }
+  in.clear();
+  in.seekg(data_start);
 }
 
 // PCL 1.13's PCDReader trusts its header: a text file renamed to .pcd segfaults it, a
 // negative SIZE segfaults its ASCII reader, a repeated SIZE line after WIDTH overflows the
-// point buffer it sized from the first, and a field name of raw bytes made it read freed
-// memory, and a line holding only "\r" made it dereference null (fuzz/fuzz_pcd, tests/robustness
+// point buffer it sized from the first, a field name of raw bytes made it read freed memory,
+// and a line holding only "\r" made it dereference null (fuzz/fuzz_pcd, tests/robustness
 // FuzzFindings.*). So the header is parsed strictly here first, as the PCD v0.7 format
-// defines it: every line up to DATA is empty, a comment or one of
-// the keywords, each at most once, FIELDS before SIZE/TYPE/COUNT, each line exactly the
-// values its keyword takes, and WIDTH x HEIGHT = POINTS. Only then does PCL read the file.
+// defines it: every line up to DATA is empty, a comment or one of the keywords, each at most
+// once, FIELDS before SIZE/TYPE/COUNT, each line exactly the values its keyword takes, and
+// WIDTH x HEIGHT = POINTS. Only then does PCL read the file.
 void check_pcd_header(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw graph::NodeError(file.string() + ": cannot open PCD file");
@@ -185,6 +185,13 @@ void check_pcd_header(const std::filesystem::path& file) {
   auto fail = [&](const std::string& what) {
     throw graph::NodeError(file.string() + ":" + std::to_string(line_number) +
                            ": corrupt PCD header (" + what + ")");
+  };
+  // SIZE, TYPE and COUNT give one value per field, so they need FIELDS first.
+  auto need_one_per_field = [&](const std::string& keyword, std::size_t given) {
+    if (fields == 0) fail(keyword + " before FIELDS");
+    if (given != fields)
+      fail(keyword + " has " + std::to_string(given) + " values for " + std::to_string(fields) +
+           " fields");
   };
   // A real header is a few hundred bytes; the limit stops a binary file from being read whole.
   constexpr int kMaxHeaderLines = 64;
@@ -211,10 +218,7 @@ void check_pcd_header(const std::filesystem::path& file) {
         fail("FIELDS must be 1 to 1024 names of letters, digits and '_'");
       fields = values.size();
     } else if (keyword == "SIZE" || keyword == "COUNT") {
-      if (fields == 0) fail(keyword + " before FIELDS");
-      if (values.size() != fields)
-        fail(keyword + " has " + std::to_string(values.size()) + " values for " +
-             std::to_string(fields) + " fields");
+      need_one_per_field(keyword, values.size());
       auto& numbers = keyword == "SIZE" ? sizes : counts;
       for (const auto& word : values) {
         long long v = 0;
@@ -226,10 +230,7 @@ void check_pcd_header(const std::filesystem::path& file) {
         numbers.push_back(v);
       }
     } else if (keyword == "TYPE") {
-      if (fields == 0) fail("TYPE before FIELDS");
-      if (values.size() != fields)
-        fail("TYPE has " + std::to_string(values.size()) + " values for " +
-             std::to_string(fields) + " fields");
+      need_one_per_field(keyword, values.size());
       for (const auto& word : values) {
         if (word != "I" && word != "U" && word != "F") fail("TYPE must be I, U or F");
         types.push_back(word);
@@ -280,9 +281,9 @@ void check_pcd_header(const std::filesystem::path& file) {
                                std::to_string(points) + " points need at least " +
                                std::to_string(needed) + " bytes of " + encoding +
                                " data, the file has " + std::to_string(available) + ")");
-      check_data_is_not_header(file, static_cast<std::streamoff>(position));
+      check_data_is_not_header(file, in);
       if (encoding == "binary_compressed")
-        check_compressed_block(file, in, static_cast<std::size_t>(point_bytes),
+        check_compressed_block(file, in, available, static_cast<std::size_t>(point_bytes),
                                static_cast<std::size_t>(points));
       return;
     }
