@@ -34,7 +34,9 @@ using namespace lintel;
 double process_cpu_s() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 namespace fs = std::filesystem;
@@ -44,14 +46,16 @@ constexpr int kFrames = 24;
 
 const fs::path& datasets() {
   static const fs::path dir = [] {
-    const fs::path root = fs::temp_directory_path() / "lintel-bench-batch" / ("datasets_" + std::to_string(kItems) + "x" + std::to_string(kFrames));
+    const fs::path root = fs::temp_directory_path() / "lintel-bench-batch" /
+                          ("datasets_" + std::to_string(kItems) + "x" + std::to_string(kFrames));
     for (int i = 0; i < kItems; ++i) {
       const fs::path out = root / ("corridor_" + std::to_string(i));
       if (fs::exists(out / "frames.csv")) continue;
       sim::SimOptions options;
       options.frames = kFrames;
       options.seed = static_cast<std::uint64_t>(i + 1);
-      sim::simulate(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/default.yaml", out.string(), options);
+      sim::simulate(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/default.yaml", out.string(),
+                    options);
     }
     return root;
   }();
@@ -74,7 +78,8 @@ void BM_Batch(benchmark::State& state) {
   options.inputs = datasets().string();
   options.jobs = jobs;
   options.version = "bench";
-  const fs::path out_root = fs::temp_directory_path() / "lintel-bench-batch" / ("out_jobs" + std::to_string(jobs));
+  const fs::path out_root =
+      fs::temp_directory_path() / "lintel-bench-batch" / ("out_jobs" + std::to_string(jobs));
   std::size_t frames = 0;
   double cpu_s = 0;
   for (auto _ : state) {
@@ -92,10 +97,17 @@ void BM_Batch(benchmark::State& state) {
     frames += summary.frames;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(frames));
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
   state.counters["cpu_ms_per_frame"] = frames ? 1000.0 * cpu_s / static_cast<double>(frames) : 0.0;
 }
-BENCHMARK(BM_Batch)->ArgName("jobs")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_Batch)
+    ->ArgName("jobs")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 }  // namespace
 

@@ -41,7 +41,8 @@ void BM_OpenCvHandEyePark(benchmark::State& state) {
   const lc::SyntheticData d = data(static_cast<int>(state.range(0)));
   const auto board = lc::board_poses_in_camera(d.input);
   for (auto _ : state)
-    benchmark::DoNotOptimize(lc::opencv_hand_eye(d.input.T_base_ee, board, lc::Mode::kEyeInHand, lc::HandEyeMethod::kPark));
+    benchmark::DoNotOptimize(lc::opencv_hand_eye(d.input.T_base_ee, board, lc::Mode::kEyeInHand,
+                                                 lc::HandEyeMethod::kPark));
 }
 BENCHMARK(BM_OpenCvHandEyePark)->Arg(20)->Unit(benchmark::kMillisecond);
 

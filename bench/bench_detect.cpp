@@ -44,7 +44,8 @@ cv::Mat synthetic_output(int classes) {
   }
   for (int o = 0; o < kObjects; ++o) {
     // Objects on a grid, far enough apart never to suppress each other.
-    const float cx = 40 + 90.0f * static_cast<float>(o % 7), cy = 40 + 90.0f * static_cast<float>(o / 7);
+    const float cx = 40 + 90.0f * static_cast<float>(o % 7),
+                cy = 40 + 90.0f * static_cast<float>(o / 7);
     const int cls = o % classes;
     for (int k = 0; k < 15; ++k) {
       const int a = (o * 197 + k * 13) % kAnchors;

@@ -53,8 +53,8 @@ std::string chain_yaml(int length) {
   std::string previous = "source";
   for (int i = 0; i < length; ++i) {
     const std::string id = "add" + std::to_string(i);
-    yaml += "  - {id: " + id + ", type: probe.add, params: {constant: 1}, inputs: {value: " +
-            previous + ".value}}\n";
+    yaml += "  - {id: " + id +
+            ", type: probe.add, params: {constant: 1}, inputs: {value: " + previous + ".value}}\n";
     previous = id;
   }
   return yaml;  // the last node is the terminal; no sink needed
@@ -89,8 +89,12 @@ void run_graph(benchmark::State& state, const graph::Plan& plan) {
   set_per_frame_counters(state, seconds, static_cast<double>(plan.nodes.size()));
 }
 
-void BM_Chain10_Graph(benchmark::State& state) { run_graph(state, plan_from(chain_yaml(10))); }
-void BM_FanOutJoin_Graph(benchmark::State& state) { run_graph(state, plan_from(fan_yaml())); }
+void BM_Chain10_Graph(benchmark::State& state) {
+  run_graph(state, plan_from(chain_yaml(10)));
+}
+void BM_FanOutJoin_Graph(benchmark::State& state) {
+  run_graph(state, plan_from(fan_yaml()));
+}
 
 // The same node objects and process() calls, in a plain loop: what the work costs
 // without the framework (it still pays one shared_ptr allocation per node output).

@@ -79,7 +79,8 @@ std::vector<cv::Rect> opencv_baseline(const cv::Mat& bgr) {
   std::vector<cv::Vec4i> vertical;
   for (const cv::Vec4i& l : lines) {
     const double dx = std::abs(l[2] - l[0]), dy = std::abs(l[3] - l[1]);
-    if (std::atan2(dx, dy) <= 10 * CV_PI / 180 && std::hypot(dx, dy) >= 0.2 * bgr.rows) vertical.push_back(l);
+    if (std::atan2(dx, dy) <= 10 * CV_PI / 180 && std::hypot(dx, dy) >= 0.2 * bgr.rows)
+      vertical.push_back(l);
   }
   std::vector<cv::Rect> doors;
   for (std::size_t i = 0; i < vertical.size(); ++i) {

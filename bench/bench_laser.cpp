@@ -42,13 +42,17 @@ const Input& input() {
   static const Input in = [] {
     Input result;
     const char* path = std::getenv("LINTEL_LASER_SCAN");
-    if (path == nullptr) throw std::runtime_error("set LINTEL_LASER_SCAN to a laser PCD (see header)");
+    if (path == nullptr)
+      throw std::runtime_error("set LINTEL_LASER_SCAN to a laser PCD (see header)");
     pcl::PointCloud<pcl::PointXYZI> raw;
-    if (pcl::io::loadPCDFile(path, raw) != 0) throw std::runtime_error("cannot read LINTEL_LASER_SCAN");
+    if (pcl::io::loadPCDFile(path, raw) != 0)
+      throw std::runtime_error("cannot read LINTEL_LASER_SCAN");
     result.scan.viewpoint = Eigen::Vector3f(0, 0, 1.2f);
     for (auto p : raw) {
       p.z += 1.2f;  // T_base_sensor: laser 1.2 m above the base
-      if (!std::isfinite(p.x) || p.x < 0 || p.x > 5 || std::abs(p.y) > 3 || p.z < 0.02f || p.z > 2.6f) continue;
+      if (!std::isfinite(p.x) || p.x < 0 || p.x > 5 || std::abs(p.y) > 3 || p.z < 0.02f ||
+          p.z > 2.6f)
+        continue;
       result.cloud->push_back(p);
       result.scan.points.emplace_back(p.x, p.y, p.z);
       result.scan.intensity.push_back(p.intensity);
@@ -65,7 +69,9 @@ Handles handles_of(const Scan& scan, const std::vector<DoorCandidate>& doors) {
   return out;
 }
 
-std::vector<DoorCandidate> lintel_doors(const Scan& scan) { return detect_doors(scan, DoorParams{}); }
+std::vector<DoorCandidate> lintel_doors(const Scan& scan) {
+  return detect_doors(scan, DoorParams{});
+}
 
 std::vector<DoorCandidate> pcl_doors(const Input& in) {
   const DoorParams params;
@@ -78,7 +84,8 @@ std::vector<DoorCandidate> pcl_doors(const Input& in) {
   pcl::NormalEstimation<pcl::PointXYZI, pcl::Normal> estimation;
   estimation.setInputCloud(down);
   estimation.setSearchSurface(in.cloud);
-  estimation.setSearchMethod(pcl::search::KdTree<pcl::PointXYZI>::Ptr(new pcl::search::KdTree<pcl::PointXYZI>));
+  estimation.setSearchMethod(
+      pcl::search::KdTree<pcl::PointXYZI>::Ptr(new pcl::search::KdTree<pcl::PointXYZI>));
   estimation.setRadiusSearch(1.5 * params.surface.leaf_m);
   estimation.setViewPoint(0, 0, 1.2f);
   pcl::PointCloud<pcl::Normal> normals;
@@ -95,7 +102,8 @@ std::vector<DoorCandidate> pcl_doors(const Input& in) {
   }
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
   extraction.setInputCloud(vertical);
-  extraction.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  extraction.setSearchMethod(
+      pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
   extraction.setClusterTolerance(params.cluster_tolerance_m);
   extraction.setMinClusterSize(params.min_cluster_points);
   std::vector<pcl::PointIndices> found;
@@ -108,9 +116,11 @@ std::vector<DoorCandidate> pcl_doors(const Input& in) {
 void check_equal(const std::vector<DoorCandidate>& a, const std::vector<DoorCandidate>& b) {
   bool same = a.size() == b.size();
   for (std::size_t i = 0; same && i < a.size(); ++i)
-    same = (a[i].door.center - b[i].door.center).norm() < 0.03 && std::abs(a[i].door.width - b[i].door.width) < 0.05;
+    same = (a[i].door.center - b[i].door.center).norm() < 0.03 &&
+           std::abs(a[i].door.width - b[i].door.width) < 0.05;
   if (!same) {
-    std::cerr << "lintel and PCL baseline disagree: " << a.size() << " vs " << b.size() << " doors\n";
+    std::cerr << "lintel and PCL baseline disagree: " << a.size() << " vs " << b.size()
+              << " doors\n";
     std::exit(1);
   }
 }
@@ -144,7 +154,8 @@ void BM_LaserPclBaseline(benchmark::State& state) {
 
 // lintel's stages one by one, to see where the time goes.
 void BM_StageSurface(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(vertical_surface_points(input().scan, SurfaceParams{}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(vertical_surface_points(input().scan, SurfaceParams{}));
 }
 void BM_StageClusters(benchmark::State& state) {
   const auto surface = vertical_surface_points(input().scan, SurfaceParams{});

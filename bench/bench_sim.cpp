@@ -27,33 +27,41 @@ Fixture& fixture() {
 }
 
 void BM_DepthFrame(benchmark::State& state) {
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(state.range(0)));
   Fixture& f = fixture();
   const World world(f.scene, 0);
   int frame = 0;
   for (auto _ : state)
-    benchmark::DoNotOptimize(render_depth(world, *f.scenario.depth, f.base * f.scenario.depth->mount.T_base_sensor(), 1, frame++));
-  state.counters["px/s"] = benchmark::Counter(640.0 * 480.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    benchmark::DoNotOptimize(render_depth(
+        world, *f.scenario.depth, f.base * f.scenario.depth->mount.T_base_sensor(), 1, frame++));
+  state.counters["px/s"] = benchmark::Counter(
+      640.0 * 480.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DepthFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_LaserSweep(benchmark::State& state) {
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(state.range(0)));
   Fixture& f = fixture();
   const World world(f.scene, 0);
   LaserSpec laser;  // UTM-30 defaults: 1081 beams, -30..30 deg in 1 deg steps
   int frame = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(render_laser(world, laser, f.base * laser.mount.T_base_sensor(), 1, frame++));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        render_laser(world, laser, f.base * laser.mount.T_base_sensor(), 1, frame++));
 }
 BENCHMARK(BM_LaserSweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_ColorFrame(benchmark::State& state) {
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(state.range(0)));
   Fixture& f = fixture();
   const World world(f.scene, 0);
   const std::vector<Eigen::Isometry3d> poses{f.base * f.scenario.color->mount.T_base_sensor()};
   int frame = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(render_color(world, *f.scenario.color, poses, 1, frame++, 3));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(render_color(world, *f.scenario.color, poses, 1, frame++, 3));
 }
 BENCHMARK(BM_ColorFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
@@ -63,7 +71,8 @@ void BM_Visibility(benchmark::State& state) {
   const Eigen::Isometry3d T = f.base * f.scenario.depth->mount.T_base_sensor();
   const FieldOfView fov = [](const Eigen::Vector3d& p) { return p.z() > 0.5; };
   for (auto _ : state)
-    for (const DoorTruth& d : f.scene.doors) benchmark::DoNotOptimize(visible_fraction(world, d.corners, {d.object}, T, fov));
+    for (const DoorTruth& d : f.scene.doors)
+      benchmark::DoNotOptimize(visible_fraction(world, d.corners, {d.object}, T, fov));
 }
 BENCHMARK(BM_Visibility)->Unit(benchmark::kMicrosecond);
 

@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
   const int simulated =
       sim::simulate(scenario.string(), (work / "dataset").string(), sim_options).frames;
   // Whole passes over the dataset: the frame count is rounded up to a multiple of it.
-  const std::size_t repeat = (frames + static_cast<std::size_t>(simulated) - 1) /
-                             static_cast<std::size_t>(simulated);
+  const std::size_t repeat =
+      (frames + static_cast<std::size_t>(simulated) - 1) / static_cast<std::size_t>(simulated);
   frames = repeat * static_cast<std::size_t>(simulated);
 
   graph::Registry registry;

@@ -88,7 +88,8 @@ struct Chain {
   graph::NodeHarness smooth{registry(), "image.bilateral"};
   graph::NodeHarness edges{registry(), "image.canny"};
   graph::NodeHarness lines{registry(), "image.hough_lines"};
-  graph::NodeHarness disparity{registry(), "stereo.disparity", "{num_disparities: 96, downscale: 2}"};
+  graph::NodeHarness disparity{registry(), "stereo.disparity",
+                               "{num_disparities: 96, downscale: 2}"};
   graph::NodeHarness door_lines{registry(), "stereo.door_lines"};
 
   std::size_t run(const Pair& p) {
@@ -118,7 +119,8 @@ void BM_StereoNodes(benchmark::State& state) {
   }
   for (auto _ : state) benchmark::DoNotOptimize(doors = chain.run(input()));
   state.counters["doors"] = static_cast<double>(doors);
-  state.counters["Hz"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 // The same steps written the obvious way with OpenCV.
@@ -137,7 +139,8 @@ std::size_t baseline(const Pair& p) {
   }
   cv::Mat right_grey, disparity16, disparity, points;
   cv::cvtColor(p.right.mat, right_grey, cv::COLOR_BGR2GRAY);
-  auto sgbm = cv::StereoSGBM::create(0, 192, 5, 8 * 25, 32 * 25, 1, 31, 10, 100, 2, cv::StereoSGBM::MODE_SGBM);
+  auto sgbm = cv::StereoSGBM::create(0, 192, 5, 8 * 25, 32 * 25, 1, 31, 10, 100, 2,
+                                     cv::StereoSGBM::MODE_SGBM);
   sgbm->compute(grey, right_grey, disparity16);
   disparity16.convertTo(disparity, CV_32F, 1.0 / 16);
   const Camera& c = p.rig.left;
@@ -189,7 +192,8 @@ void BM_OpenCvBaseline(benchmark::State& state) {
   }
   for (auto _ : state) benchmark::DoNotOptimize(doors = baseline(input()));
   state.counters["doors"] = static_cast<double>(doors);
-  state.counters["Hz"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace

@@ -35,8 +35,9 @@ const cv::Mat& image(int width) {
   text << in.rdbuf();
   std::string yaml = text.str();
   if (width == 640)
-    yaml = std::regex_replace(yaml, std::regex(R"(intrinsics: \{[^}]*\})"),
-                              "intrinsics: {width: 640, height: 480, fx: 350, fy: 350, cx: 319.5, cy: 239.5}");
+    yaml = std::regex_replace(
+        yaml, std::regex(R"(intrinsics: \{[^}]*\})"),
+        "intrinsics: {width: 640, height: 480, fx: 350, fy: 350, cx: 319.5, cy: 239.5}");
   fs::create_directories(dir);
   const fs::path scenario = dir / "scenario.yaml";
   std::ofstream(scenario) << yaml;
@@ -55,20 +56,29 @@ void BM_Detect(benchmark::State& state) {
   const groundtruth::TagDetector detector(params);
   std::size_t found = 0;
   for (auto _ : state) {
-    const auto tags = detector.detect({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)});
+    const auto tags =
+        detector.detect({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)});
     found = tags.size();
     benchmark::DoNotOptimize(found);
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["tags"] = static_cast<double>(found);
 }
-BENCHMARK(BM_Detect)->Args({640, 1})->Args({640, 2})->Args({1280, 1})->Args({1280, 2})->Args({1280, 4})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Detect)
+    ->Args({640, 1})
+    ->Args({640, 2})
+    ->Args({1280, 1})
+    ->Args({1280, 2})
+    ->Args({1280, 4})
+    ->Unit(benchmark::kMillisecond);
 
 #ifdef LINTEL_HAVE_ARUCO
 void BM_ArucoBaseline(benchmark::State& state) {
   cv::setNumThreads(1);
   const cv::Mat& gray = image(static_cast<int>(state.range(0)));
-  const cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
+  const cv::Ptr<cv::aruco::Dictionary> dictionary =
+      cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
   const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
   std::size_t found = 0;
   for (auto _ : state) {
@@ -78,7 +88,8 @@ void BM_ArucoBaseline(benchmark::State& state) {
     found = ids.size();
     benchmark::DoNotOptimize(found);
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["tags"] = static_cast<double>(found);
 }
 BENCHMARK(BM_ArucoBaseline)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);

@@ -34,7 +34,8 @@ BoardLayout parse_board_yaml(const std::string& text, const std::string& where) 
   } catch (const YAML::Exception& e) {
     throw CalibrationError(where + ": not valid YAML: " + e.what());
   }
-  if (!root.IsMap()) throw CalibrationError(where + ": a board layout is a mapping (family, rows, ...)");
+  if (!root.IsMap())
+    throw CalibrationError(where + ": a board layout is a mapping (family, rows, ...)");
   const std::set<std::string> known = {"family", "rows", "cols", "tag_size", "spacing", "first_id"};
   for (const auto& entry : root) {
     const auto key = entry.first.as<std::string>();

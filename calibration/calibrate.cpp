@@ -14,8 +14,9 @@ double start_rms(const CalibrationInput& input, const RefineStart& start) {
   std::size_t count = 0;
   for (std::size_t i = 0; i < input.views.size(); ++i) {
     const Eigen::Isometry3d T_camera_board =
-        input.mode == Mode::kEyeInHand ? (input.T_base_ee[i] * start.hand_eye).inverse() * start.target
-                                       : start.hand_eye.inverse() * input.T_base_ee[i] * start.target;
+        input.mode == Mode::kEyeInHand
+            ? (input.T_base_ee[i] * start.hand_eye).inverse() * start.target
+            : start.hand_eye.inverse() * input.T_base_ee[i] * start.target;
     for (std::size_t k = 0; k < input.views[i].pixels.size(); ++k) {
       const Eigen::Vector3d p = T_camera_board * input.views[i].board_points[k];
       if (p.z() <= 1e-6) return INFINITY;

@@ -15,10 +15,10 @@ namespace lintel::calibration {
 
 struct CalibrationConfig {
   BoardLayout board;
-  std::string dataset;     // dataset folder (sensor.yaml, CAMERA/ images, robot_poses.csv)
+  std::string dataset;  // dataset folder (sensor.yaml, CAMERA/ images, robot_poses.csv)
   std::string camera = "color";
-  std::string images;      // folder of images, sorted by name
-  std::string corners;     // precomputed corners YAML instead of images
+  std::string images;   // folder of images, sorted by name
+  std::string corners;  // precomputed corners YAML instead of images
   std::string robot_poses;
   bool has_intrinsics = false;
   CameraIntrinsics intrinsics;

@@ -10,12 +10,15 @@
 
 namespace lintel::calibration {
 
-ViewCorners detect_board(const cv::Mat& image, const BoardLayout& board, const DetectorParams& params,
-                         const std::string& name) {
+ViewCorners detect_board(const cv::Mat& image, const BoardLayout& board,
+                         const DetectorParams& params, const std::string& name) {
   cv::Mat grey;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  else if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
-  else grey = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+  else
+    grey = image;
   if (grey.depth() != CV_8U) grey.convertTo(grey, CV_8U);
   if (!grey.isContinuous()) grey = grey.clone();
 
@@ -42,10 +45,12 @@ ViewCorners detect_board(const cv::Mat& image, const BoardLayout& board, const D
     bool inside = true;
     for (const auto& c : det.corners)
       inside = inside && c.x() >= params.border_margin_px && c.y() >= params.border_margin_px &&
-               c.x() <= grey.cols - 1 - params.border_margin_px && c.y() <= grey.rows - 1 - params.border_margin_px;
+               c.x() <= grey.cols - 1 - params.border_margin_px &&
+               c.y() <= grey.rows - 1 - params.border_margin_px;
     if (!inside) continue;
     const auto it = best.find(det.id);
-    if (it == best.end() || it->second.first < det.decision_margin) best[det.id] = {det.decision_margin, det.corners};
+    if (it == best.end() || it->second.first < det.decision_margin)
+      best[det.id] = {det.decision_margin, det.corners};
   }
 
   ViewCorners view;
@@ -61,7 +66,8 @@ ViewCorners detect_board(const cv::Mat& image, const BoardLayout& board, const D
 }
 
 std::vector<ViewCorners> detect_board_images(const std::vector<std::string>& image_paths,
-                                             const BoardLayout& board, const DetectorParams& params) {
+                                             const BoardLayout& board,
+                                             const DetectorParams& params) {
   std::vector<ViewCorners> views;
   for (const std::string& path : image_paths) {
     const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);

@@ -20,18 +20,19 @@ struct DetectorParams {
   int threads = 1;
   bool refine_edges = true;
   bool subpixel = false;  // sub-pixel border edges (groundtruth/tag_subpixel.hpp)
-  int max_hamming = 1;  // bits corrected; decisions with more are dropped
+  int max_hamming = 1;    // bits corrected; decisions with more are dropped
   // Tags with a corner closer than this to the image edge are dropped (their quads are cut).
   double border_margin_px = 4.0;
 };
 
 // Corners of every board tag found in `image` (grey or colour). Tags not on the board are
 // ignored; a tag seen twice keeps the detection with the higher decision margin.
-ViewCorners detect_board(const cv::Mat& image, const BoardLayout& board, const DetectorParams& params,
-                         const std::string& name);
+ViewCorners detect_board(const cv::Mat& image, const BoardLayout& board,
+                         const DetectorParams& params, const std::string& name);
 
 // Reads and detects every image; throws CalibrationError for an unreadable image.
 std::vector<ViewCorners> detect_board_images(const std::vector<std::string>& image_paths,
-                                             const BoardLayout& board, const DetectorParams& params);
+                                             const BoardLayout& board,
+                                             const DetectorParams& params);
 
 }  // namespace lintel::calibration

@@ -26,11 +26,16 @@ void split(const Eigen::Isometry3d& pose, std::vector<cv::Mat>& R, std::vector<c
 
 cv::HandEyeCalibrationMethod to_cv(HandEyeMethod method) {
   switch (method) {
-    case HandEyeMethod::kTsai: return cv::CALIB_HAND_EYE_TSAI;
-    case HandEyeMethod::kPark: return cv::CALIB_HAND_EYE_PARK;
-    case HandEyeMethod::kHoraud: return cv::CALIB_HAND_EYE_HORAUD;
-    case HandEyeMethod::kAndreff: return cv::CALIB_HAND_EYE_ANDREFF;
-    case HandEyeMethod::kDaniilidis: return cv::CALIB_HAND_EYE_DANIILIDIS;
+    case HandEyeMethod::kTsai:
+      return cv::CALIB_HAND_EYE_TSAI;
+    case HandEyeMethod::kPark:
+      return cv::CALIB_HAND_EYE_PARK;
+    case HandEyeMethod::kHoraud:
+      return cv::CALIB_HAND_EYE_HORAUD;
+    case HandEyeMethod::kAndreff:
+      return cv::CALIB_HAND_EYE_ANDREFF;
+    case HandEyeMethod::kDaniilidis:
+      return cv::CALIB_HAND_EYE_DANIILIDIS;
   }
   return cv::CALIB_HAND_EYE_TSAI;
 }
@@ -45,7 +50,8 @@ std::vector<Eigen::Isometry3d> board_poses_in_camera(const CalibrationInput& inp
     std::vector<cv::Point3d> object;
     std::vector<cv::Point2d> image;
     for (std::size_t i = 0; i < view.pixels.size(); ++i) {
-      object.emplace_back(view.board_points[i].x(), view.board_points[i].y(), view.board_points[i].z());
+      object.emplace_back(view.board_points[i].x(), view.board_points[i].y(),
+                          view.board_points[i].z());
       image.emplace_back(view.pixels[i].x(), view.pixels[i].y());
     }
     cv::Mat rvec, tvec;
@@ -94,7 +100,8 @@ Eigen::Isometry3d opencv_hand_eye(const std::vector<Eigen::Isometry3d>& T_base_e
   Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
   result.linear() = rotation;
   result.translation() = translation;
-  if (!result.matrix().allFinite()) throw CalibrationError("calibrateHandEye (" + to_string(method) + ") failed");
+  if (!result.matrix().allFinite())
+    throw CalibrationError("calibrateHandEye (" + to_string(method) + ") failed");
   return result;
 }
 
@@ -116,7 +123,8 @@ Eigen::Isometry3d target_from_hand_eye(const std::vector<Eigen::Isometry3d>& T_b
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(quaternions);
   const Eigen::Vector4d mean = solver.eigenvectors().col(3);
   Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
-  result.linear() = Eigen::Quaterniond(mean[3], mean[0], mean[1], mean[2]).normalized().toRotationMatrix();
+  result.linear() =
+      Eigen::Quaterniond(mean[3], mean[0], mean[1], mean[2]).normalized().toRotationMatrix();
   result.translation() = translation / static_cast<double>(T_base_ee.size());
   return result;
 }

@@ -33,6 +33,7 @@ struct MonteCarloOptions {
 std::vector<MonteCarloRow> run_monte_carlo(const MonteCarloOptions& options);
 
 // The tables (Markdown) with the command that produced them.
-std::string monte_carlo_markdown(const std::vector<MonteCarloRow>& rows, const MonteCarloOptions& options);
+std::string monte_carlo_markdown(const std::vector<MonteCarloRow>& rows,
+                                 const MonteCarloOptions& options);
 
 }  // namespace lintel::calibration

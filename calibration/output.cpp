@@ -22,10 +22,12 @@ void write_pose(std::ostream& out, const std::string& name, const Eigen::Isometr
   const double d = 180.0 / M_PI;
   const Eigen::Vector3d t = pose.translation();
   out << name << ":\n"
-      << std::setprecision(6) << std::fixed << "  xyz: [" << t.x() << ", " << t.y() << ", " << t.z() << "]\n"
-      << std::setprecision(7) << "  quat_xyzw: [" << qp.x() << ", " << qp.y() << ", " << qp.z() << ", " << qp.w()
+      << std::setprecision(6) << std::fixed << "  xyz: [" << t.x() << ", " << t.y() << ", " << t.z()
       << "]\n"
-      << std::setprecision(4) << "  rpy_deg: [" << roll * d << ", " << pitch * d << ", " << yaw * d << "]\n";
+      << std::setprecision(7) << "  quat_xyzw: [" << qp.x() << ", " << qp.y() << ", " << qp.z()
+      << ", " << qp.w() << "]\n"
+      << std::setprecision(4) << "  rpy_deg: [" << roll * d << ", " << pitch * d << ", " << yaw * d
+      << "]\n";
   out.unsetf(std::ios::floatfield);
 }
 
@@ -42,9 +44,11 @@ std::string result_yaml(const CalibrationResult& r, const CalibrationConfig& con
   write_pose(out, "initial", r.initial);
   out << "initial_method: " << to_string(r.initial_method) << "\n";
   out << std::setprecision(6);
-  out << "sigma: {rotation_deg: " << r.sigma_rotation_deg << ", translation_mm: " << r.sigma_translation_mm
+  out << "sigma: {rotation_deg: " << r.sigma_rotation_deg
+      << ", translation_mm: " << r.sigma_translation_mm
       << ", valid: " << (r.covariance_ok ? "true" : "false") << "}\n";
-  out << "# 6x6, rows/cols: rotation perturbation in the camera frame (rad, 3), translation (m, 3)\n"
+  out << "# 6x6, rows/cols: rotation perturbation in the camera frame (rad, 3), translation (m, "
+         "3)\n"
       << "covariance:\n";
   out << std::setprecision(6) << std::scientific;
   for (int i = 0; i < 6; ++i) {
@@ -60,17 +64,19 @@ std::string result_yaml(const CalibrationResult& r, const CalibrationConfig& con
       << "iterations: " << r.iterations << "\n";
   const CameraIntrinsics& K = r.intrinsics;
   out << "intrinsics: {fx: " << K.fx << ", fy: " << K.fy << ", cx: " << K.cx << ", cy: " << K.cy
-      << ", width: " << K.width << ", height: " << K.height << ", refined: "
-      << (config.solver.refine_intrinsics ? "true" : "false") << "}\n";
-  out << "distortion: [" << K.distortion[0] << ", " << K.distortion[1] << ", " << K.distortion[2] << ", "
-      << K.distortion[3] << ", " << K.distortion[4] << "]\n";
+      << ", width: " << K.width << ", height: " << K.height
+      << ", refined: " << (config.solver.refine_intrinsics ? "true" : "false") << "}\n";
+  out << "distortion: [" << K.distortion[0] << ", " << K.distortion[1] << ", " << K.distortion[2]
+      << ", " << K.distortion[3] << ", " << K.distortion[4] << "]\n";
   out << "views:\n";
   for (const ViewResidual& v : r.views)
     out << "  - {name: \"" << v.name << "\", corners: " << v.corners << ", rms_px: " << v.rms_px
         << ", correction_deg: " << v.correction_deg << ", correction_mm: " << v.correction_mm
-        << ", correction_sigmas: " << v.correction_sigmas << ", outlier: " << (v.outlier ? "true" : "false") << "}\n";
+        << ", correction_sigmas: " << v.correction_sigmas
+        << ", outlier: " << (v.outlier ? "true" : "false") << "}\n";
   out << "outlier_views: [";
-  for (std::size_t i = 0; i < r.outlier_views.size(); ++i) out << (i ? ", " : "") << "\"" << r.outlier_views[i] << "\"";
+  for (std::size_t i = 0; i < r.outlier_views.size(); ++i)
+    out << (i ? ", " : "") << "\"" << r.outlier_views[i] << "\"";
   out << "]\n";
   return out.str();
 }

@@ -87,7 +87,8 @@ struct CornerResidualFixedK {
 Eigen::Isometry3d apply(const Eigen::Isometry3d& base, const double* delta) {
   Eigen::Isometry3d out = base;
   const Eigen::Vector3d r(delta[0], delta[1], delta[2]);
-  if (r.norm() > 0) out.linear() = base.linear() * Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  if (r.norm() > 0)
+    out.linear() = base.linear() * Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
   out.translation() = base.translation() + Eigen::Vector3d(delta[3], delta[4], delta[5]);
   return out;
 }
@@ -105,8 +106,8 @@ struct Problem {
 };
 
 // Builds the problem around `state` with pixel weights 1/sigma; solves; re-centres X and Y.
-ceres::Solver::Summary solve(const CalibrationInput& input, const SolverOptions& options, State& state,
-                             double pixel_sigma, Problem& out) {
+ceres::Solver::Summary solve(const CalibrationInput& input, const SolverOptions& options,
+                             State& state, double pixel_sigma, Problem& out) {
   out.problem = std::make_unique<ceres::Problem>();
   out.x.fill(0);
   out.y.fill(0);
@@ -117,18 +118,25 @@ ceres::Solver::Summary solve(const CalibrationInput& input, const SolverOptions&
   for (std::size_t i = 0; i < input.views.size(); ++i) {
     const ViewCorners& view = input.views[i];
     for (std::size_t j = 0; j < view.pixels.size(); ++j) {
-      auto* functor = new CornerResidual{state.X.linear(), state.Y.linear(), input.T_base_ee[i].linear(),
-                                         state.X.translation(), state.Y.translation(),
-                                         input.T_base_ee[i].translation(), view.board_points[j],
-                                         view.pixels[j], 1.0 / pixel_sigma, eye_in_hand};
+      auto* functor = new CornerResidual{state.X.linear(),
+                                         state.Y.linear(),
+                                         input.T_base_ee[i].linear(),
+                                         state.X.translation(),
+                                         state.Y.translation(),
+                                         input.T_base_ee[i].translation(),
+                                         view.board_points[j],
+                                         view.pixels[j],
+                                         1.0 / pixel_sigma,
+                                         eye_in_hand};
       out.residuals.emplace_back(functor);
       ceres::LossFunction* loss = nullptr;
       if (options.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(loss_scale);
       if (options.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(loss_scale);
       if (options.refine_intrinsics) {
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<CornerResidual, 2, 6, 6, 6, 9>(functor, ceres::DO_NOT_TAKE_OWNERSHIP),
-            loss, out.x.data(), out.y.data(), state.corrections[i].data(), state.K.data());
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CornerResidual, 2, 6, 6, 6, 9>(
+                                     functor, ceres::DO_NOT_TAKE_OWNERSHIP),
+                                 loss, out.x.data(), out.y.data(), state.corrections[i].data(),
+                                 state.K.data());
       } else {
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CornerResidualFixedK, 2, 6, 6, 6>(
                                      new CornerResidualFixedK{*functor, state.K}),
@@ -154,7 +162,8 @@ ceres::Solver::Summary solve(const CalibrationInput& input, const SolverOptions&
       problem.SetParameterBlockConstant(correction.data());
       continue;
     }
-    problem.AddResidualBlock(new ceres::NormalPrior(A, ceres::Vector::Zero(6)), nullptr, correction.data());
+    problem.AddResidualBlock(new ceres::NormalPrior(A, ceres::Vector::Zero(6)), nullptr,
+                             correction.data());
     if (!held.empty()) {
       for (int k : held) correction[k] = 0;
       problem.SetManifold(correction.data(), new ceres::SubsetManifold(6, held));
@@ -184,18 +193,20 @@ ceres::Solver::Summary solve(const CalibrationInput& input, const SolverOptions&
 }
 
 // Pixel residual (u, v) of one corner at the current parameters.
-Eigen::Vector2d pixel_residual(const CornerResidual& r, const Problem& p, const State& s, std::size_t view) {
+Eigen::Vector2d pixel_residual(const CornerResidual& r, const Problem& p, const State& s,
+                               std::size_t view) {
   double res[2];
-  if (!r(p.x.data(), p.y.data(), s.corrections[view].data(), s.K.data(), res))
-    return {1e6, 1e6};
+  if (!r(p.x.data(), p.y.data(), s.corrections[view].data(), s.K.data(), res)) return {1e6, 1e6};
   return Eigen::Vector2d(res[0], res[1]) / r.inv_sigma;
 }
 
 }  // namespace
 
-CalibrationResult refine(const CalibrationInput& input, const SolverOptions& options, const RefineStart& start) {
+CalibrationResult refine(const CalibrationInput& input, const SolverOptions& options,
+                         const RefineStart& start) {
   const CameraIntrinsics& K = input.intrinsics;
-  State state{start.hand_eye, start.target,
+  State state{start.hand_eye,
+              start.target,
               {K.fx, K.fy, K.cx, K.cy, K.distortion[0], K.distortion[1], K.distortion[2],
                K.distortion[3], K.distortion[4]},
               std::vector<std::array<double, 6>>(input.views.size(), std::array<double, 6>{})};
@@ -254,9 +265,10 @@ CalibrationResult refine(const CalibrationInput& input, const SolverOptions& opt
     const double trans = std::sqrt(c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
     const double sr = options.robot_rotation_sigma_deg * M_PI / 180.0;
     const double st = options.robot_translation_sigma_mm / 1000.0;
-    const double mahalanobis = std::sqrt((sr > 0 ? rot * rot / (sr * sr) : 0.0) + (st > 0 ? trans * trans / (st * st) : 0.0));
-    result.views.push_back({input.views[i].name, n, std::sqrt(squared / n), false, rot * 180.0 / M_PI,
-                            trans * 1000.0, mahalanobis});
+    const double mahalanobis = std::sqrt((sr > 0 ? rot * rot / (sr * sr) : 0.0) +
+                                         (st > 0 ? trans * trans / (st * st) : 0.0));
+    result.views.push_back({input.views[i].name, n, std::sqrt(squared / n), false,
+                            rot * 180.0 / M_PI, trans * 1000.0, mahalanobis});
   }
   result.rms_px = std::sqrt(total / static_cast<double>(observations));
   std::vector<double> rms;
@@ -265,9 +277,10 @@ CalibrationResult refine(const CalibrationInput& input, const SolverOptions& opt
   const double median = rms[rms.size() / 2];
   std::vector<double> sigmas;
   for (const ViewResidual& view : result.views) sigmas.push_back(view.correction_sigmas);
-  std::nth_element(sigmas.begin(), sigmas.begin() + static_cast<long>(sigmas.size() / 2), sigmas.end());
-  const double correction_limit =
-      std::max(options.outlier_correction_sigmas, options.outlier_view_factor * sigmas[sigmas.size() / 2]);
+  std::nth_element(sigmas.begin(), sigmas.begin() + static_cast<long>(sigmas.size() / 2),
+                   sigmas.end());
+  const double correction_limit = std::max(options.outlier_correction_sigmas,
+                                           options.outlier_view_factor * sigmas[sigmas.size() / 2]);
   for (ViewResidual& view : result.views) {
     view.outlier = (view.rms_px > options.outlier_view_factor * median && view.rms_px > 1.0) ||
                    view.correction_sigmas > correction_limit;
@@ -284,7 +297,8 @@ CalibrationResult refine(const CalibrationInput& input, const SolverOptions& opt
 
   if (options.compute_covariance) {
     ceres::Covariance::Options cov_options;
-    const std::vector<std::pair<const double*, const double*>> blocks = {{problem.x.data(), problem.x.data()}};
+    const std::vector<std::pair<const double*, const double*>> blocks = {
+        {problem.x.data(), problem.x.data()}};
     // Sparse QR is fast; dense SVD copes with a rank-deficient Jacobian when that fails.
     cov_options.algorithm_type = ceres::SPARSE_QR;
     auto covariance = std::make_unique<ceres::Covariance>(cov_options);

@@ -47,8 +47,10 @@ std::vector<Eigen::Isometry3d> load_csv(const std::string& path, std::istream& i
       }
     }
     if (values.size() != 8)
-      throw CalibrationError(path + ":" + std::to_string(line_number) + ": expected 8 columns "
-                             "(frame,x,y,z,qx,qy,qz,qw), got " + std::to_string(values.size()));
+      throw CalibrationError(path + ":" + std::to_string(line_number) +
+                             ": expected 8 columns "
+                             "(frame,x,y,z,qx,qy,qz,qw), got " +
+                             std::to_string(values.size()));
     const Eigen::Quaterniond q(values[7], values[4], values[5], values[6]);
     check_quaternion(q, path + ":" + std::to_string(line_number));
     poses.push_back(make_pose({values[1], values[2], values[3]}, q));
@@ -103,8 +105,8 @@ void check_robot_units(const std::vector<Eigen::Isometry3d>& poses, const std::s
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const double norm = poses[i].translation().norm();
     if (norm > 10.0)
-      throw CalibrationError(where + ": pose " + std::to_string(i) + " is " +
-                             std::to_string(norm) + " m from the base; translations look like "
+      throw CalibrationError(where + ": pose " + std::to_string(i) + " is " + std::to_string(norm) +
+                             " m from the base; translations look like "
                              "millimetres, give them in metres");
   }
 }

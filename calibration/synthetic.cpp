@@ -22,8 +22,10 @@ Eigen::Isometry3d from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d
 Eigen::Isometry3d perturb(const Eigen::Isometry3d& pose, std::mt19937_64& rng, double rot_sigma_rad,
                           double trans_sigma_m) {
   std::normal_distribution<double> normal(0.0, 1.0);
-  const Eigen::Vector3d r(normal(rng) * rot_sigma_rad, normal(rng) * rot_sigma_rad, normal(rng) * rot_sigma_rad);
-  const Eigen::Vector3d t(normal(rng) * trans_sigma_m, normal(rng) * trans_sigma_m, normal(rng) * trans_sigma_m);
+  const Eigen::Vector3d r(normal(rng) * rot_sigma_rad, normal(rng) * rot_sigma_rad,
+                          normal(rng) * rot_sigma_rad);
+  const Eigen::Vector3d t(normal(rng) * trans_sigma_m, normal(rng) * trans_sigma_m,
+                          normal(rng) * trans_sigma_m);
   Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
   if (r.norm() > 0) delta.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
   delta.translation() = t;
@@ -46,7 +48,8 @@ SyntheticSetup default_synthetic_setup(Mode mode) {
   SyntheticSetup setup;
   setup.mode = mode;
   setup.board = BoardLayout{"tag36h11", 5, 7, 0.04, 0.012, 0};
-  setup.intrinsics = CameraIntrinsics{600, 600, 399.5, 299.5, 800, 600, {-0.05, 0.01, 0.0005, -0.0003, 0}};
+  setup.intrinsics =
+      CameraIntrinsics{600, 600, 399.5, 299.5, 800, 600, {-0.05, 0.01, 0.0005, -0.0003, 0}};
   if (mode == Mode::kEyeInHand) {
     setup.hand_eye = from_xyz_rpy({0.03, -0.05, 0.06}, {1.5, -2.0, 90});
     // Board origin (bottom-left corner) of the simulator's board centred at (0.6, 0, 0.755).
@@ -68,17 +71,22 @@ SyntheticData make_synthetic(const SyntheticSetup& setup) {
   data.input.mode = setup.mode;
   data.input.intrinsics = setup.intrinsics;
   const Eigen::Vector3d centre = setup.board.center();
-  std::normal_distribution<double> pixel_noise(0.0, setup.pixel_sigma > 0 ? setup.pixel_sigma : 1.0);
+  std::normal_distribution<double> pixel_noise(0.0,
+                                               setup.pixel_sigma > 0 ? setup.pixel_sigma : 1.0);
   const int max_attempts = setup.poses * 50;
-  for (int attempt = 0; attempt < max_attempts && static_cast<int>(data.input.views.size()) < setup.poses; ++attempt) {
+  for (int attempt = 0;
+       attempt < max_attempts && static_cast<int>(data.input.views.size()) < setup.poses;
+       ++attempt) {
     // Camera pose in the board frame, looking at the centre.
     const double distance = uniform(setup.min_distance_m, setup.max_distance_m);
     const double elevation = uniform(setup.min_elevation_deg, setup.max_elevation_deg) * kDeg;
     const double azimuth = (uniform(-0.5, 0.5) * setup.azimuth_span_deg - 90) * kDeg;
     const Eigen::Vector3d position =
         centre + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
-                                            std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
-    const Eigen::Vector3d aim = centre + Eigen::Vector3d(uniform(-0.03, 0.03), uniform(-0.03, 0.03), 0);
+                                            std::cos(elevation) * std::sin(azimuth),
+                                            std::sin(elevation));
+    const Eigen::Vector3d aim =
+        centre + Eigen::Vector3d(uniform(-0.03, 0.03), uniform(-0.03, 0.03), 0);
     const Eigen::Vector3d z = (aim - position).normalized();
     Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitY());
     if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
@@ -86,7 +94,8 @@ SyntheticData make_synthetic(const SyntheticSetup& setup) {
     const Eigen::Vector3d y = z.cross(x);
     Eigen::Matrix3d R;
     R << x, y, z;
-    R = R * Eigen::AngleAxisd(uniform(-setup.max_roll_deg, setup.max_roll_deg) * kDeg, Eigen::Vector3d::UnitZ())
+    R = R * Eigen::AngleAxisd(uniform(-setup.max_roll_deg, setup.max_roll_deg) * kDeg,
+                              Eigen::Vector3d::UnitZ())
                 .toRotationMatrix();
     Eigen::Isometry3d T_board_camera = Eigen::Isometry3d::Identity();
     T_board_camera.linear() = R;
@@ -95,14 +104,17 @@ SyntheticData make_synthetic(const SyntheticSetup& setup) {
 
     ViewCorners view;
     view.name = "view " + std::to_string(data.input.views.size());
-    for (int id = setup.board.first_id; id < setup.board.first_id + setup.board.rows * setup.board.cols; ++id) {
+    for (int id = setup.board.first_id;
+         id < setup.board.first_id + setup.board.rows * setup.board.cols; ++id) {
       const auto corners = *setup.board.tag_corners(id);
       std::vector<Eigen::Vector2d> pixels;
       for (const Eigen::Vector3d& corner : corners) {
         const Eigen::Vector3d p = T_camera_board * corner;
         if (p.z() < 0.05) break;
         const Eigen::Vector2d px = project(setup.intrinsics, p);
-        if (px.x() < 2 || px.y() < 2 || px.x() > setup.intrinsics.width - 3 || px.y() > setup.intrinsics.height - 3) break;
+        if (px.x() < 2 || px.y() < 2 || px.x() > setup.intrinsics.width - 3 ||
+            px.y() > setup.intrinsics.height - 3)
+          break;
         pixels.push_back(px);
       }
       if (pixels.size() != 4) continue;  // the detector needs the whole tag
@@ -126,7 +138,8 @@ SyntheticData make_synthetic(const SyntheticSetup& setup) {
     data.input.views.push_back(std::move(view));
   }
   if (static_cast<int>(data.input.views.size()) < setup.poses)
-    throw CalibrationError("synthetic setup: could not place " + std::to_string(setup.poses) + " views");
+    throw CalibrationError("synthetic setup: could not place " + std::to_string(setup.poses) +
+                           " views");
   return data;
 }
 

@@ -15,10 +15,10 @@ namespace lintel::calibration {
 
 struct SyntheticSetup {
   Mode mode = Mode::kEyeInHand;
-  BoardLayout board;             // default: the simulator's 5 x 7 tag36h11 board
-  CameraIntrinsics intrinsics;   // default: the simulator's 800 x 600 camera
-  Eigen::Isometry3d hand_eye;    // true T_ee_camera (eye in hand) or T_base_camera
-  Eigen::Isometry3d target;      // true T_base_board (eye in hand) or T_ee_board
+  BoardLayout board;            // default: the simulator's 5 x 7 tag36h11 board
+  CameraIntrinsics intrinsics;  // default: the simulator's 800 x 600 camera
+  Eigen::Isometry3d hand_eye;   // true T_ee_camera (eye in hand) or T_base_camera
+  Eigen::Isometry3d target;     // true T_base_board (eye in hand) or T_ee_board
   int poses = 20;
   double min_distance_m = 0.35, max_distance_m = 0.50;
   double min_elevation_deg = 35, max_elevation_deg = 82;
@@ -32,7 +32,7 @@ struct SyntheticSetup {
 SyntheticSetup default_synthetic_setup(Mode mode = Mode::kEyeInHand);
 
 struct SyntheticData {
-  CalibrationInput input;                     // noisy corners and robot poses
+  CalibrationInput input;  // noisy corners and robot poses
   std::vector<Eigen::Isometry3d> true_T_base_ee;
 };
 

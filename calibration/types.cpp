@@ -5,15 +5,22 @@
 
 namespace lintel::calibration {
 
-std::string to_string(Mode mode) { return mode == Mode::kEyeInHand ? "eye_in_hand" : "eye_to_hand"; }
+std::string to_string(Mode mode) {
+  return mode == Mode::kEyeInHand ? "eye_in_hand" : "eye_to_hand";
+}
 
 std::string to_string(HandEyeMethod method) {
   switch (method) {
-    case HandEyeMethod::kTsai: return "tsai";
-    case HandEyeMethod::kPark: return "park";
-    case HandEyeMethod::kHoraud: return "horaud";
-    case HandEyeMethod::kAndreff: return "andreff";
-    case HandEyeMethod::kDaniilidis: return "daniilidis";
+    case HandEyeMethod::kTsai:
+      return "tsai";
+    case HandEyeMethod::kPark:
+      return "park";
+    case HandEyeMethod::kHoraud:
+      return "horaud";
+    case HandEyeMethod::kAndreff:
+      return "andreff";
+    case HandEyeMethod::kDaniilidis:
+      return "daniilidis";
   }
   return "?";
 }

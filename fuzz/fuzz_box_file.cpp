@@ -26,9 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const lintel::Boxes boxes =
         lintel::parse_box_text(text, format, wh[0], wh[1], names, "labels/000000.txt");
     for (const auto& box : boxes) {
-      const bool finite = std::isfinite(box.x0) && std::isfinite(box.y0) &&
-                          std::isfinite(box.x1) && std::isfinite(box.y1) &&
-                          std::isfinite(box.score);
+      const bool finite = std::isfinite(box.x0) && std::isfinite(box.y0) && std::isfinite(box.x1) &&
+                          std::isfinite(box.y1) && std::isfinite(box.score);
       const bool inside = box.x0 >= 0 && box.y0 >= 0 && box.x1 <= wh[0] && box.y1 <= wh[1] &&
                           box.x0 <= box.x1 && box.y0 <= box.y1;
       if (!finite || !inside) std::abort();

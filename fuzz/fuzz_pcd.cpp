@@ -10,8 +10,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = lintel::fuzz::write_file("cloud.pcd", lintel::fuzz::as_text(data, size));
-  for (auto type : {lintel::io::PointType::XYZ, lintel::io::PointType::XYZI,
-                    lintel::io::PointType::XYZRGB}) {
+  for (auto type :
+       {lintel::io::PointType::XYZ, lintel::io::PointType::XYZI, lintel::io::PointType::XYZRGB}) {
     try {
       (void)lintel::io::load_pcd(path, type);
     } catch (const std::exception&) {

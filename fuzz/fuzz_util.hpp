@@ -19,8 +19,7 @@ inline const std::filesystem::path& scratch_dir() {
   struct Dir {
     std::filesystem::path path;
     Dir() {
-      path = std::filesystem::temp_directory_path() /
-             ("lintel_fuzz_" + std::to_string(::getpid()));
+      path = std::filesystem::temp_directory_path() / ("lintel_fuzz_" + std::to_string(::getpid()));
       std::filesystem::create_directories(path);
     }
     ~Dir() {

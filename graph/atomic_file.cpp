@@ -14,7 +14,8 @@ void write_file_atomically(const fs::path& target, std::string_view content) {
   if (target.has_parent_path()) {
     fs::create_directories(target.parent_path(), ec);
     if (ec)
-      throw FileWriteError(target.parent_path().string() + ": cannot create the folder: " + ec.message());
+      throw FileWriteError(target.parent_path().string() +
+                           ": cannot create the folder: " + ec.message());
   }
   fs::path temp = target;
   temp += ".partial-" + std::to_string(::getpid());
@@ -33,7 +34,8 @@ void write_file_atomically(const fs::path& target, std::string_view content) {
   if (ec) {
     std::error_code ignored;
     fs::remove(temp, ignored);
-    throw FileWriteError(target.string() + ": cannot move the new file into place: " + ec.message());
+    throw FileWriteError(target.string() +
+                         ": cannot move the new file into place: " + ec.message());
   }
 }
 

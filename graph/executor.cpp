@@ -35,7 +35,9 @@ using Msg = std::shared_ptr<const Bundle>;
 using MsgSender = flow::sender<Msg>;
 using JoinNode = flow::join_node<std::tuple<Msg, Msg>, flow::key_matching<std::uint64_t>>;
 
-std::uint64_t key_of(const Msg& msg) { return msg->seq; }
+std::uint64_t key_of(const Msg& msg) {
+  return msg->seq;
+}
 
 // Sample store for one node's latencies.
 struct Timing {
@@ -102,9 +104,9 @@ struct Executor::Impl {
     CallWatch(Impl& impl, std::size_t node, const FrameInfo& frame) : impl_(impl) {
       if (impl_.node_timeout_s <= 0) return;
       std::lock_guard lock(impl_.active_mutex);
-      it_ = impl_.active.insert(impl_.active.end(),
-                                ActiveCall{node, frame.seq, frame.frame, frame.source,
-                                           Clock::now(), false, {}, nullptr});
+      it_ = impl_.active.insert(
+          impl_.active.end(),
+          ActiveCall{node, frame.seq, frame.frame, frame.source, Clock::now(), false, {}, nullptr});
       on_ = true;
     }
     ~CallWatch() { end(); }
@@ -316,7 +318,8 @@ struct Executor::Impl {
       inputs = heap_inputs.data();
     }
     for (std::size_t p = 0; p < input_slots.size(); ++p)
-      inputs[p] = input_slots[p] < 0 ? nullptr : &in->packets[static_cast<std::size_t>(input_slots[p])];
+      inputs[p] =
+          input_slots[p] < 0 ? nullptr : &in->packets[static_cast<std::size_t>(input_slots[p])];
     const std::shared_ptr<const Failure> failure = out->failure ? out->failure : in->failure;
     CallWatch watch(*this, node_index, *in->frame);
     try {
@@ -382,12 +385,10 @@ RunReport Executor::Impl::run() {
       return raw;
     };
 
-    auto* source_node =
-        keep(std::make_unique<flow::input_node<Msg>>(g, [this](tbb::flow_control& fc) {
-          return produce_source_frame(fc);
-        }));
-    auto* limiter = keep(std::make_unique<flow::limiter_node<Msg>>(
-        g, static_cast<std::size_t>(max_in_flight)));
+    auto* source_node = keep(std::make_unique<flow::input_node<Msg>>(
+        g, [this](tbb::flow_control& fc) { return produce_source_frame(fc); }));
+    auto* limiter =
+        keep(std::make_unique<flow::limiter_node<Msg>>(g, static_cast<std::size_t>(max_in_flight)));
     // Counts frames admitted by the limiter (lightweight: runs inline, no task).
     auto* admit = keep(std::make_unique<flow::function_node<Msg, Msg, flow::lightweight>>(
         g, flow::unlimited, [this](const Msg& msg) {
@@ -525,7 +526,8 @@ std::vector<NodeStats> Executor::Impl::profile() const {
       double sum = 0;
       for (double v : ms) sum += v;
       auto quantile = [&ms](double q) {
-        return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))];
+        return ms[std::min(ms.size() - 1,
+                           static_cast<std::size_t>(q * static_cast<double>(ms.size())))];
       };
       s.mean_ms = sum / static_cast<double>(ms.size());
       s.p50_ms = quantile(0.5);
@@ -540,7 +542,11 @@ std::vector<NodeStats> Executor::Impl::profile() const {
 Executor::Executor(const Plan& plan, RunOptions options)
     : impl_(std::make_unique<Impl>(plan, std::move(options))) {}
 Executor::~Executor() = default;
-RunReport Executor::run() { return impl_->run(); }
-void Executor::request_stop() { impl_->stop.store(true); }
+RunReport Executor::run() {
+  return impl_->run();
+}
+void Executor::request_stop() {
+  impl_->stop.store(true);
+}
 
 }  // namespace lintel::graph

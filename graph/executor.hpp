@@ -62,13 +62,13 @@ struct RunOptions {
 };
 
 struct RunReport {
-  std::size_t frames = 0;         // frames that went through the whole graph
-  std::size_t failed_frames = 0;  // of those, frames with a failure (skipped or aborted)
-  std::vector<FrameFailure> failures;  // one per failing node and frame, in the order seen
+  std::size_t frames = 0;                  // frames that went through the whole graph
+  std::size_t failed_frames = 0;           // of those, frames with a failure (skipped or aborted)
+  std::vector<FrameFailure> failures;      // one per failing node and frame, in the order seen
   std::vector<std::string> finish_errors;  // sinks that could not commit their output
-  bool aborted = false;      // on_error: abort after a failure, or a node timeout
-  bool timed_out = false;    // a node exceeded node_timeout_s (aborted is set too)
-  bool interrupted = false;  // request_stop() before the source was exhausted
+  bool aborted = false;                    // on_error: abort after a failure, or a node timeout
+  bool timed_out = false;                  // a node exceeded node_timeout_s (aborted is set too)
+  bool interrupted = false;                // request_stop() before the source was exhausted
   std::size_t peak_in_flight = 0;
   double wall_s = 0;
   std::vector<NodeStats> profile;  // per node (empty unless RunOptions::profile)

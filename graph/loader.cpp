@@ -79,8 +79,9 @@ class Loader {
     const auto loaded = read_yaml(path, Loc{path, 0, 0}, diagnostics_);
     if (!loaded) return doc_;
     const YAML::Node& root = *loaded;
-    if (!check_keys(root, {"version", "name", "doc", "vars", "max_in_flight", "on_error",
-                            "node_timeout_s", "source", "nodes", "outputs"},
+    if (!check_keys(root,
+                    {"version", "name", "doc", "vars", "max_in_flight", "on_error",
+                     "node_timeout_s", "source", "nodes", "outputs"},
                     path, "pipeline", diagnostics_))
       return doc_;
     read_header(root, path);
@@ -216,8 +217,8 @@ class Loader {
                    const VarScope& vars) {
     std::vector<std::string> names;
     for (const auto& [known, value] : vars) names.push_back(known);
-    diagnostics_.error(loc_of(node, file), "unknown variable '${" + name + "}'" +
-                                               did_you_mean(name, names));
+    diagnostics_.error(loc_of(node, file),
+                       "unknown variable '${" + name + "}'" + did_you_mean(name, names));
   }
 
   void read_node_list(const YAML::Node& list, const std::string& file, const VarScope& vars,
@@ -278,8 +279,8 @@ class Loader {
     if (const auto id = node["id"]) {
       decl.id = id.Scalar();
       if (!valid_id(decl.id))
-        diagnostics_.error(loc_of(id, file), "invalid node id '" + decl.id +
-                                                 "': use letters, digits and _ only");
+        diagnostics_.error(loc_of(id, file),
+                           "invalid node id '" + decl.id + "': use letters, digits and _ only");
     } else if (is_source) {
       decl.id = "source";
     } else {
@@ -290,8 +291,9 @@ class Loader {
       if (type.IsScalar() && !type.Scalar().empty())
         decl.type = type.Scalar();
       else
-        diagnostics_.error(decl.type_loc, what + " '" + decl.id +
-                                              "': 'type:' must be a node type name, e.g. cloud.voxel_downsample");
+        diagnostics_.error(decl.type_loc,
+                           what + " '" + decl.id +
+                               "': 'type:' must be a node type name, e.g. cloud.voxel_downsample");
     } else {
       diagnostics_.error(decl.loc, what + " '" + decl.id + "' has no 'type:'");
     }
@@ -365,11 +367,12 @@ class Loader {
           const std::string key = it->first.Scalar();
           const auto dot = key.find('.');
           if (dot == std::string::npos) {
-            diagnostics_.error(loc_of(it->first, file), "set key must be node.param, got '" + key + "'");
+            diagnostics_.error(loc_of(it->first, file),
+                               "set key must be node.param, got '" + key + "'");
             continue;
           }
-          overrides.push_back({key.substr(0, dot), key.substr(dot + 1), substitute(it->second, file, vars),
-                               loc_of(it->second, file)});
+          overrides.push_back({key.substr(0, dot), key.substr(dot + 1),
+                               substitute(it->second, file, vars), loc_of(it->second, file)});
         }
       }
     }
@@ -413,8 +416,8 @@ class Loader {
     for (const char* key : {"xyz", "rpy_deg"}) {
       const YAML::Node part = pose[key];
       if (!part || !part.IsSequence() || part.size() != 3) {
-        diagnostics_.error(loc_of(pose, file), std::string("sensor '") + wanted + "' needs " + key +
-                                                   ": [a, b, c]");
+        diagnostics_.error(loc_of(pose, file),
+                           std::string("sensor '") + wanted + "' needs " + key + ": [a, b, c]");
         return;
       }
       for (const auto& v : part) list.push_back(v);
@@ -437,8 +440,8 @@ class Loader {
     }
     std::vector<std::string> ids;
     for (const auto& node : doc_.nodes) ids.push_back(node.id);
-    diagnostics_.error(o.loc, "no node '" + o.node + "' to set '" + o.param + "' on" +
-                                  did_you_mean(o.node, ids));
+    diagnostics_.error(
+        o.loc, "no node '" + o.node + "' to set '" + o.param + "' on" + did_you_mean(o.node, ids));
   }
 
   const LoadOptions& options_;

@@ -9,12 +9,18 @@ namespace lintel::graph {
 
 std::string_view to_string(ParamType type) {
   switch (type) {
-    case ParamType::Bool: return "bool";
-    case ParamType::Int: return "int";
-    case ParamType::Double: return "double";
-    case ParamType::String: return "string";
-    case ParamType::Enum: return "enum";
-    case ParamType::DoubleList: return "list";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Double:
+      return "double";
+    case ParamType::String:
+      return "string";
+    case ParamType::Enum:
+      return "enum";
+    case ParamType::DoubleList:
+      return "list";
   }
   return "?";
 }
@@ -53,7 +59,8 @@ std::string format_value(const ParamValue& value) {
 
 const ParamValue& Params::at(const std::string& name) const {
   auto it = values_.find(name);
-  if (it == values_.end()) throw std::logic_error("node asked for undeclared parameter '" + name + "'");
+  if (it == values_.end())
+    throw std::logic_error("node asked for undeclared parameter '" + name + "'");
   return it->second;
 }
 
@@ -79,8 +86,8 @@ SpecBuilder::SpecBuilder(std::string type, std::string doc) {
 }
 
 SpecBuilder& SpecBuilder::param_bool(std::string name, bool def, std::string doc) {
-  spec_.params.push_back({std::move(name), ParamType::Bool, ParamValue{def}, "", {}, {}, {}, 0,
-                          std::move(doc)});
+  spec_.params.push_back(
+      {std::move(name), ParamType::Bool, ParamValue{def}, "", {}, {}, {}, 0, std::move(doc)});
   return *this;
 }
 
@@ -89,8 +96,8 @@ SpecBuilder& SpecBuilder::param_int(std::string name, std::optional<std::int64_t
                                     std::optional<double> max, std::string doc) {
   std::optional<ParamValue> value;
   if (def) value = ParamValue{*def};
-  spec_.params.push_back({std::move(name), ParamType::Int, value, std::move(unit), min, max, {},
-                          0, std::move(doc)});
+  spec_.params.push_back(
+      {std::move(name), ParamType::Int, value, std::move(unit), min, max, {}, 0, std::move(doc)});
   return *this;
 }
 
@@ -99,8 +106,15 @@ SpecBuilder& SpecBuilder::param_double(std::string name, std::optional<double> d
                                        std::optional<double> max, std::string doc) {
   std::optional<ParamValue> value;
   if (def) value = ParamValue{*def};
-  spec_.params.push_back({std::move(name), ParamType::Double, value, std::move(unit), min, max,
-                          {}, 0, std::move(doc)});
+  spec_.params.push_back({std::move(name),
+                          ParamType::Double,
+                          value,
+                          std::move(unit),
+                          min,
+                          max,
+                          {},
+                          0,
+                          std::move(doc)});
   return *this;
 }
 
@@ -108,15 +122,22 @@ SpecBuilder& SpecBuilder::param_string(std::string name, std::optional<std::stri
                                        std::string doc) {
   std::optional<ParamValue> value;
   if (def) value = ParamValue{*def};
-  spec_.params.push_back({std::move(name), ParamType::String, value, "", {}, {}, {}, 0,
-                          std::move(doc)});
+  spec_.params.push_back(
+      {std::move(name), ParamType::String, value, "", {}, {}, {}, 0, std::move(doc)});
   return *this;
 }
 
 SpecBuilder& SpecBuilder::param_enum(std::string name, std::string def,
                                      std::vector<std::string> choices, std::string doc) {
-  spec_.params.push_back({std::move(name), ParamType::Enum, ParamValue{std::move(def)}, "", {},
-                          {}, std::move(choices), 0, std::move(doc)});
+  spec_.params.push_back({std::move(name),
+                          ParamType::Enum,
+                          ParamValue{std::move(def)},
+                          "",
+                          {},
+                          {},
+                          std::move(choices),
+                          0,
+                          std::move(doc)});
   return *this;
 }
 
@@ -125,8 +146,15 @@ SpecBuilder& SpecBuilder::param_list(std::string name, std::optional<std::vector
                                      std::optional<double> min, std::optional<double> max) {
   std::optional<ParamValue> value;
   if (def) value = ParamValue{std::move(*def)};
-  spec_.params.push_back({std::move(name), ParamType::DoubleList, value, std::move(unit), min,
-                          max, {}, size, std::move(doc)});
+  spec_.params.push_back({std::move(name),
+                          ParamType::DoubleList,
+                          value,
+                          std::move(unit),
+                          min,
+                          max,
+                          {},
+                          size,
+                          std::move(doc)});
   return *this;
 }
 

@@ -76,21 +76,29 @@ class SpecBuilder {
 
   template <class T>
   SpecBuilder& input(const Input<T>& port, bool optional = false) {
-    spec_.inputs.push_back({std::string(port.name), &port_type<T>(), std::string(port.doc),
-                            optional, {}, {}});
+    spec_.inputs.push_back(
+        {std::string(port.name), &port_type<T>(), std::string(port.doc), optional, {}, {}});
     return *this;
   }
   template <class T>
   SpecBuilder& output(const Output<T>& port, std::string same_as = {}) {
-    spec_.outputs.push_back({std::string(port.name), &port_type<T>(), std::string(port.doc),
-                             false, std::move(same_as), {}});
+    spec_.outputs.push_back({std::string(port.name),
+                             &port_type<T>(),
+                             std::string(port.doc),
+                             false,
+                             std::move(same_as),
+                             {}});
     return *this;
   }
   template <class T>
   SpecBuilder& output(const Output<T>& port,
                       std::function<const PortType*(const Params&)> type_from_params) {
-    spec_.outputs.push_back({std::string(port.name), &port_type<T>(), std::string(port.doc),
-                             false, {}, std::move(type_from_params)});
+    spec_.outputs.push_back({std::string(port.name),
+                             &port_type<T>(),
+                             std::string(port.doc),
+                             false,
+                             {},
+                             std::move(type_from_params)});
     return *this;
   }
 
@@ -98,8 +106,7 @@ class SpecBuilder {
   SpecBuilder& param_int(std::string name, std::optional<std::int64_t> def, std::string unit,
                          std::optional<double> min, std::optional<double> max, std::string doc);
   SpecBuilder& param_double(std::string name, std::optional<double> def, std::string unit,
-                            std::optional<double> min, std::optional<double> max,
-                            std::string doc);
+                            std::optional<double> min, std::optional<double> max, std::string doc);
   SpecBuilder& param_string(std::string name, std::optional<std::string> def, std::string doc);
   SpecBuilder& param_enum(std::string name, std::string def, std::vector<std::string> choices,
                           std::string doc);

@@ -46,7 +46,7 @@ struct PipelineDoc {
   std::string doc;
   std::int64_t max_in_flight = 8;
   OnError on_error = OnError::Skip;
-  double node_timeout_s = 0;  // watchdog: longest one node may take on one frame; 0 = no limit
+  double node_timeout_s = 0;    // watchdog: longest one node may take on one frame; 0 = no limit
   std::vector<NodeDecl> nodes;  // the source first
   // Every file pulled in with `include:`, in the order first read (each once): with `file` and
   // the robot profile, all the text the pipeline came from (lintel batch fingerprints them).

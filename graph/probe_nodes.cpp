@@ -172,9 +172,15 @@ CollectedRun collected(const std::string& name) {
   return it == g_collected.end() ? CollectedRun{} : it->second;
 }
 
-std::int64_t live_payloads() { return g_live_payloads.load(); }
-std::int64_t peak_payloads() { return g_peak_payloads.load(); }
-void reset_peak_payloads() { g_peak_payloads.store(g_live_payloads.load()); }
+std::int64_t live_payloads() {
+  return g_live_payloads.load();
+}
+std::int64_t peak_payloads() {
+  return g_peak_payloads.load();
+}
+void reset_peak_payloads() {
+  g_peak_payloads.store(g_live_payloads.load());
+}
 
 void register_probe(Registry& registry) {
   registry.add(SpecBuilder("probe.counter", "Emits value = frame index for `count` frames.")
@@ -182,47 +188,55 @@ void register_probe(Registry& registry) {
                    .param_int("count", 10, "frames", 0, {}, "number of frames to emit")
                    .example("source: {type: probe.counter, params: {count: 100}}")
                    .make_source<Counter>());
-  registry.add(SpecBuilder("probe.add", "Adds its inputs and a constant.")
-                   .input(kIn)
-                   .input(kB, /*optional=*/true)
-                   .output(kOut)
-                   .param_int("constant", 0, "", {}, {}, "added to every value")
-                   .example("- {id: sum, type: probe.add, params: {constant: 1}, inputs: {value: source.value}}")
-                   .make<Add>());
+  registry.add(
+      SpecBuilder("probe.add", "Adds its inputs and a constant.")
+          .input(kIn)
+          .input(kB, /*optional=*/true)
+          .output(kOut)
+          .param_int("constant", 0, "", {}, {}, "added to every value")
+          .example(
+              "- {id: sum, type: probe.add, params: {constant: 1}, inputs: {value: source.value}}")
+          .make<Add>());
   registry.add(SpecBuilder("probe.slow", "Passes values through after a delay.")
                    .input(kIn)
                    .output(kOut)
                    .param_int("delay_us", 1000, "us", 0, 10'000'000, "sleep per frame")
                    .param_bool("reorder", false,
                                "sleep longer on early frames so later frames overtake them")
-                   .example("- {id: slow, type: probe.slow, params: {delay_us: 500, reorder: true}, inputs: {value: source.value}}")
+                   .example("- {id: slow, type: probe.slow, params: {delay_us: 500, reorder: "
+                            "true}, inputs: {value: source.value}}")
                    .make<Slow>());
-  registry.add(SpecBuilder("probe.throw_after", "Passes values through; throws from frame `after` on.")
-                   .input(kIn)
-                   .output(kOut)
-                   .param_int("after", 5, "frames", 0, {}, "first frame index that throws")
-                   .example("- {id: boom, type: probe.throw_after, params: {after: 5}, inputs: {value: source.value}}")
-                   .make<ThrowAfter>());
-  registry.add(SpecBuilder("probe.never_concurrent",
-                           "Serial pass-through that fails if called concurrently or out of order.")
-                   .input(kIn)
-                   .output(kOut)
-                   .param_int("delay_us", 100, "us", 0, 10'000'000, "time spent inside per frame")
-                   .serial()
-                   .example("- {id: serial, type: probe.never_concurrent, inputs: {value: slow.value}}")
-                   .make<NeverConcurrent>());
+  registry.add(
+      SpecBuilder("probe.throw_after", "Passes values through; throws from frame `after` on.")
+          .input(kIn)
+          .output(kOut)
+          .param_int("after", 5, "frames", 0, {}, "first frame index that throws")
+          .example("- {id: boom, type: probe.throw_after, params: {after: 5}, inputs: {value: "
+                   "source.value}}")
+          .make<ThrowAfter>());
+  registry.add(
+      SpecBuilder("probe.never_concurrent",
+                  "Serial pass-through that fails if called concurrently or out of order.")
+          .input(kIn)
+          .output(kOut)
+          .param_int("delay_us", 100, "us", 0, 10'000'000, "time spent inside per frame")
+          .serial()
+          .example("- {id: serial, type: probe.never_concurrent, inputs: {value: slow.value}}")
+          .make<NeverConcurrent>());
   registry.add(SpecBuilder("probe.payload", "Wraps the value in a payload of `bytes` bytes.")
                    .input(kIn)
                    .output(kOut)
                    .param_int("bytes", 1 << 20, "bytes", 0, 1 << 30, "payload size")
-                   .example("- {id: heavy, type: probe.payload, params: {bytes: 262144}, inputs: {value: source.value}}")
+                   .example("- {id: heavy, type: probe.payload, params: {bytes: 262144}, inputs: "
+                            "{value: source.value}}")
                    .make<PayloadNode>());
   registry.add(SpecBuilder("probe.collect", "Serial sink recording the values it sees.")
                    .input(kIn)
                    .param_string("name", "default", "key under which tests read the values")
                    .serial()
                    .sees_failed_frames()
-                   .example("- {id: sink, type: probe.collect, params: {name: run1}, inputs: {value: serial.value}}")
+                   .example("- {id: sink, type: probe.collect, params: {name: run1}, inputs: "
+                            "{value: serial.value}}")
                    .make<Collect>());
 }
 

@@ -33,11 +33,11 @@ const PortType& port_type();
   template <>                             \
   const ::lintel::graph::PortType& ::lintel::graph::port_type<CppType>()
 
-#define LINTEL_DEFINE_PORT_TYPE(CppType, Name, FamilyPtr)                   \
-  template <>                                                               \
-  const ::lintel::graph::PortType& ::lintel::graph::port_type<CppType>() {  \
-    static const ::lintel::graph::PortType tag{Name, FamilyPtr, false};     \
-    return tag;                                                             \
+#define LINTEL_DEFINE_PORT_TYPE(CppType, Name, FamilyPtr)                  \
+  template <>                                                              \
+  const ::lintel::graph::PortType& ::lintel::graph::port_type<CppType>() { \
+    static const ::lintel::graph::PortType tag{Name, FamilyPtr, false};    \
+    return tag;                                                            \
   }
 
 // One value on one port for one frame. `data` is never null once a node has run.

@@ -108,8 +108,8 @@ std::optional<ParamValue> convert_param(const ParamSpec& spec, const YAML::Node&
         const auto number = item.IsScalar() ? parse_number(item.Scalar()) : std::nullopt;
         if (!number || !std::isfinite(*number)) return wrong_type("a list of finite numbers");
         if (!in_range(spec, *number)) {
-          diagnostics.error(loc, where + " element " + item.Scalar() + " is out of range " +
-                                     range_text(spec));
+          diagnostics.error(
+              loc, where + " element " + item.Scalar() + " is out of range " + range_text(spec));
           return std::nullopt;
         }
         list.push_back(*number);
@@ -171,8 +171,8 @@ class Validator {
         if (decl.is_source && !checked.spec->is_source())
           diagnostics_.error(decl.type_loc, "'" + decl.type + "' is not a source node type");
         if (!decl.is_source && checked.spec->is_source())
-          diagnostics_.error(decl.type_loc, "'" + decl.type +
-                                                "' is a source; declare it under 'source:'");
+          diagnostics_.error(decl.type_loc,
+                             "'" + decl.type + "' is a source; declare it under 'source:'");
         check_params(checked);
       }
       index_.emplace(decl.id, nodes_.size());
@@ -191,8 +191,8 @@ class Validator {
       const ParamSpec* param = spec.find_param(given.name);
       if (param == nullptr) {
         diagnostics_.error(given.key_loc, "unknown parameter '" + given.name + "' for node '" +
-                                          decl.id + "' (" + spec.type + ")" +
-                                          did_you_mean(given.name, names));
+                                              decl.id + "' (" + spec.type + ")" +
+                                              did_you_mean(given.name, names));
         checked.params_ok = false;
         continue;
       }
@@ -223,9 +223,8 @@ class Validator {
     for (const auto& input : decl.inputs) {
       const auto it = std::find(ports.begin(), ports.end(), input.port);
       if (it == ports.end()) {
-        diagnostics_.error(input.loc, "node '" + decl.id + "' (" + spec.type +
-                                          ") has no input '" + input.port + "'" +
-                                          did_you_mean(input.port, ports));
+        diagnostics_.error(input.loc, "node '" + decl.id + "' (" + spec.type + ") has no input '" +
+                                          input.port + "'" + did_you_mean(input.port, ports));
         continue;
       }
       const std::size_t index = static_cast<std::size_t>(it - ports.begin());
@@ -339,8 +338,7 @@ class Validator {
   void resolve_types(const std::vector<std::size_t>& order) {
     for (std::size_t i : order) {
       Checked& checked = nodes_[i];
-      if (checked.spec == nullptr || checked.inputs.size() != checked.spec->inputs.size())
-        continue;
+      if (checked.spec == nullptr || checked.inputs.size() != checked.spec->inputs.size()) continue;
       const NodeSpec& spec = *checked.spec;
       std::vector<const PortType*> input_types(spec.inputs.size(), nullptr);
       for (std::size_t p = 0; p < spec.inputs.size(); ++p) {
@@ -379,14 +377,15 @@ class Validator {
   void warn_unused_outputs() {
     std::set<std::pair<std::string, std::string>> used_outputs;
     for (const auto& consumer : nodes_)
-      for (const auto& input : consumer.decl->inputs) used_outputs.emplace(input.node, input.output);
+      for (const auto& input : consumer.decl->inputs)
+        used_outputs.emplace(input.node, input.output);
     for (const auto& checked : nodes_) {
       if (checked.spec == nullptr) continue;
       for (const auto& out : checked.spec->outputs) {
         const bool used = used_outputs.count({checked.decl->id, out.name}) != 0;
         if (!used)
-          diagnostics_.warning(checked.decl->loc, "output '" + checked.decl->id + "." + out.name +
-                                                      "' is not used");
+          diagnostics_.warning(checked.decl->loc,
+                               "output '" + checked.decl->id + "." + out.name + "' is not used");
       }
     }
   }

@@ -31,7 +31,7 @@ struct Plan {
   std::string name;
   std::int64_t max_in_flight = 8;
   OnError on_error = OnError::Skip;
-  double node_timeout_s = 0;  // see PipelineDoc
+  double node_timeout_s = 0;    // see PipelineDoc
   std::vector<PlanNode> nodes;  // topological order; nodes[0] is the source
 };
 

@@ -27,12 +27,20 @@ struct Prediction {
 }  // namespace
 
 Box to_pixels(const YoloBox& box, int width, int height) {
-  return {"", (box.cx - box.w / 2) * width, (box.cy - box.h / 2) * height,
-          (box.cx + box.w / 2) * width, (box.cy + box.h / 2) * height, 0};
+  return {"",
+          (box.cx - box.w / 2) * width,
+          (box.cy - box.h / 2) * height,
+          (box.cx + box.w / 2) * width,
+          (box.cy + box.h / 2) * height,
+          0};
 }
 
-double BoxClassRow::precision() const { return ratio_or_nan(true_positives, predictions); }
-double BoxClassRow::recall() const { return ratio_or_nan(true_positives, truths); }
+double BoxClassRow::precision() const {
+  return ratio_or_nan(true_positives, predictions);
+}
+double BoxClassRow::recall() const {
+  return ratio_or_nan(true_positives, truths);
+}
 double BoxClassRow::f1() const {
   const double p = precision(), r = recall();
   if (!std::isfinite(p) || !std::isfinite(r)) return std::nan("");
@@ -154,8 +162,8 @@ std::string boxes_markdown(const BoxResult& result, const EvalOptions& options) 
   out += std::to_string(result.images) +
          " images; predictions matched greedily by decreasing score to the unmatched "
          "ground-truth box of their class with the highest IoU.\n\n";
-  MarkdownTable table({"Class", "Ground truth", "Predictions", "TP", "FP", "FN", "Precision",
-                       "Recall", "F1"});
+  MarkdownTable table(
+      {"Class", "Ground truth", "Predictions", "TP", "FP", "FN", "Precision", "Recall", "F1"});
   auto add = [&](const BoxClassRow& r, const std::string& name) {
     table.row({name, std::to_string(r.truths), std::to_string(r.predictions),
                std::to_string(r.true_positives), std::to_string(r.false_positives),

@@ -4,8 +4,8 @@
 #include <cctype>
 #include <charconv>
 #include <fstream>
-#include <set>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <sstream>
 
 #include "groundtruth/eval.hpp"
@@ -58,8 +58,8 @@ const LabeledImage* BoxTruth::find(const std::string& source) const {
 }
 
 bool is_image_file(const fs::path& file) {
-  static const std::vector<std::string> extensions = {".png", ".jpg",  ".jpeg", ".bmp", ".tif",
-                                                      ".tiff", ".pgm", ".ppm", ".webp", ".exr"};
+  static const std::vector<std::string> extensions = {".png",  ".jpg", ".jpeg", ".bmp",  ".tif",
+                                                      ".tiff", ".pgm", ".ppm",  ".webp", ".exr"};
   const std::string ext = lower(file.extension().string());
   return std::find(extensions.begin(), extensions.end(), ext) != extensions.end();
 }
@@ -121,7 +121,8 @@ std::vector<YoloBox> read_yolo_labels(const fs::path& file, std::size_t class_co
       throw EvalError(where + "expected 5 values 'class cx cy w h', found " +
                       std::to_string(words.size()));
     YoloBox box;
-    const auto [end, ec] = std::from_chars(words[0].data(), words[0].data() + words[0].size(), box.class_id);
+    const auto [end, ec] =
+        std::from_chars(words[0].data(), words[0].data() + words[0].size(), box.class_id);
     if (ec != std::errc() || end != words[0].data() + words[0].size() || box.class_id < 0)
       throw EvalError(where + "class '" + words[0] + "' is not a class number");
     if (class_count > 0 && static_cast<std::size_t>(box.class_id) >= class_count)
@@ -181,15 +182,17 @@ BoxTruth read_dataset_labels(const fs::path& dataset_folder) {
   }
   const fs::path labels = dataset_folder / "labels";
   if (!fs::is_directory(labels))
-    throw EvalError(dataset_folder.string() + ": has neither groundtruth.json nor a labels/ folder");
+    throw EvalError(dataset_folder.string() +
+                    ": has neither groundtruth.json nor a labels/ folder");
   BoxTruth truth;
   truth.root = dataset_folder;
   read_classes(truth, fs::is_regular_file(labels / "classes.txt")
                           ? std::optional<fs::path>(labels / "classes.txt")
                           : std::nullopt);
   // The labelled camera: color, else the left image of a stereo pair (what lintel sim labels).
-  const bool has_color = std::any_of(dataset.frames.begin(), dataset.frames.end(),
-                                     [](const io::DatasetFrame& f) { return !f.file("color").empty(); });
+  const bool has_color =
+      std::any_of(dataset.frames.begin(), dataset.frames.end(),
+                  [](const io::DatasetFrame& f) { return !f.file("color").empty(); });
   const std::string camera = has_color ? "color" : "left";
   for (const io::DatasetFrame& frame : dataset.frames) {
     const std::string& color = frame.file(camera);
@@ -206,7 +209,8 @@ BoxTruth read_dataset_labels(const fs::path& dataset_folder) {
     truth.images.push_back(std::move(entry));
   }
   if (truth.images.empty())
-    throw EvalError((dataset_folder / "frames.csv").string() + ": lists no color (or left) images to score boxes on");
+    throw EvalError((dataset_folder / "frames.csv").string() +
+                    ": lists no color (or left) images to score boxes on");
   index_images(truth, dataset_folder);
   return truth;
 }

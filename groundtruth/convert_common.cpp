@@ -95,15 +95,18 @@ ConvertCamera read_convert_intrinsics(const fs::path& file) {
   for (const char* key : {"width", "height"}) {
     if (!camera[key]) continue;
     const double v = check.number(camera[key], key);
-    if (v < 1 || v != std::floor(v)) check.fail(camera[key], std::string(key) + " must be an integer > 0");
+    if (v < 1 || v != std::floor(v))
+      check.fail(camera[key], std::string(key) + " must be an integer > 0");
     (std::string(key) == "width" ? out.width : out.height) = static_cast<int>(v);
   }
-  if ((out.width == 0) != (out.height == 0)) check.fail(camera, "give both width and height, or neither");
+  if ((out.width == 0) != (out.height == 0))
+    check.fail(camera, "give both width and height, or neither");
   if (const YAML::Node d = root["distortion"]) {
     if (!d.IsSequence()) check.fail(d, "distortion must be a list of numbers");
     for (const auto& value : d) out.distortion.push_back(check.number(value, "distortion"));
     const std::set<std::size_t> sizes = {4, 5, 8, 12, 14};
-    if (!sizes.count(out.distortion.size())) check.fail(d, "distortion needs 4, 5, 8, 12 or 14 numbers");
+    if (!sizes.count(out.distortion.size()))
+      check.fail(d, "distortion needs 4, 5, 8, 12 or 14 numbers");
   }
   if (const YAML::Node s = root["depth_scale"]) {
     out.depth_scale = check.number(s, "depth_scale");
@@ -123,7 +126,8 @@ PartialFolder::PartialFolder(fs::path out_dir) : out_(std::move(out_dir)) {
   while (!out_.empty() && out_.filename().empty()) out_ = out_.parent_path();  // trailing '/'
   if (out_.empty()) throw ConvertError("the output folder name is empty");
   if (fs::exists(out_))
-    throw ConvertError(out_.string() + ": already exists; remove it or choose another output folder");
+    throw ConvertError(out_.string() +
+                       ": already exists; remove it or choose another output folder");
   partial_ = out_;
   partial_ += ".partial";
   std::error_code ec;
@@ -165,8 +169,9 @@ std::string frame_file_name(std::int64_t frame, const std::string& extension) {
   return text + extension;
 }
 
-void write_sensor_yaml(const fs::path& file, const std::string& sensor, const std::string& frame_name,
-                       const ConvertCamera& camera, const std::string& description) {
+void write_sensor_yaml(const fs::path& file, const std::string& sensor,
+                       const std::string& frame_name, const ConvertCamera& camera,
+                       const std::string& description) {
   std::string y = "format: lintel-dataset\nversion: 1\ndescription: \"";
   y += description;
   y += "\"\nsensors:\n  " + sensor + ":\n    frame: " + frame_name + "\n";

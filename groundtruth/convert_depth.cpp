@@ -52,7 +52,9 @@ std::map<std::int64_t, Pose> read_poses(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw ConvertError(file.string() + ": cannot open the poses file");
   std::string line;
-  if (!std::getline(in, line) || split_csv(line) != std::vector<std::string>{"frame", "t", "x", "y", "z", "qx", "qy", "qz", "qw"})
+  if (!std::getline(in, line) ||
+      split_csv(line) !=
+          std::vector<std::string>{"frame", "t", "x", "y", "z", "qx", "qy", "qz", "qw"})
     throw ConvertError(file.string() + ":1: header must be exactly frame,t,x,y,z,qx,qy,qz,qw");
   std::map<std::int64_t, Pose> poses;
   for (int number = 2; std::getline(in, line); ++number) {
@@ -63,7 +65,8 @@ std::map<std::int64_t, Pose> read_poses(const fs::path& file) {
       throw ConvertError(where + "expected 9 cells, found " + std::to_string(cells.size()));
     double v[9];
     for (int i = 0; i < 9; ++i) v[i] = parse_number(cells[i], where);
-    if (v[0] < 0 || v[0] != std::floor(v[0])) throw ConvertError(where + "frame must be an integer >= 0");
+    if (v[0] < 0 || v[0] != std::floor(v[0]))
+      throw ConvertError(where + "frame must be an integer >= 0");
     const Eigen::Quaterniond q(v[8], v[5], v[6], v[7]);
     if (std::abs(q.norm() - 1.0) > 1e-3)
       throw ConvertError(where + "quaternion qx qy qz qw is not unit length (norm " +
@@ -80,13 +83,15 @@ std::map<std::int64_t, Pose> read_poses(const fs::path& file) {
 }
 
 bool all_digits(const std::string& text) {
-  return !text.empty() && std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
+  return !text.empty() &&
+         std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
 std::string csv_pose(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
   std::string out;
-  for (double v : {T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w()}) {
+  for (double v : {T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(),
+                   q.z(), q.w()}) {
     out += ',';
     out += format_number(std::abs(v) < 1e-15 ? 0.0 : v);
   }
@@ -112,11 +117,12 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
   const std::map<std::int64_t, Pose> poses = read_poses(poses_csv);
 
   // Frame numbers: the file stems when they are all numbers, else the order of the names.
-  const bool numbered = std::all_of(files.begin(), files.end(),
-                                    [](const fs::path& f) { return all_digits(f.stem().string()); });
+  const bool numbered = std::all_of(
+      files.begin(), files.end(), [](const fs::path& f) { return all_digits(f.stem().string()); });
   std::vector<std::pair<std::int64_t, fs::path>> frames;
   for (std::size_t i = 0; i < files.size(); ++i)
-    frames.emplace_back(numbered ? std::stoll(files[i].stem().string()) : static_cast<std::int64_t>(i), files[i]);
+    frames.emplace_back(
+        numbered ? std::stoll(files[i].stem().string()) : static_cast<std::int64_t>(i), files[i]);
   std::sort(frames.begin(), frames.end());
   for (std::size_t i = 1; i < frames.size(); ++i)
     if (frames[i].first == frames[i - 1].first)
@@ -133,9 +139,11 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
   for (const auto& [frame, file] : frames) {
     const auto pose = poses.find(frame);
     if (pose == poses.end())
-      throw ConvertError(file.string() + ": frame " + std::to_string(frame) + " has no row in " + poses_csv);
+      throw ConvertError(file.string() + ": frame " + std::to_string(frame) + " has no row in " +
+                         poses_csv);
     if (pose->second.t < last_t)
-      throw ConvertError(poses_csv + ":" + std::to_string(pose->second.line) + ": t goes backwards");
+      throw ConvertError(poses_csv + ":" + std::to_string(pose->second.line) +
+                         ": t goes backwards");
     last_t = pose->second.t;
     const cv::Mat depth = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     if (depth.empty()) throw ConvertError(file.string() + ": cannot read the depth image");
@@ -155,19 +163,23 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
       // Metres -> uint16 millimetres; no return (NaN, <= 0) and beyond 65.535 m become 0.
       any_exr = true;
       cv::Mat metres;
-      if (depth.channels() == 1) metres = depth;
-      else cv::extractChannel(depth, metres, 0);
+      if (depth.channels() == 1)
+        metres = depth;
+      else
+        cv::extractChannel(depth, metres, 0);
       cv::Mat mm(metres.size(), CV_16UC1);
       for (int r = 0; r < metres.rows; ++r)
         for (int c = 0; c < metres.cols; ++c) {
           const float m = metres.at<float>(r, c);
-          mm.at<std::uint16_t>(r, c) =
-              std::isfinite(m) && m > 0 && m * 1000.0 <= 65535.0 ? static_cast<std::uint16_t>(std::lround(m * 1000.0)) : 0;
+          mm.at<std::uint16_t>(r, c) = std::isfinite(m) && m > 0 && m * 1000.0 <= 65535.0
+                                           ? static_cast<std::uint16_t>(std::lround(m * 1000.0))
+                                           : 0;
         }
       if (!cv::imwrite((out.path() / "depth" / name).string(), mm))
         throw ConvertError((out.path() / "depth" / name).string() + ": cannot write");
     } else {
-      throw ConvertError(file.string() + ": depth must be a 16-bit single-channel PNG or a 32-bit float EXR");
+      throw ConvertError(file.string() +
+                         ": depth must be a 16-bit single-channel PNG or a 32-bit float EXR");
     }
     const Eigen::Isometry3d T_world_base = pose->second.T_world_camera * T_sensor_base;
     if (!T_first_world) T_first_world = T_world_base.inverse();
@@ -176,16 +188,18 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
   }
   if (any_exr && any_png) throw ConvertError(depth_dir + ": mixes PNG and EXR depth images");
   if (any_exr && camera.depth_scale && *camera.depth_scale != 0.001)
-    throw ConvertError(intrinsics_yaml + ": depth_scale applies to PNG depth; EXR is in metres and is written in mm");
+    throw ConvertError(intrinsics_yaml +
+                       ": depth_scale applies to PNG depth; EXR is in metres and is written in mm");
   if (any_exr || !camera.depth_scale) camera.depth_scale = 0.001;
   {
     std::ofstream file(out.path() / "frames.csv");
     file << csv;
     if (!file) throw ConvertError((out.path() / "frames.csv").string() + ": cannot write");
   }
-  write_sensor_yaml(out.path() / "sensor.yaml", "depth",
-                    camera.frame.empty() ? "camera_depth_optical" : camera.frame, camera,
-                    "converted from " + fs::path(depth_dir).generic_string() + " by lintel convert depth");
+  write_sensor_yaml(
+      out.path() / "sensor.yaml", "depth",
+      camera.frame.empty() ? "camera_depth_optical" : camera.frame, camera,
+      "converted from " + fs::path(depth_dir).generic_string() + " by lintel convert depth");
   out.commit();
   return static_cast<int>(frames.size());
 }

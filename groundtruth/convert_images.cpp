@@ -17,7 +17,8 @@ int convert_image_folder(const std::string& images_dir, const std::string& out_d
                          const std::string& intrinsics_yaml) {
   fs::path folder = images_dir;
   if (!fs::is_directory(folder)) throw ConvertError(images_dir + ": no such folder");
-  if (list_images(folder).empty() && fs::is_directory(folder / "images")) folder = folder / "images";
+  if (list_images(folder).empty() && fs::is_directory(folder / "images"))
+    folder = folder / "images";
   const std::vector<fs::path> images = list_images(folder);
   if (images.empty())
     throw ConvertError(folder.string() + ": holds no image files (.png, .jpg, .bmp, .tif, ...)");

@@ -76,8 +76,10 @@ struct DistanceBand {
   const char* name;
 };
 const std::vector<DistanceBand>& distance_bands() {
-  static const std::vector<DistanceBand> bands = {{0.0, 0.3, "< 0.3 m"},   {0.3, 1.0, "0.3-1 m"},
-                                                  {1.0, 2.0, "1-2 m"},     {2.0, 4.0, "2-4 m"},
+  static const std::vector<DistanceBand> bands = {{0.0, 0.3, "< 0.3 m"},
+                                                  {0.3, 1.0, "0.3-1 m"},
+                                                  {1.0, 2.0, "1-2 m"},
+                                                  {2.0, 4.0, "2-4 m"},
                                                   {4.0, 1e9, "> 4 m"}};
   return bands;
 }
@@ -127,7 +129,8 @@ DoorResult evaluate_doors(const GroundTruth& truth, const std::vector<EvalFrame>
       for (std::size_t i = 0; i < doors.size(); ++i) {
         const double distance = (doors[i].center - gt.center).norm();
         if (distance <= options.door_center_tolerance_m + kToleranceSlack &&
-            std::abs(doors[i].width - gt.width) <= options.door_width_tolerance_m + kToleranceSlack &&
+            std::abs(doors[i].width - gt.width) <=
+                options.door_width_tolerance_m + kToleranceSlack &&
             axis_angle_deg(doors[i].normal, gt.normal) <=
                 options.door_normal_tolerance_deg + kToleranceSlack)
           candidates.push_back({static_cast<int>(i), static_cast<int>(j), distance});
@@ -244,20 +247,20 @@ nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,
                      {"handle_search_radius_m", options.handle_search_radius_m},
                      {"min_visible", options.min_visible}};
   auto row_json = [](const DoorRow& r) {
-    return nlohmann::json{{"scenario", r.scenario},
-                          {"state", r.state},
-                          {"scans", r.scans},
-                          {"door_found", r.found},
-                          {"door_found_rate", rate(r.found, r.scans)},
-                          {"with_handle", r.with_handle},
-                          {"handle_found", r.handle_found},
-                          {"handle_found_rate", rate(r.handle_found, r.with_handle)},
-                          {"handle_within_tolerance", r.handle_within},
-                          {"handle_within_tolerance_rate", rate(r.handle_within, r.with_handle)},
-                          {"well_hit_handle", r.hit_handle},
-                          {"well_hit_handle_within_tolerance", r.hit_handle_within},
-                          {"well_hit_handle_within_tolerance_rate",
-                           rate(r.hit_handle_within, r.hit_handle)}};
+    return nlohmann::json{
+        {"scenario", r.scenario},
+        {"state", r.state},
+        {"scans", r.scans},
+        {"door_found", r.found},
+        {"door_found_rate", rate(r.found, r.scans)},
+        {"with_handle", r.with_handle},
+        {"handle_found", r.handle_found},
+        {"handle_found_rate", rate(r.handle_found, r.with_handle)},
+        {"handle_within_tolerance", r.handle_within},
+        {"handle_within_tolerance_rate", rate(r.handle_within, r.with_handle)},
+        {"well_hit_handle", r.hit_handle},
+        {"well_hit_handle_within_tolerance", r.hit_handle_within},
+        {"well_hit_handle_within_tolerance_rate", rate(r.hit_handle_within, r.hit_handle)}};
   };
   j["rows"] = nlohmann::json::array();
   for (const auto& row : result.rows) j["rows"].push_back(row_json(row));
@@ -271,8 +274,9 @@ nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,
     for (const Metric& m : metrics()) {
       const MetricSummary s = summarize_metric(result, door.id, m);
       if (s.abs.count == 0) continue;
-      e[m.name] = {{"unit", m.unit}, {"count", s.abs.count}, {"mean_abs", s.abs.mean},
-                   {"median_abs", s.abs.median}, {"max_abs", s.abs.max}, {"final", s.final}};
+      e[m.name] = {{"unit", m.unit},         {"count", s.abs.count},
+                   {"mean_abs", s.abs.mean}, {"median_abs", s.abs.median},
+                   {"max_abs", s.abs.max},   {"final", s.final}};
     }
     j["errors"][door.id] = e.is_null() ? nlohmann::json::object() : e;
   }
@@ -283,20 +287,29 @@ nlohmann::json doors_json(const DoorResult& result, const GroundTruth& truth,
     auto mean_or_null = [](const Summary& summary) {
       return summary.count > 0 ? nlohmann::json(summary.mean) : nlohmann::json(nullptr);
     };
-    j["distance_bands"].push_back({{"band", band.name}, {"from_m", band.from}, {"to_m", band.to},
-                                   {"scans", s.scans}, {"door_found", s.found},
+    j["distance_bands"].push_back({{"band", band.name},
+                                   {"from_m", band.from},
+                                   {"to_m", band.to},
+                                   {"scans", s.scans},
+                                   {"door_found", s.found},
                                    {"door_found_rate", rate(s.found, s.scans)},
                                    {"width_error_mean_abs_m", mean_or_null(s.width)},
                                    {"normal_error_mean_deg", mean_or_null(s.normal)},
-                                   {"with_handle", s.with_handle}, {"handle_found", s.handle_found},
+                                   {"with_handle", s.with_handle},
+                                   {"handle_found", s.handle_found},
                                    {"handle_within_tolerance", s.handle_within},
                                    {"handle_position_error_mean_m", mean_or_null(s.handle)}});
   }
   j["observations"] = nlohmann::json::array();
   for (const auto& o : result.observations) {
-    nlohmann::json r{{"frame", o.frame}, {"door", o.door}, {"state", o.state},
-                     {"distance_m", o.distance_m}, {"found", o.found}, {"has_handle", o.has_handle},
-                     {"handle_found", o.handle_found}, {"handle_within_tolerance", o.handle_within}};
+    nlohmann::json r{{"frame", o.frame},
+                     {"door", o.door},
+                     {"state", o.state},
+                     {"distance_m", o.distance_m},
+                     {"found", o.found},
+                     {"has_handle", o.has_handle},
+                     {"handle_found", o.handle_found},
+                     {"handle_within_tolerance", o.handle_within}};
     if (o.handle_hits >= 0) r["handle_hits"] = o.handle_hits;
     if (o.found) {
       r["width_error_m"] = o.width_error;
@@ -320,7 +333,8 @@ std::string doors_markdown(const DoorResult& result, const GroundTruth& truth,
   std::string out = "## Doors and handles (laser paper, section VI)\n\n";
   out += "Door found: leaf centre within " + fixed(options.door_center_tolerance_m, 2) +
          " m, width within " + fixed(options.door_width_tolerance_m, 2) + " m, normal within " +
-         fixed(options.door_normal_tolerance_deg, 0) + "°. Handle within tolerance (caging grasp): ";
+         fixed(options.door_normal_tolerance_deg, 0) +
+         "°. Handle within tolerance (caging grasp): ";
   out += "vertical error <= " + fixed(100 * options.handle_vertical_tolerance_m, 1) +
          " cm and lateral error <= " + fixed(100 * options.handle_lateral_tolerance_m, 1) +
          " cm. Percentages of handles are of the scans whose door has a handle; the last two "
@@ -333,7 +347,8 @@ std::string doors_markdown(const DoorResult& result, const GroundTruth& truth,
   const std::string hits = "≥ " + std::to_string(options.min_handle_hits) + " hits";
   MarkdownTable table({"Scenario", "Door state", "Scans", "Door found #", "Door found %",
                        "With handle", "Handle found #", "Handle found %", "Within tolerance #",
-                       "Within tolerance %", "Handle " + hits, "Within tolerance (" + hits + ") %"});
+                       "Within tolerance %", "Handle " + hits,
+                       "Within tolerance (" + hits + ") %"});
   auto add = [&](const DoorRow& r, const std::string& scenario) {
     table.row({scenario, r.state, std::to_string(r.scans), std::to_string(r.found),
                percent(r.found, r.scans), std::to_string(r.with_handle),
@@ -348,9 +363,10 @@ std::string doors_markdown(const DoorResult& result, const GroundTruth& truth,
          " door predictions matched no door in view.\n\n";
 
   out += "## Doors by viewing distance\n\n";
-  out += "Scans binned by the distance from the sensor to the leaf centre; errors are mean "
-         "absolute errors of the found doors (width, normal) and of the found handles (position, "
-         "3D distance to the true grasp point); `–` when nothing was found.\n\n";
+  out +=
+      "Scans binned by the distance from the sensor to the leaf centre; errors are mean "
+      "absolute errors of the found doors (width, normal) and of the found handles (position, "
+      "3D distance to the true grasp point); `–` when nothing was found.\n\n";
   MarkdownTable bands({"Distance", "Scans", "Door found %", "Width error (m)", "Normal error (deg)",
                        "Handle found %", "Handle within tolerance %", "Handle position error (m)"});
   for (const DistanceBand& band : distance_bands()) {
@@ -366,8 +382,9 @@ std::string doors_markdown(const DoorResult& result, const GroundTruth& truth,
   out += bands.str() + "\n";
 
   out += "## Door state over frames (Kalman thesis, chapter 3)\n\n";
-  out += "Absolute errors of the matched door in the frames where it was found; *final* is the "
-         "signed error (prediction − truth) in the last such frame.\n\n";
+  out +=
+      "Absolute errors of the matched door in the frames where it was found; *final* is the "
+      "signed error (prediction − truth) in the last such frame.\n\n";
   for (const TruthDoor& door : truth.doors) {
     MarkdownTable errors({"Error", "Unit", "Frames", "Mean", "Median", "Max", "Final"});
     for (const Metric& m : metrics()) {

@@ -27,7 +27,7 @@ struct DoorObservation {
   int handle_hits = -1;  // sensor returns on the handle (groundtruth.json), -1 when not given
   // Errors, prediction minus truth; valid when found (handle_* when handle_found).
   double width_error = 0, height_error = 0, center_error = 0, normal_error_deg = 0;
-  Eigen::Vector3d handle_error = Eigen::Vector3d::Zero();  // world x, y, z
+  Eigen::Vector3d handle_error = Eigen::Vector3d::Zero();            // world x, y, z
   double handle_vertical = 0, handle_lateral = 0, handle_depth = 0;  // absolute, door axes
 };
 

@@ -19,7 +19,8 @@ class Reader {
     const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
     throw TagError(file_ + ":" + std::to_string(line) + ": " + message);
   }
-  void only_keys(const YAML::Node& map, const std::string& what, const std::set<std::string>& allowed) const {
+  void only_keys(const YAML::Node& map, const std::string& what,
+                 const std::set<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, what + " must be a mapping");
     for (const auto& kv : map) {
       const std::string key = kv.first.as<std::string>();
@@ -54,8 +55,10 @@ class Reader {
   double metres(const YAML::Node& node, const std::string& what, double lo, double hi) const {
     const double v = number(node, what);
     if (v > hi && v / 1000.0 <= hi)
-      fail(node, what + " is " + std::to_string(v) + ": that looks like millimetres; lengths are in metres");
-    if (v < lo || v > hi) fail(node, what + " must be within " + std::to_string(lo) + ".." + std::to_string(hi) + " m");
+      fail(node, what + " is " + std::to_string(v) +
+                     ": that looks like millimetres; lengths are in metres");
+    if (v < lo || v > hi)
+      fail(node, what + " must be within " + std::to_string(lo) + ".." + std::to_string(hi) + " m");
     return v;
   }
 
@@ -63,7 +66,8 @@ class Reader {
   std::string file_;
 };
 
-LayoutTag read_tag(const Reader& r, const YAML::Node& node, const DoorTagLayout& layout, bool on_frame) {
+LayoutTag read_tag(const Reader& r, const YAML::Node& node, const DoorTagLayout& layout,
+                   bool on_frame) {
   const std::string what = on_frame ? "frame tag" : "tag";
   r.only_keys(node, what, {"id", "size", "from", "offset", "rotate_deg", "z"});
   for (const char* key : {"id", "size", "from", "offset"})
@@ -76,7 +80,8 @@ LayoutTag read_tag(const Reader& r, const YAML::Node& node, const DoorTagLayout&
   tag.size = r.metres(node["size"], what + " size", 0.005, 1.0);
   const std::string from = r.text(node["from"], what + " from");
   const YAML::Node offset = node["offset"];
-  if (!offset.IsSequence() || offset.size() != 2) r.fail(offset, what + " offset must be [across, up] in metres");
+  if (!offset.IsSequence() || offset.size() != 2)
+    r.fail(offset, what + " offset must be [across, up] in metres");
   const double across = r.metres(offset[0], what + " offset", -5, 5);
   const double up = r.metres(offset[1], what + " offset", -5, 5);
   // Offsets point from the named corner into the leaf.
@@ -90,13 +95,16 @@ LayoutTag read_tag(const Reader& r, const YAML::Node& node, const DoorTagLayout&
   } else if (from == "top_right") {
     x = layout.width - across, y = layout.height - up;
   } else {
-    r.fail(node["from"], what + " from must be bottom_left, bottom_right, top_left or top_right, not '" + from + "'");
+    r.fail(node["from"],
+           what + " from must be bottom_left, bottom_right, top_left or top_right, not '" + from +
+               "'");
   }
   const double z = node["z"] ? r.metres(node["z"], what + " z", -0.5, 0.5) : 0.0;
   tag.center = Eigen::Vector3d(x, y, z);
   tag.rotate_deg = node["rotate_deg"] ? r.number(node["rotate_deg"], what + " rotate_deg") : 0.0;
   // apriltag_pose.h tag frame: x = the print's right, y = its down, z = into the face.
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(tag.rotate_deg * kDegToRad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(tag.rotate_deg * kDegToRad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Eigen::Matrix3d R;
   R.col(0) = turn * Eigen::Vector3d::UnitX();
   R.col(1) = -(turn * Eigen::Vector3d::UnitY());
@@ -105,9 +113,11 @@ LayoutTag read_tag(const Reader& r, const YAML::Node& node, const DoorTagLayout&
   tag.T_door_tag.translation() = tag.center;
   if (!on_frame) {
     for (const auto& c : tag.corners_door())
-      if (c.x() < -1e-6 || c.x() > layout.width + 1e-6 || c.y() < -1e-6 || c.y() > layout.height + 1e-6)
-        r.fail(node, "tag " + std::to_string(tag.id) + " does not fit on the " + std::to_string(layout.width) + " x " +
-                         std::to_string(layout.height) + " m leaf (check 'from' and 'offset')");
+      if (c.x() < -1e-6 || c.x() > layout.width + 1e-6 || c.y() < -1e-6 ||
+          c.y() > layout.height + 1e-6)
+        r.fail(node, "tag " + std::to_string(tag.id) + " does not fit on the " +
+                         std::to_string(layout.width) + " x " + std::to_string(layout.height) +
+                         " m leaf (check 'from' and 'offset')");
   }
   return tag;
 }
@@ -143,20 +153,24 @@ DoorTagLayout read_door_layout(const std::filesystem::path& file) {
   } catch (const YAML::BadFile&) {
     throw TagError(file.string() + ": cannot read the door tag layout");
   } catch (const YAML::ParserException& e) {
-    throw TagError(file.string() + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+    throw TagError(file.string() + ":" + std::to_string(e.mark.line + 1) +
+                   ": not valid YAML: " + e.msg);
   }
-  r.only_keys(root, "the layout", {"door", "family", "sensor", "tags", "frame_tags", "detector", "smoothing_window"});
+  r.only_keys(root, "the layout",
+              {"door", "family", "sensor", "tags", "frame_tags", "detector", "smoothing_window"});
   DoorTagLayout layout;
   layout.file = file;
   if (!root["door"]) r.fail(root, "the layout is missing 'door' (width, height, hinge)");
   const YAML::Node door = root["door"];
   r.only_keys(door, "door", {"id", "width", "height", "hinge"});
-  if (!door["width"] || !door["height"]) r.fail(door, "door needs width and height (m, tape-measured)");
+  if (!door["width"] || !door["height"])
+    r.fail(door, "door needs width and height (m, tape-measured)");
   if (door["id"]) layout.door_id = r.text(door["id"], "door id");
   layout.width = r.metres(door["width"], "door width", 0.2, 4.0);
   layout.height = r.metres(door["height"], "door height", 0.3, 5.0);
   if (door["hinge"]) layout.hinge = r.text(door["hinge"], "door hinge");
-  if (layout.hinge != "left" && layout.hinge != "right") r.fail(door["hinge"], "door hinge must be left or right");
+  if (layout.hinge != "left" && layout.hinge != "right")
+    r.fail(door["hinge"], "door hinge must be left or right");
   if (root["family"]) layout.family = r.text(root["family"], "family");
   bool known = false;
   for (const auto& f : tag_families()) known = known || f == layout.family;
@@ -164,14 +178,18 @@ DoorTagLayout read_door_layout(const std::filesystem::path& file) {
   layout.detector.family = layout.family;
   if (root["sensor"]) layout.sensor = r.text(root["sensor"], "sensor");
   if (const YAML::Node d = root["detector"]) {
-    r.only_keys(d, "detector", {"decimation", "blur", "threads", "refine_edges", "max_hamming", "subpixel", "srgb"});
-    if (d["decimation"]) layout.detector.decimation = r.number(d["decimation"], "detector decimation");
+    r.only_keys(
+        d, "detector",
+        {"decimation", "blur", "threads", "refine_edges", "max_hamming", "subpixel", "srgb"});
+    if (d["decimation"])
+      layout.detector.decimation = r.number(d["decimation"], "detector decimation");
     if (d["blur"]) layout.detector.blur = r.number(d["blur"], "detector blur");
     if (d["threads"]) layout.detector.threads = r.integer(d["threads"], "detector threads");
     if (d["refine_edges"]) layout.detector.refine_edges = d["refine_edges"].as<bool>();
     if (d["subpixel"]) layout.detector.subpixel = d["subpixel"].as<bool>();
     if (d["srgb"]) layout.detector.srgb = d["srgb"].as<bool>();
-    if (d["max_hamming"]) layout.detector.max_hamming = r.integer(d["max_hamming"], "detector max_hamming");
+    if (d["max_hamming"])
+      layout.detector.max_hamming = r.integer(d["max_hamming"], "detector max_hamming");
     if (layout.detector.decimation < 1) r.fail(d["decimation"], "detector decimation must be >= 1");
     if (layout.detector.threads < 1) r.fail(d["threads"], "detector threads must be >= 1");
     if (layout.detector.max_hamming < 0 || layout.detector.max_hamming > 3)
@@ -186,11 +204,13 @@ DoorTagLayout read_door_layout(const std::filesystem::path& file) {
     r.fail(root, "the layout needs a non-empty 'tags' list (tags on the leaf)");
   std::map<int, int> seen;  // id -> line
   const auto add = [&](const YAML::Node& list, bool on_frame, std::vector<LayoutTag>& out) {
-    if (!list.IsSequence()) r.fail(list, std::string(on_frame ? "frame_tags" : "tags") + " must be a list");
+    if (!list.IsSequence())
+      r.fail(list, std::string(on_frame ? "frame_tags" : "tags") + " must be a list");
     for (const auto& node : list) {
       LayoutTag tag = read_tag(r, node, layout, on_frame);
       if (const auto it = seen.find(tag.id); it != seen.end())
-        r.fail(node, "tag id " + std::to_string(tag.id) + " is used twice (first on line " + std::to_string(it->second) + ")");
+        r.fail(node, "tag id " + std::to_string(tag.id) + " is used twice (first on line " +
+                         std::to_string(it->second) + ")");
       seen[tag.id] = tag.line;
       out.push_back(tag);
     }

@@ -22,11 +22,11 @@ namespace lintel::groundtruth {
 
 struct LayoutTag {
   int id = 0;
-  double size = 0;                 // black border outer edge, m
+  double size = 0;                                   // black border outer edge, m
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // tag centre in the door frame
-  double rotate_deg = 0;           // counter-clockwise as seen facing the face
-  bool on_frame = false;           // frame/wall tag (closed reference), not on the leaf
-  int line = 0;                    // 1-based line in the layout file
+  double rotate_deg = 0;                             // counter-clockwise as seen facing the face
+  bool on_frame = false;  // frame/wall tag (closed reference), not on the leaf
+  int line = 0;           // 1-based line in the layout file
   Eigen::Isometry3d T_door_tag = Eigen::Isometry3d::Identity();  // tag frame of apriltag_pose.h
 
   std::array<Eigen::Vector3d, 4> corners_door() const;  // detector order, door frame
@@ -36,13 +36,13 @@ struct DoorTagLayout {
   std::filesystem::path file;
   std::string door_id = "door0";
   std::string family = "tag36h11";
-  std::string sensor = "color";    // dataset camera the tags are seen by
-  double width = 0, height = 0;    // leaf, m
-  std::string hinge = "left";      // left | right, seen facing the tagged face
-  std::vector<LayoutTag> tags;     // on the leaf
+  std::string sensor = "color";  // dataset camera the tags are seen by
+  double width = 0, height = 0;  // leaf, m
+  std::string hinge = "left";    // left | right, seen facing the tagged face
+  std::vector<LayoutTag> tags;   // on the leaf
   std::vector<LayoutTag> frame_tags;
   TagDetectorParams detector;
-  int smoothing_window = 5;        // frames (odd), see docs/groundtruth.md "Smoothing"
+  int smoothing_window = 5;  // frames (odd), see docs/groundtruth.md "Smoothing"
 
   const LayoutTag* find(int id) const;  // leaf or frame tag
   // Leaf corners in the door frame, groundtruth.json order: hinge-bottom, latch-bottom,

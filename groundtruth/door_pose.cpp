@@ -11,8 +11,14 @@ namespace {
 
 // Pinhole reprojection of one object point; pose = angle-axis (3) + translation (3).
 struct CornerResidual {
-  CornerResidual(const Eigen::Vector3d& object, const Eigen::Vector2d& image, const TagCamera& camera)
-      : object_(object), image_(image), fx_(camera.fx), fy_(camera.fy), cx_(camera.cx), cy_(camera.cy) {}
+  CornerResidual(const Eigen::Vector3d& object, const Eigen::Vector2d& image,
+                 const TagCamera& camera)
+      : object_(object),
+        image_(image),
+        fx_(camera.fx),
+        fy_(camera.fy),
+        cx_(camera.cx),
+        cy_(camera.cy) {}
 
   template <typename T>
   bool operator()(const T* const pose, T* residual) const {
@@ -45,7 +51,8 @@ Errors reprojection(const std::vector<TagCorrespondence>& seen, const TagCamera&
         e.sum_sq = e.max = std::numeric_limits<double>::infinity();
         return e;
       }
-      const Eigen::Vector2d q(camera.fx * p.x() / p.z() + camera.cx, camera.fy * p.y() / p.z() + camera.cy);
+      const Eigen::Vector2d q(camera.fx * p.x() / p.z() + camera.cx,
+                              camera.fy * p.y() / p.z() + camera.cy);
       const double d = (q - s.image[k]).norm();
       e.sum_sq += d * d;
       e.max = std::max(e.max, d);
@@ -57,8 +64,8 @@ Errors reprojection(const std::vector<TagCorrespondence>& seen, const TagCamera&
 
 }  // namespace
 
-std::optional<RigidFit> fit_rigid_tags(const std::vector<TagCorrespondence>& seen, const TagCamera& camera,
-                                       const RigidFitOptions& options) {
+std::optional<RigidFit> fit_rigid_tags(const std::vector<TagCorrespondence>& seen,
+                                       const TagCamera& camera, const RigidFitOptions& options) {
   // Start: the single-tag pose (moved to the object frame) that explains all corners best.
   std::optional<Eigen::Isometry3d> start;
   double best = std::numeric_limits<double>::infinity();
@@ -93,7 +100,8 @@ std::optional<RigidFit> fit_rigid_tags(const std::vector<TagCorrespondence>& see
   RigidFit fit;
   const Eigen::Vector3d r(pose[0], pose[1], pose[2]);
   fit.T_camera_object = Eigen::Isometry3d::Identity();
-  if (r.norm() > 1e-15) fit.T_camera_object.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  if (r.norm() > 1e-15)
+    fit.T_camera_object.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
   fit.T_camera_object.translation() = Eigen::Vector3d(pose[3], pose[4], pose[5]);
   Errors e = reprojection(seen, camera, fit.T_camera_object);
   if (!summary.IsSolutionUsable() || !std::isfinite(e.sum_sq) || e.sum_sq > best) {

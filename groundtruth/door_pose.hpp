@@ -18,14 +18,14 @@ namespace lintel::groundtruth {
 struct TagCorrespondence {
   int id = 0;
   std::array<Eigen::Vector3d, 4> object;
-  std::array<Eigen::Vector2d, 4> image;  // ideal pinhole pixels (OpenCV convention)
+  std::array<Eigen::Vector2d, 4> image;           // ideal pinhole pixels (OpenCV convention)
   std::optional<Eigen::Isometry3d> T_camera_tag;  // per-tag pose, when one was found
   Eigen::Isometry3d T_object_tag = Eigen::Isometry3d::Identity();
 };
 
 struct RigidFit {
   Eigen::Isometry3d T_camera_object = Eigen::Isometry3d::Identity();
-  double rms_px = 0;           // over all corners after the fit
+  double rms_px = 0;  // over all corners after the fit
   double max_px = 0;
   int tags = 0;
   std::vector<int> tag_ids;
@@ -37,7 +37,8 @@ struct RigidFitOptions {
 };
 
 // nullopt when no tag of the set has a pose to start from. `camera` without distortion.
-std::optional<RigidFit> fit_rigid_tags(const std::vector<TagCorrespondence>& seen, const TagCamera& camera,
+std::optional<RigidFit> fit_rigid_tags(const std::vector<TagCorrespondence>& seen,
+                                       const TagCamera& camera,
                                        const RigidFitOptions& options = {});
 
 // The leaf's and the frame's correspondences of one image's detections under a layout

@@ -122,8 +122,9 @@ DoorwayResult evaluate_doorways(const GroundTruth& truth, const std::vector<Eval
       result.observations.push_back(obs);
     }
     auto bins = [&](const DoorwayObservation& obs) {
-      return std::pair<int, int>{static_cast<int>(std::lround(obs.offset_deg / options.offset_bin_deg)),
-                                 static_cast<int>(std::floor(obs.distance_m / options.distance_bin_m))};
+      return std::pair<int, int>{
+          static_cast<int>(std::lround(obs.offset_deg / options.offset_bin_deg)),
+          static_cast<int>(std::floor(obs.distance_m / options.distance_bin_m))};
     };
     for (std::size_t k : frame_observations) {
       const DoorwayObservation& obs = result.observations[k];
@@ -164,8 +165,9 @@ DoorwayResult evaluate_doorways(const GroundTruth& truth, const std::vector<Eval
 void summarize_doorway_bins(DoorwayResult& result) {
   std::map<RowKey, DoorwayRow> by_offset, by_distance;
   for (const DoorwayRow& row : result.by_configuration) {
-    for (auto [map, ob, db] : {std::tuple{&by_offset, row.offset_bin, row.offset_bin < 0 ? -1 : 0},
-                               std::tuple{&by_distance, row.distance_bin < 0 ? -1 : 0, row.distance_bin}}) {
+    for (auto [map, ob, db] :
+         {std::tuple{&by_offset, row.offset_bin, row.offset_bin < 0 ? -1 : 0},
+          std::tuple{&by_distance, row.distance_bin < 0 ? -1 : 0, row.distance_bin}}) {
       DoorwayRow& merged = row_for(*map, "all", ob, db);
       merged.observations += row.observations;
       merged.true_positives += row.true_positives;
@@ -202,7 +204,8 @@ nlohmann::json doorways_json(const DoorwayResult& result, const EvalOptions& opt
   j["tolerances"] = {{"center_m", options.doorway_center_tolerance_m},
                      {"normal_deg", options.doorway_normal_tolerance_deg},
                      {"min_visible", options.min_visible}};
-  for (const auto& row : result.by_configuration) j["by_configuration"].push_back(row_json(row, options));
+  for (const auto& row : result.by_configuration)
+    j["by_configuration"].push_back(row_json(row, options));
   for (const auto& row : result.by_offset) {
     nlohmann::json r = row_json(row, options);
     r.erase("distance_m");
@@ -219,8 +222,10 @@ nlohmann::json doorways_json(const DoorwayResult& result, const EvalOptions& opt
   j["predictions"] = result.predictions;
   j["closed_door_false_positives"] = result.closed_door_positives;
   for (const auto& obs : result.observations)
-    j["observations"].push_back({{"frame", obs.frame}, {"doorway", obs.doorway},
-                                 {"offset_deg", obs.offset_deg}, {"distance_m", obs.distance_m},
+    j["observations"].push_back({{"frame", obs.frame},
+                                 {"doorway", obs.doorway},
+                                 {"offset_deg", obs.offset_deg},
+                                 {"distance_m", obs.distance_m},
                                  {"found", obs.found}});
   for (const char* key : {"by_configuration", "by_offset", "by_distance", "observations"})
     if (!j.contains(key)) j[key] = nlohmann::json::array();
@@ -234,7 +239,8 @@ std::string doorways_markdown(const DoorwayResult& result, const EvalOptions& op
          fixed(options.doorway_normal_tolerance_deg, 0) +
          "° of a passable doorway (empty opening or open door) with at least " +
          fixed(100 * options.min_visible, 0) +
-         "% in view. Rates are per doorway observation (frames × doorways in view), as in the paper.\n\n";
+         "% in view. Rates are per doorway observation (frames × doorways in view), as in the "
+         "paper.\n\n";
   if (result.predictions == 0)
     out += "_The results hold no doorway predictions (the pipeline may not produce doorways)._\n\n";
   MarkdownTable table({"Door Type", "Offset Angle (°)", "Distance (m)", "Number of Doors", "TP #",
@@ -255,7 +261,10 @@ std::string doorways_markdown(const DoorwayResult& result, const EvalOptions& op
   for (const auto& row : result.by_configuration) add(table, row, true);
   DoorwayRow total = result.total;
   total.configuration = "**all**";
-  std::vector<std::string> cells{total.configuration, "", "", std::to_string(total.observations),
+  std::vector<std::string> cells{total.configuration,
+                                 "",
+                                 "",
+                                 std::to_string(total.observations),
                                  std::to_string(total.true_positives),
                                  percent(total.true_positives, total.observations),
                                  std::to_string(total.false_positives),

@@ -138,9 +138,10 @@ Paired pair_frames(const GroundTruth& gt, const fs::path& folder, const Predicti
                         " is not in " + (folder / "frames.csv").string());
       const std::string sensor = source_sensor(*row, p.source);
       if (sensor.empty())
-        throw EvalError(predictions.where(p) + ": source '" + p.source + "' is not a file of frame " +
-                        std::to_string(p.frame) + " in " + (folder / "frames.csv").string() +
-                        " (line " + std::to_string(row->csv_line) + ")");
+        throw EvalError(predictions.where(p) + ": source '" + p.source +
+                        "' is not a file of frame " + std::to_string(p.frame) + " in " +
+                        (folder / "frames.csv").string() + " (line " +
+                        std::to_string(row->csv_line) + ")");
       ++source_sensors[sensor];
     }
     PredictedFrame world = p;
@@ -163,9 +164,9 @@ Paired pair_frames(const GroundTruth& gt, const fs::path& folder, const Predicti
   for (const TruthFrame& f : gt.frames)
     if (!scored.count(f.frame)) missing.push_back(f.frame);
   if (!missing.empty())
-    warnings.push_back(std::to_string(missing.size()) + " of " + std::to_string(gt.frames.size()) +
-                       " ground-truth frames have no results line and are not scored: " +
-                       list_some(missing));
+    warnings.push_back(
+        std::to_string(missing.size()) + " of " + std::to_string(gt.frames.size()) +
+        " ground-truth frames have no results line and are not scored: " + list_some(missing));
   return paired;
 }
 
@@ -257,8 +258,8 @@ RunScore score_run(const fs::path& folder, const Predictions& predictions,
   if (!score.gt.doors.empty() && options.wants("doors"))
     score.doors = evaluate_doors(score.gt, paired.frames, options);
   if (options.wants("tracking"))
-    score.tracking = evaluate_tracking(score.gt, paired.frames, options,
-                                       predictions.file.string(), warnings);
+    score.tracking =
+        evaluate_tracking(score.gt, paired.frames, options, predictions.file.string(), warnings);
   if (score.gt.doors.empty() && score.gt.doorways.empty())
     warnings.push_back((folder / "groundtruth.json").string() + ": lists no doors and no doorways");
   return score;
@@ -309,14 +310,15 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
   result.json = {{"format", "lintel-eval"}, {"version", 1}, {"runs", nlohmann::json::array()}};
   std::optional<DoorwayResult> doorways;
   std::optional<DoorResult> doors;
-  GroundTruth all_doors;  // every run's doors, ids prefixed with the scenario
+  GroundTruth all_doors;              // every run's doors, ids prefixed with the scenario
   std::vector<TrackResult> tracking;  // one per run, labelled with the scenario
   int lines = 0, failed = 0;
   for (const EvalRun& run : runs) {
     const fs::path folder = ground_truth_folder(run.gt);
     if (!fs::is_regular_file(folder / "groundtruth.json"))
-      throw EvalError(run.gt + ": scoring several runs together needs a groundtruth.json in each "
-                               "ground truth (image labels are scored one run at a time)");
+      throw EvalError(run.gt +
+                      ": scoring several runs together needs a groundtruth.json in each "
+                      "ground truth (image labels are scored one run at a time)");
     const Predictions predictions = read_predictions(run.pred);
     warn_failed(predictions, result.warnings);
     if (options.wants("boxes")) warn_unscored_boxes(predictions, result.warnings);
@@ -325,18 +327,22 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
         score.gt.scenario.empty() ? folder.filename().string() : score.gt.scenario;
     lines += static_cast<int>(predictions.frames.size());
     failed += failed_frames(predictions);
-    result.json["runs"].push_back({{"ground_truth", run.gt}, {"results", run.pred},
+    result.json["runs"].push_back({{"ground_truth", run.gt},
+                                   {"results", run.pred},
                                    {"scenario", scenario},
-                                   {"frames", {{"ground_truth", score.gt.frames.size()},
-                                               {"results", predictions.frames.size()},
-                                               {"failed", failed_frames(predictions)}}}});
+                                   {"frames",
+                                    {{"ground_truth", score.gt.frames.size()},
+                                     {"results", predictions.frames.size()},
+                                     {"failed", failed_frames(predictions)}}}});
     if (score.tracking) {
       score.tracking->label = scenario;
       tracking.push_back(std::move(*score.tracking));
     }
     if (score.doorways) {
-      if (doorways) merge_doorways(*doorways, *score.doorways);
-      else doorways = std::move(score.doorways);
+      if (doorways)
+        merge_doorways(*doorways, *score.doorways);
+      else
+        doorways = std::move(score.doorways);
     }
     if (score.doors) {
       const std::string prefix = scenario + "/";
@@ -388,16 +394,18 @@ EvalResult evaluate_labelled(const std::vector<EvalRun>& runs, const EvalOptions
     RunScore score = score_run(folder, predictions, tracking_only, warnings);
     for (const std::string& w : warnings) result.warnings.push_back(run.label + ": " + w);
     score.tracking->label = run.label;
-    result.json["runs"].push_back({{"label", run.label}, {"ground_truth", run.gt},
+    result.json["runs"].push_back({{"label", run.label},
+                                   {"ground_truth", run.gt},
                                    {"results", run.pred},
-                                   {"frames", {{"ground_truth", score.gt.frames.size()},
-                                               {"results", predictions.frames.size()},
-                                               {"failed", failed_frames(predictions)}}},
+                                   {"frames",
+                                    {{"ground_truth", score.gt.frames.size()},
+                                     {"results", predictions.frames.size()},
+                                     {"failed", failed_frames(predictions)}}},
                                    {"tracking", tracking_json(*score.tracking)}});
     tracks.push_back(std::move(*score.tracking));
   }
-  std::string markdown = "# lintel eval\n\n" + std::to_string(runs.size()) +
-                         " labelled runs compared (tracking):\n\n";
+  std::string markdown =
+      "# lintel eval\n\n" + std::to_string(runs.size()) + " labelled runs compared (tracking):\n\n";
   for (const EvalRun& run : runs)
     markdown += "- " + run.label + ": `" + run.gt + "` ← `" + run.pred + "`\n";
   markdown += "\n";
@@ -429,14 +437,15 @@ EvalResult evaluate(const std::vector<EvalRun>& runs, const EvalOptions& options
   return evaluate(runs.front().gt, runs.front().pred, options);
 }
 
-EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const EvalOptions& options) {
+EvalResult evaluate(const std::string& gt_arg, const std::string& pred,
+                    const EvalOptions& options) {
   check_options(options);
   const fs::path folder = ground_truth_folder(gt_arg);
   const Predictions predictions = read_predictions(pred);
 
   EvalResult result;
-  result.json = {{"format", "lintel-eval"}, {"version", 1}, {"ground_truth", gt_arg},
-                 {"results", pred}};
+  result.json = {
+      {"format", "lintel-eval"}, {"version", 1}, {"ground_truth", gt_arg}, {"results", pred}};
   warn_failed(predictions, result.warnings);
   const int failed = failed_frames(predictions);
   std::string markdown = "# lintel eval\n\nGround truth `" + gt_arg + "`, results `" + pred + "`: ";
@@ -465,8 +474,9 @@ EvalResult evaluate(const std::string& gt_arg, const std::string& pred, const Ev
   } else if (has_labels) {
     score_boxes(read_dataset_labels(folder), predictions, options, false, result, markdown);
   } else if (io::is_dataset_folder(folder)) {
-    throw EvalError(folder.string() +
-                    ": dataset folder without groundtruth.json or labels/: nothing to score against");
+    throw EvalError(
+        folder.string() +
+        ": dataset folder without groundtruth.json or labels/: nothing to score against");
   } else {
     score_boxes(read_yolo_folder(folder), predictions, options, false, result, markdown);
   }

@@ -1,7 +1,7 @@
 // `lintel eval`: scores results JSON Lines (docs/formats.md, "Results") against ground truth
 // with the metrics of the papers the pipelines implement (docs/evaluation.md):
-//   doorways   TP / FP rates per configuration, offset angle and distance (wheelchair paper, Table I)
-//   doors      door found, handle found, handle within the caging-grasp tolerance
+//   doorways   TP / FP rates per configuration, offset angle and distance (wheelchair paper, Table
+//   I) doors      door found, handle found, handle within the caging-grasp tolerance
 //              (laser paper, section VI)
 //   door state width, height, centre, normal and handle errors over frames (Kalman thesis, ch. 3)
 //   tracking   one tracked target door over frames: errors, convergence, target switches,

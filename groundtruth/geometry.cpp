@@ -13,7 +13,9 @@ double axis_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(cosine) * 180.0 / M_PI;
 }
 
-Eigen::Vector3d horizontal(const Eigen::Vector3d& v) { return {v.x(), v.y(), 0.0}; }
+Eigen::Vector3d horizontal(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), 0.0};
+}
 
 std::vector<std::pair<int, int>> greedy_match(std::vector<MatchCandidate> candidates) {
   std::stable_sort(candidates.begin(), candidates.end(),
@@ -68,6 +70,8 @@ std::string percent(int part, int whole) {
   return fixed(100.0 * part / whole, 1);
 }
 
-double rate(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
+double rate(int part, int whole) {
+  return whole > 0 ? static_cast<double>(part) / whole : 0.0;
+}
 
 }  // namespace lintel::groundtruth

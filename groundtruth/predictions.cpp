@@ -43,8 +43,10 @@ PredictedTrack read_track(const nlohmann::json& t, const std::string& path) {
   auto text = [&](const char* key, std::string& out) {
     const auto it = t.find(key);
     if (it == t.end() || it->is_null()) return;
-    if (it->is_string()) out = it->get<std::string>();
-    else bad(key, "must be a string, not " + std::string(it->type_name()));
+    if (it->is_string())
+      out = it->get<std::string>();
+    else
+      bad(key, "must be a string, not " + std::string(it->type_name()));
   };
   text("status", track.status);
   text("strategy", track.strategy);
@@ -57,25 +59,32 @@ PredictedTrack read_track(const nlohmann::json& t, const std::string& path) {
   }
   if (const auto it = t.find("iou"); it != t.end() && !it->is_null()) {
     const double v = it->is_number() ? it->get<double>() : std::nan("");
-    if (std::isfinite(v) && v >= 0 && v <= 1) track.iou = v;
-    else bad("iou", "must be a number within 0..1 or null");
+    if (std::isfinite(v) && v >= 0 && v <= 1)
+      track.iou = v;
+    else
+      bad("iou", "must be a number within 0..1 or null");
   }
   if (const auto it = t.find("measurements"); it != t.end() && !it->is_null()) {
     if (it->is_number_integer() && it->get<std::int64_t>() >= 0)
       track.measurements = it->get<std::int64_t>();
-    else bad("measurements", "must be an integer >= 0");
+    else
+      bad("measurements", "must be an integer >= 0");
   }
   if (const auto it = t.find("complete"); it != t.end() && !it->is_null()) {
-    if (it->is_boolean()) track.complete = it->get<bool>();
-    else bad("complete", "must be true or false");
+    if (it->is_boolean())
+      track.complete = it->get<bool>();
+    else
+      bad("complete", "must be true or false");
   }
   if (const auto it = t.find("updated_blocks"); it != t.end() && !it->is_null()) {
     if (!it->is_array()) {
       bad("updated_blocks", "must be an array of strings");
     } else {
       for (const auto& block : *it) {
-        if (block.is_string()) track.updated_blocks.push_back(block.get<std::string>());
-        else bad("updated_blocks", "must be an array of strings");
+        if (block.is_string())
+          track.updated_blocks.push_back(block.get<std::string>());
+        else
+          bad("updated_blocks", "must be an array of strings");
       }
     }
   }
@@ -147,7 +156,8 @@ PredictedFrame read_line(const JsonFields& f, const nlohmann::json& line) {
   if (const auto* source = f.optional(line, "source")) frame.source = f.text(*source, "source");
   if (const auto* frame_id = f.optional(line, "frame_id")) {
     const std::string id = f.text(*frame_id, "frame_id");
-    if (id != "base" && id != "world") f.fail("frame_id", "must be base or world, not '" + id + "'");
+    if (id != "base" && id != "world")
+      f.fail("frame_id", "must be base or world, not '" + id + "'");
     frame.world = id == "world";
   }
   if (const auto* error = f.optional(line, "error")) {
@@ -189,8 +199,8 @@ Predictions read_predictions(const fs::path& file) {
     try {
       line = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
-      throw EvalError(where + ": not valid JSON (column " + std::to_string(e.byte) + "): " +
-                      e.what());
+      throw EvalError(where + ": not valid JSON (column " + std::to_string(e.byte) +
+                      "): " + e.what());
     }
     PredictedFrame frame = read_line(JsonFields(where), line);
     frame.line = number;

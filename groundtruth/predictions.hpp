@@ -22,11 +22,11 @@ struct PredictedHandle {
 // Extension `doors[].track` of a door tracker (docs/evaluation.md, "Tracking"): read leniently,
 // a malformed field is left unset and named in `problems` (the tracking metric warns).
 struct PredictedTrack {
-  std::string status;    // init | updated | predicted | suspended | lost; empty when not given
+  std::string status;         // init | updated | predicted | suspended | lost; empty when not given
   std::optional<double> iou;  // selected box vs re-projected validation box; null: none
   std::optional<std::int64_t> measurements;  // updates so far
-  std::string strategy;  // conservative | bold | aggressive | dummy
-  std::string hinge;     // left | right | unknown
+  std::string strategy;                      // conservative | bold | aggressive | dummy
+  std::string hinge;                         // left | right | unknown
   std::optional<bool> complete;
   std::vector<std::string> updated_blocks;  // "door", "handle"
   std::vector<std::string> problems;        // "doors[0].track.iou: must be a number or null"

@@ -52,8 +52,8 @@ void add_door_plots(const DoorResult& result, std::vector<NamedPlot>& plots) {
     return one_door ? std::string(what) : std::string(what) + " (" + door + ")";
   };
   Plot by_frame{"Door and handle errors per frame", "frame", "absolute error (m)", {}};
-  Plot by_distance{"Door and handle errors vs distance", "sensor to door centre (m)",
-                   "absolute error (m)", {}};
+  Plot by_distance{
+      "Door and handle errors vs distance", "sensor to door centre (m)", "absolute error (m)", {}};
   for (const std::string& door : doors) {
     PlotSeries centre{name("centre", door), {}, {}, true}, width{name("width", door), {}, {}, true},
         height{name("height", door), {}, {}, true}, handle{name("handle", door), {}, {}, true};

@@ -17,11 +17,20 @@ std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -40,8 +49,8 @@ std::string tick_label(double value, double step) {
   return text;
 }
 
-std::string text_at(double x, double y, const std::string& text, const char* anchor,
-                    int size = 12, const std::string& extra = "") {
+std::string text_at(double x, double y, const std::string& text, const char* anchor, int size = 12,
+                    const std::string& extra = "") {
   std::string out = "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-size=\"";
   out += std::to_string(size);
   out += "\" text-anchor=\"";
@@ -102,15 +111,16 @@ std::string render_svg(const Plot& plot) {
                     "\" height=\"" + num(kHeight) + "\" font-family=\"sans-serif\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += text_at(kWidth / 2, 22, plot.title, "middle", 15);
-  const double step_x = xt.size() > 1 ? xt[1] - xt[0] : 1, step_y = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  const double step_x = xt.size() > 1 ? xt[1] - xt[0] : 1,
+               step_y = yt.size() > 1 ? yt[1] - yt[0] : 1;
   for (double t : xt) {
     svg += "<line x1=\"" + num(px(t)) + "\" y1=\"" + num(kTop) + "\" x2=\"" + num(px(t)) +
            "\" y2=\"" + num(kTop + plot_h) + "\" stroke=\"#e0e0e0\"/>\n";
     svg += text_at(px(t), kTop + plot_h + 18, tick_label(t, step_x), "middle", 11);
   }
   for (double t : yt) {
-    svg += "<line x1=\"" + num(kLeft) + "\" y1=\"" + num(py(t)) + "\" x2=\"" +
-           num(kLeft + plot_w) + "\" y2=\"" + num(py(t)) + "\" stroke=\"#e0e0e0\"/>\n";
+    svg += "<line x1=\"" + num(kLeft) + "\" y1=\"" + num(py(t)) + "\" x2=\"" + num(kLeft + plot_w) +
+           "\" y2=\"" + num(py(t)) + "\" stroke=\"#e0e0e0\"/>\n";
     svg += text_at(kLeft - 6, py(t) + 4, tick_label(t, step_y), "end", 11);
   }
   svg += "<rect x=\"" + num(kLeft) + "\" y=\"" + num(kTop) + "\" width=\"" + num(plot_w) +

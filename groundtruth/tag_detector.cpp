@@ -77,7 +77,8 @@ double rms_error(const Eigen::Isometry3d& T_camera_tag, double size_m,
   double sum = 0;
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector3d p = T_camera_tag * object[static_cast<std::size_t>(i)];
-    const Eigen::Vector2d q(camera.fx * p.x() / p.z() + camera.cx, camera.fy * p.y() / p.z() + camera.cy);
+    const Eigen::Vector2d q(camera.fx * p.x() / p.z() + camera.cx,
+                            camera.fy * p.y() / p.z() + camera.cy);
     sum += (q - ideal[static_cast<std::size_t>(i)]).squaredNorm();
   }
   return std::sqrt(sum / 4);
@@ -106,10 +107,12 @@ struct TagDetector::Impl {
   apriltag_detector_t* detector = nullptr;
 };
 
-TagDetector::TagDetector(const TagDetectorParams& params) : params_(params), impl_(std::make_unique<Impl>()) {
+TagDetector::TagDetector(const TagDetectorParams& params)
+    : params_(params), impl_(std::make_unique<Impl>()) {
   if (params.decimation < 1.0) throw TagError("tag detector: decimation must be >= 1");
   if (params.threads < 1) throw TagError("tag detector: threads must be >= 1");
-  if (params.max_hamming < 0 || params.max_hamming > 3) throw TagError("tag detector: max_hamming must be 0-3");
+  if (params.max_hamming < 0 || params.max_hamming > 3)
+    throw TagError("tag detector: max_hamming must be 0-3");
   impl_->functions = &family_functions(params.family);
   impl_->family = impl_->functions->create();
   impl_->detector = apriltag_detector_create();
@@ -140,9 +143,11 @@ std::vector<TagDetection> TagDetector::detect(const GrayView& image) const {
     d.family = params_.family;
     d.hamming = det->hamming;
     d.decision_margin = det->decision_margin;
-    for (std::size_t k = 0; k < 4; ++k) d.corners[k] = Eigen::Vector2d(det->p[k][0] - 0.5, det->p[k][1] - 0.5);
+    for (std::size_t k = 0; k < 4; ++k)
+      d.corners[k] = Eigen::Vector2d(det->p[k][0] - 0.5, det->p[k][1] - 0.5);
     d.center = Eigen::Vector2d(det->c[0] - 0.5, det->c[1] - 0.5);
-    if (params_.subpixel) refine_tag_corners(image, d.corners, det->family->width_at_border, params_.srgb);
+    if (params_.subpixel)
+      refine_tag_corners(image, d.corners, det->family->width_at_border, params_.srgb);
     out.push_back(d);
   }
   apriltag_detections_destroy(found);
@@ -180,7 +185,8 @@ Eigen::Vector2d project_point(const TagCamera& camera, const Eigen::Vector3d& p)
   return {image[0].x, image[0].y};
 }
 
-std::optional<TagPose> estimate_pose(const TagDetection& detection, double size_m, const TagCamera& camera) {
+std::optional<TagPose> estimate_pose(const TagDetection& detection, double size_m,
+                                     const TagCamera& camera) {
   if (!(size_m > 0)) throw TagError("tag pose: size must be > 0");
   const auto ideal = undistort_corners(detection.corners, camera);
 
@@ -188,7 +194,8 @@ std::optional<TagPose> estimate_pose(const TagDetection& detection, double size_
   // homography rebuilt from the undistorted corners: H maps the ideal corners (-1, 1), (1, 1),
   // (1, -1), (-1, -1) to p[0..3].
   std::vector<cv::Point2f> from{{-1, 1}, {1, 1}, {1, -1}, {-1, -1}}, to;
-  for (const auto& c : ideal) to.emplace_back(static_cast<float>(c.x() + 0.5), static_cast<float>(c.y() + 0.5));
+  for (const auto& c : ideal)
+    to.emplace_back(static_cast<float>(c.x() + 0.5), static_cast<float>(c.y() + 0.5));
   const cv::Mat H = cv::getPerspectiveTransform(from, to);
   apriltag_detection_t det{};
   det.id = detection.id;
@@ -199,7 +206,8 @@ std::optional<TagPose> estimate_pose(const TagDetection& detection, double size_
     det.p[k][0] = ideal[k].x() + 0.5;
     det.p[k][1] = ideal[k].y() + 0.5;
   }
-  apriltag_detection_info_t info{&det, size_m, camera.fx, camera.fy, camera.cx + 0.5, camera.cy + 0.5};
+  apriltag_detection_info_t info{&det,      size_m,          camera.fx,
+                                 camera.fy, camera.cx + 0.5, camera.cy + 0.5};
   apriltag_pose_t pose{nullptr, nullptr};
   estimate_tag_pose(&info, &pose);
   std::free(det.H);

@@ -33,11 +33,11 @@ class TagError : public std::runtime_error {
 
 struct TagDetectorParams {
   std::string family = "tag36h11";  // see tag_families()
-  double decimation = 2.0;          // quad_decimate: detect quads on an image this many times smaller
-  double blur = 0.0;                // quad_sigma: Gaussian blur sigma in px (negative sharpens)
+  double decimation = 2.0;  // quad_decimate: detect quads on an image this many times smaller
+  double blur = 0.0;        // quad_sigma: Gaussian blur sigma in px (negative sharpens)
   int threads = 1;
-  bool refine_edges = true;         // snap quad edges to the strongest gradient (full resolution)
-  int max_hamming = 1;              // bit errors corrected (0-2; more costs memory and false ids)
+  bool refine_edges = true;  // snap quad edges to the strongest gradient (full resolution)
+  int max_hamming = 1;       // bit errors corrected (0-2; more costs memory and false ids)
   // Re-measure the outer border edges to a fraction of a pixel and intersect them
   // (groundtruth/tag_subpixel.hpp); `srgb`: the image's 8-bit values are sRGB-encoded.
   bool subpixel = false;

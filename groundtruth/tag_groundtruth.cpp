@@ -14,19 +14,22 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 // Opening angle of the leaf against the closed reference: the angle its x axis (along the
 // bottom edge) has turned about the hinge, 0 closed, positive whichever way it swings.
-double hinge_angle_deg(const Eigen::Isometry3d& T_world_door, const Eigen::Isometry3d& T_world_closed) {
+double hinge_angle_deg(const Eigen::Isometry3d& T_world_door,
+                       const Eigen::Isometry3d& T_world_closed) {
   const Eigen::Vector3d x = T_world_closed.linear().transpose() * T_world_door.linear().col(0);
   return std::atan2(std::abs(x.z()), x.x()) * kRadToDeg;
 }
 
-std::array<Eigen::Vector3d, 4> world_corners(const DoorTagLayout& layout, const Eigen::Isometry3d& T_world_door) {
+std::array<Eigen::Vector3d, 4> world_corners(const DoorTagLayout& layout,
+                                             const Eigen::Isometry3d& T_world_door) {
   std::array<Eigen::Vector3d, 4> out;
   const auto door = layout.door_corners();
   for (std::size_t i = 0; i < 4; ++i) out[i] = T_world_door * door[i];
   return out;
 }
 
-double corner_distance(const std::array<Eigen::Vector3d, 4>& a, const std::array<Eigen::Vector3d, 4>& b) {
+double corner_distance(const std::array<Eigen::Vector3d, 4>& a,
+                       const std::array<Eigen::Vector3d, 4>& b) {
   double d = 0;
   for (std::size_t i = 0; i < 4; ++i) d = std::max(d, (a[i] - b[i]).norm());
   return d;
@@ -73,7 +76,8 @@ void static_door(TagGroundTruth& gt, double tolerance) {
   for (std::size_t i = 0; i < measured.size(); ++i) {
     const auto a = world_corners(gt.layout, measured[i]->T_world_door);
     std::size_t count = 0;
-    for (const auto* m : measured) count += corner_distance(a, world_corners(gt.layout, m->T_world_door)) <= tolerance;
+    for (const auto* m : measured)
+      count += corner_distance(a, world_corners(gt.layout, m->T_world_door)) <= tolerance;
     if (count > best_count) best = i, best_count = count;
   }
   if (best_count == 0) return;
@@ -103,7 +107,8 @@ void static_door(TagGroundTruth& gt, double tolerance) {
   door.frames = n;
   for (std::size_t k = 0; k < 4; ++k) {
     door.corners[k] = sum[k] / n;
-    door.opening_corners[k] = n_closed > 0 ? Eigen::Vector3d(closed[k] / n_closed) : door.corners[k];
+    door.opening_corners[k] =
+        n_closed > 0 ? Eigen::Vector3d(closed[k] / n_closed) : door.corners[k];
   }
   door.normal = normal.normalized();
   door.up = up.normalized();
@@ -112,7 +117,8 @@ void static_door(TagGroundTruth& gt, double tolerance) {
 
 }  // namespace
 
-TagGroundTruth measure_door_tags(const DoorTagLayout& layout, const std::filesystem::path& dataset_dir,
+TagGroundTruth measure_door_tags(const DoorTagLayout& layout,
+                                 const std::filesystem::path& dataset_dir,
                                  const TagGroundTruthOptions& options) {
   io::Dataset dataset;
   try {
@@ -128,7 +134,8 @@ TagGroundTruth measure_door_tags(const DoorTagLayout& layout, const std::filesys
   gt.scenario = dataset_dir.filename().string();
   if (std::ifstream in(dataset_dir / "groundtruth.json"); in) {  // keep the scenario name
     const auto j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_object() && j.contains("scenario") && j["scenario"].is_string()) gt.scenario = j["scenario"];
+    if (j.is_object() && j.contains("scenario") && j["scenario"].is_string())
+      gt.scenario = j["scenario"];
   }
   const io::SensorInfo* sensor = dataset.find_sensor(layout.sensor);
   if (sensor == nullptr || !sensor->intrinsics)
@@ -154,9 +161,11 @@ TagGroundTruth measure_door_tags(const DoorTagLayout& layout, const std::filesys
     const std::string& file = frame.file(layout.sensor);
     if (!file.empty()) {
       const cv::Mat gray = cv::imread((dataset_dir / file).string(), cv::IMREAD_GRAYSCALE);
-      if (gray.empty()) throw TagError((dataset_dir / file).string() + ": cannot read the image (frames.csv line " +
-                                       std::to_string(frame.csv_line) + ")");
-      const auto found = detector.detect({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)});
+      if (gray.empty())
+        throw TagError((dataset_dir / file).string() + ": cannot read the image (frames.csv line " +
+                       std::to_string(frame.csv_line) + ")");
+      const auto found =
+          detector.detect({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)});
       const LayoutMatches matches = match_layout(layout, found, gt.camera);
       for (const auto& c : matches.leaf) m.leaf_tags.push_back(c.id);
       for (const auto& c : matches.frame) m.frame_tags.push_back(c.id);
@@ -167,7 +176,8 @@ TagGroundTruth measure_door_tags(const DoorTagLayout& layout, const std::filesys
         m.rms_px = leaf->rms_px;
         m.max_px = leaf->max_px;
       }
-      if (const auto closed = fit_rigid_tags(matches.frame, ideal)) m.T_world_closed = m.T_world_camera * closed->T_camera_object;
+      if (const auto closed = fit_rigid_tags(matches.frame, ideal))
+        m.T_world_closed = m.T_world_camera * closed->T_camera_object;
     }
     if (m.measured) {
       if (!first_door) first_door = m.T_world_door;

@@ -23,20 +23,20 @@ namespace lintel::groundtruth {
 struct DoorFrameMeasurement {
   std::int64_t frame = 0;
   double t = 0;
-  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();   // odometry (identity without)
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();  // odometry (identity without)
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
-  std::vector<int> leaf_tags, frame_tags;                            // ids seen
-  bool measured = false;                                             // leaf pose found
+  std::vector<int> leaf_tags, frame_tags;  // ids seen
+  bool measured = false;                   // leaf pose found
   Eigen::Isometry3d T_camera_door = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_world_door = Eigen::Isometry3d::Identity();
-  std::optional<Eigen::Isometry3d> T_world_closed;                   // from frame tags
+  std::optional<Eigen::Isometry3d> T_world_closed;  // from frame tags
   double rms_px = 0, max_px = 0;
   std::optional<double> hinge_angle_deg;
   // Smoothed over the window (valid when measured).
   std::array<Eigen::Vector3d, 4> smoothed_corners;  // world, groundtruth.json order
   Eigen::Vector3d smoothed_normal = Eigen::Vector3d::UnitZ();
   std::optional<double> smoothed_hinge_angle_deg;
-  int smoothed_from = 0;                             // measurements averaged
+  int smoothed_from = 0;  // measurements averaged
 };
 
 struct StaticDoor {
@@ -45,18 +45,18 @@ struct StaticDoor {
   std::array<Eigen::Vector3d, 4> opening_corners;  // closed leaf (frame tags) or = corners
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(), up = Eigen::Vector3d::UnitY();
   double opening_angle_deg = 0;
-  int frames = 0;                                  // measurements it averages
+  int frames = 0;  // measurements it averages
 };
 
 struct TagGroundTruth {
   DoorTagLayout layout;
   std::filesystem::path dataset;
-  std::string scenario;             // the dataset's groundtruth.json scenario, or its folder name
+  std::string scenario;  // the dataset's groundtruth.json scenario, or its folder name
   bool has_odometry = false;
   Eigen::Isometry3d T_base_sensor = Eigen::Isometry3d::Identity();
   TagCamera camera;
   int image_width = 0, image_height = 0;
-  std::string hinge_reference;      // frame_tags | first_frame
+  std::string hinge_reference;               // frame_tags | first_frame
   std::vector<DoorFrameMeasurement> frames;  // every dataset frame, in order
   StaticDoor door;
 };
@@ -76,6 +76,7 @@ nlohmann::json groundtruth_json(const TagGroundTruth& truth);
 // Writes `json` to `out` atomically (temporary file + rename). An existing file that lintel
 // groundtruth did not write (e.g. the simulator's) is replaced only with `force`, and is then
 // kept as `<out>.bak` (or .bak.N). Returns the backup path, empty when none. Throws TagError.
-std::filesystem::path write_groundtruth_file(const nlohmann::json& json, const std::filesystem::path& out, bool force);
+std::filesystem::path write_groundtruth_file(const nlohmann::json& json,
+                                             const std::filesystem::path& out, bool force);
 
 }  // namespace lintel::groundtruth

@@ -12,7 +12,9 @@ namespace {
 
 constexpr const char* kGenerator = "lintel groundtruth";
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 nlohmann::json corners_json(const std::array<Eigen::Vector3d, 4>& c) {
   nlohmann::json a = nlohmann::json::array();
@@ -27,20 +29,27 @@ nlohmann::json pose_json(const Eigen::Isometry3d& T) {
   return {{"xyz", vec(T.translation())}, {"quat_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
 }
 
-std::string state_of(double angle_deg) { return angle_deg < 2 ? "closed" : angle_deg <= 45 ? "ajar" : "open"; }
+std::string state_of(double angle_deg) {
+  return angle_deg < 2 ? "closed" : angle_deg <= 45 ? "ajar" : "open";
+}
 
-Eigen::Vector3d centre(const std::array<Eigen::Vector3d, 4>& c) { return 0.25 * (c[0] + c[1] + c[2] + c[3]); }
+Eigen::Vector3d centre(const std::array<Eigen::Vector3d, 4>& c) {
+  return 0.25 * (c[0] + c[1] + c[2] + c[3]);
+}
 
 // Fraction of a 16 x 24 grid on the leaf that projects into the image in front of the camera
 // (no occlusion test: nothing but the tags is known about the scene).
-double in_view(const TagGroundTruth& gt, const std::array<Eigen::Vector3d, 4>& c, const Eigen::Isometry3d& T_world_camera) {
+double in_view(const TagGroundTruth& gt, const std::array<Eigen::Vector3d, 4>& c,
+               const Eigen::Isometry3d& T_world_camera) {
   const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
   int inside = 0;
   for (int i = 0; i < 16; ++i)
     for (int j = 0; j < 24; ++j) {
-      const Eigen::Vector3d p = T_camera_world * (c[0] + (i + 0.5) / 16 * (c[1] - c[0]) + (j + 0.5) / 24 * (c[3] - c[0]));
+      const Eigen::Vector3d p =
+          T_camera_world * (c[0] + (i + 0.5) / 16 * (c[1] - c[0]) + (j + 0.5) / 24 * (c[3] - c[0]));
       if (p.z() <= 0.05) continue;
-      const double u = gt.camera.fx * p.x() / p.z() + gt.camera.cx, v = gt.camera.fy * p.y() / p.z() + gt.camera.cy;
+      const double u = gt.camera.fx * p.x() / p.z() + gt.camera.cx,
+                   v = gt.camera.fy * p.y() / p.z() + gt.camera.cy;
       inside += u >= -0.5 && v >= -0.5 && u < gt.image_width - 0.5 && v < gt.image_height - 0.5;
     }
   return inside / (16.0 * 24.0);
@@ -67,8 +76,11 @@ nlohmann::json door_json(const TagGroundTruth& gt) {
 nlohmann::json measurement_json(const TagGroundTruth& gt, const DoorFrameMeasurement& m) {
   std::array<Eigen::Vector3d, 4> world, camera;
   const auto door = gt.layout.door_corners();
-  for (std::size_t i = 0; i < 4; ++i) world[i] = m.T_world_door * door[i], camera[i] = m.T_camera_door * door[i];
-  const auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  for (std::size_t i = 0; i < 4; ++i)
+    world[i] = m.T_world_door * door[i], camera[i] = m.T_camera_door * door[i];
+  const auto opt = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
   return {{"corners", corners_json(world)},
           {"corners_camera", corners_json(camera)},
           {"center", vec(centre(world))},
@@ -98,7 +110,8 @@ nlohmann::json groundtruth_json(const TagGroundTruth& gt) {
   root["doorways"] = nlohmann::json::array();
   nlohmann::json frames = nlohmann::json::array(), tag_frames = nlohmann::json::array();
   for (const auto& m : gt.frames) {
-    nlohmann::json f = {{"frame", m.frame}, {"t", m.t}, {"T_world_base", pose_json(m.T_world_base)}};
+    nlohmann::json f = {
+        {"frame", m.frame}, {"t", m.t}, {"T_world_base", pose_json(m.T_world_base)}};
     f["sensors"][gt.layout.sensor]["T_world_sensor"] = pose_json(m.T_world_camera);
     f["visible"] = nlohmann::json::object();
     if (gt.door.found) {
@@ -106,11 +119,12 @@ nlohmann::json groundtruth_json(const TagGroundTruth& gt) {
       f["visible"][gt.layout.door_id] = in_view(gt, leaf, m.T_world_camera);
     }
     frames.push_back(f);
-    tag_frames.push_back({{"frame", m.frame},
-                          {"t", m.t},
-                          {"leaf_tags", m.leaf_tags},
-                          {"frame_tags", m.frame_tags},
-                          {"door", m.measured ? measurement_json(gt, m) : nlohmann::json(nullptr)}});
+    tag_frames.push_back(
+        {{"frame", m.frame},
+         {"t", m.t},
+         {"leaf_tags", m.leaf_tags},
+         {"frame_tags", m.frame_tags},
+         {"door", m.measured ? measurement_json(gt, m) : nlohmann::json(nullptr)}});
   }
   root["frames"] = frames;
   const auto& p = gt.layout.detector;
@@ -124,14 +138,19 @@ nlohmann::json groundtruth_json(const TagGroundTruth& gt) {
                       {"smoothing_window", gt.layout.smoothing_window},
                       {"static_frames", gt.door.frames},
                       {"detector",
-                       {{"decimation", p.decimation}, {"blur", p.blur}, {"threads", p.threads},
-                        {"refine_edges", p.refine_edges}, {"max_hamming", p.max_hamming},
-                        {"subpixel", p.subpixel}, {"srgb", p.srgb}}},
+                       {{"decimation", p.decimation},
+                        {"blur", p.blur},
+                        {"threads", p.threads},
+                        {"refine_edges", p.refine_edges},
+                        {"max_hamming", p.max_hamming},
+                        {"subpixel", p.subpixel},
+                        {"srgb", p.srgb}}},
                       {"frames", tag_frames}};
   return root;
 }
 
-std::filesystem::path write_groundtruth_file(const nlohmann::json& json, const std::filesystem::path& out, bool force) {
+std::filesystem::path write_groundtruth_file(const nlohmann::json& json,
+                                             const std::filesystem::path& out, bool force) {
   namespace fs = std::filesystem;
   fs::path backup;
   if (fs::exists(out)) {
@@ -142,11 +161,15 @@ std::filesystem::path write_groundtruth_file(const nlohmann::json& json, const s
              old["tag_door"].value("generator", "") == kGenerator;
     }
     if (!ours && !force)
-      throw TagError(out.string() + " exists and was not written by lintel groundtruth (a simulator's ground truth?); "
-                     "give --out FILE to write elsewhere, or --force to replace it (the old file is kept as .bak)");
+      throw TagError(
+          out.string() +
+          " exists and was not written by lintel groundtruth (a simulator's ground truth?); "
+          "give --out FILE to write elsewhere, or --force to replace it (the old file is kept as "
+          ".bak)");
     if (!ours) {
       backup = fs::path(out.string() + ".bak");
-      for (int n = 1; fs::exists(backup); ++n) backup = fs::path(out.string() + ".bak." + std::to_string(n));
+      for (int n = 1; fs::exists(backup); ++n)
+        backup = fs::path(out.string() + ".bak." + std::to_string(n));
     }
   }
   std::error_code ec;

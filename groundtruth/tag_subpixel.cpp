@@ -27,8 +27,9 @@ std::optional<double> sample(const GrayView& image, const Linearize& lin, double
   if (x0 < 0 || y0 < 0 || x0 + 1 >= image.width || y0 + 1 >= image.height) return std::nullopt;
   const double fx = x - x0, fy = y - y0;
   auto at = [&](int xx, int yy) {
-    return lin.table[image.data[static_cast<std::size_t>(yy) * static_cast<std::size_t>(image.stride) +
-                                static_cast<std::size_t>(xx)]];
+    return lin
+        .table[image.data[static_cast<std::size_t>(yy) * static_cast<std::size_t>(image.stride) +
+                          static_cast<std::size_t>(xx)]];
   };
   return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
          fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
@@ -40,8 +41,9 @@ struct Line {
 
 // Points of one outer edge from `a` to `b`; `outward` points from the black border to the white
 // surround. `reach` px are read on each side.
-std::optional<Line> measure_edge(const GrayView& image, const Linearize& lin, const Eigen::Vector2d& a,
-                                 const Eigen::Vector2d& b, const Eigen::Vector2d& outward, double reach) {
+std::optional<Line> measure_edge(const GrayView& image, const Linearize& lin,
+                                 const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                 const Eigen::Vector2d& outward, double reach) {
   const double length = (b - a).norm();
   const int samples = static_cast<int>(std::floor(0.8 * length));
   if (samples < 6) return std::nullopt;
@@ -55,8 +57,10 @@ std::optional<Line> measure_edge(const GrayView& image, const Linearize& lin, co
     for (int s = -steps; s <= steps && inside_image; ++s) {
       const Eigen::Vector2d p = on_edge + outward * (s * kStep);
       const std::optional<double> v = sample(image, lin, p.x(), p.y());
-      if (!v) inside_image = false;
-      else profile[static_cast<std::size_t>(s + steps)] = *v;
+      if (!v)
+        inside_image = false;
+      else
+        profile[static_cast<std::size_t>(s + steps)] = *v;
     }
     if (!inside_image) continue;
     // Plateaus: the inner and outer thirds of the profile.
@@ -111,8 +115,8 @@ std::optional<Eigen::Vector2d> intersect(const Line& l1, const Line& l2) {
 
 }  // namespace
 
-bool refine_tag_corners(const GrayView& image, std::array<Eigen::Vector2d, 4>& corners, int border_cells,
-                        bool srgb) {
+bool refine_tag_corners(const GrayView& image, std::array<Eigen::Vector2d, 4>& corners,
+                        int border_cells, bool srgb) {
   static const Linearize kSrgb(true), kLinear(false);
   const Linearize& lin = srgb ? kSrgb : kLinear;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();

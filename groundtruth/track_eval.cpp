@@ -26,7 +26,8 @@ std::string door_list(const GroundTruth& truth) {
 }
 
 // The ground-truth door whose leaf centre is nearest `p` (first in file order on ties).
-const TruthDoor* nearest_door(const GroundTruth& truth, const Eigen::Vector3d& p, double& distance) {
+const TruthDoor* nearest_door(const GroundTruth& truth, const Eigen::Vector3d& p,
+                              double& distance) {
   const TruthDoor* best = nullptr;
   distance = std::numeric_limits<double>::infinity();
   for (const TruthDoor& d : truth.doors) {
@@ -195,38 +196,43 @@ TrackResult evaluate_tracking(const GroundTruth& truth, const std::vector<EvalFr
   }
   for (const auto& [problem, where] : problems)
     warnings.push_back(results_file + ":" + std::to_string(where.first) + ": " + problem +
-                       (where.second > 1 ? " (and " + std::to_string(where.second - 1) +
-                                               " more lines)"
-                                         : std::string()));
+                       (where.second > 1
+                            ? " (and " + std::to_string(where.second - 1) + " more lines)"
+                            : std::string()));
   if (handles_without_truth > 0)
     warnings.push_back("tracking: " + std::to_string(handles_without_truth) +
-                       " frames predict a handle but target door '" + target.id +
-                       "' has none in " + truth.file.string() + "; handle errors are not scored");
+                       " frames predict a handle but target door '" + target.id + "' has none in " +
+                       truth.file.string() + "; handle errors are not scored");
   if (extra_doors > 0)
     warnings.push_back("tracking: " + std::to_string(extra_doors) +
                        " predicted doors after doors[0] are ignored (doors[0] is the target)");
   if (result.with_target == 0)
     warnings.push_back("tracking: no results line predicts a door; nothing to score");
   else if (result.with_track == 0)
-    warnings.push_back("tracking: the results have no `track` extension; statuses and IoU are "
-                       "not reported (doors[0] is taken as the target)");
+    warnings.push_back(
+        "tracking: the results have no `track` extension; statuses and IoU are "
+        "not reported (doors[0] is taken as the target)");
   return result;
 }
 
 nlohmann::json tracking_json(const TrackResult& r) {
-  nlohmann::json j{{"target", r.target},          {"target_reason", r.target_reason},
-                   {"scenario", r.scenario},      {"frames", r.frames.size()},
+  nlohmann::json j{{"target", r.target},
+                   {"target_reason", r.target_reason},
+                   {"scenario", r.scenario},
+                   {"frames", r.frames.size()},
                    {"frames_with_target", r.with_target},
                    {"frames_with_track", r.with_track},
                    {"frames_updated", r.updated()},
-                   {"target_switches", r.switches}, {"strategy", r.strategy},
+                   {"target_switches", r.switches},
+                   {"strategy", r.strategy},
                    {"last_frames", r.last_frames}};
   if (!r.label.empty()) j["label"] = r.label;
   j["statuses"] = r.statuses;
   int iou_frames = 0;
   j["mean_iou"] = number_or_null(r.mean_iou(iou_frames));
   j["iou_frames"] = iou_frames;
-  j["targets"] = {{"handle_per_axis_m", kTrackHandleTargetM}, {"width_height_m", kTrackSizeTargetM}};
+  j["targets"] = {{"handle_per_axis_m", kTrackHandleTargetM},
+                  {"width_height_m", kTrackSizeTargetM}};
   nlohmann::json summary = nlohmann::json::object(), final = nlohmann::json::object();
   const TrackFrame* last = r.last_target();
   const TrackFrame* last_handle = r.last_handle();
@@ -235,15 +241,18 @@ nlohmann::json tracking_json(const TrackResult& r) {
     for (const TrackFrame& f : r.frames)
       if (f.has_target && (!m.handle || f.has_handle)) values.push_back(std::abs(m.value(f)));
     const Summary s = summarize(values);
-    summary[m.key] = {{"frames", s.count}, {"mean", number_or_null(s.mean)},
-                      {"median", number_or_null(s.median)}, {"max", number_or_null(s.max)}};
+    summary[m.key] = {{"frames", s.count},
+                      {"mean", number_or_null(s.mean)},
+                      {"median", number_or_null(s.median)},
+                      {"max", number_or_null(s.max)}};
     const TrackFrame* from = m.handle ? last_handle : last;
     final[m.key] = from ? number_or_null(m.value(*from)) : nlohmann::json(nullptr);
   }
   j["summary_abs"] = summary;
   j["final"] = final;
   j["final_frame"] = last ? nlohmann::json(last->frame) : nlohmann::json(nullptr);
-  j["final_handle_frame"] = last_handle ? nlohmann::json(last_handle->frame) : nlohmann::json(nullptr);
+  j["final_handle_frame"] =
+      last_handle ? nlohmann::json(last_handle->frame) : nlohmann::json(nullptr);
   int recent = 0;
   const Eigen::Vector3d h = r.recent_handle_abs(recent);
   j["handle_recent_abs"] = {{"frames", recent},
@@ -256,12 +265,14 @@ nlohmann::json tracking_json(const TrackResult& r) {
     if (f.has_target) {
       row["status"] = f.status.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.status);
       row["iou"] = f.iou ? nlohmann::json(*f.iou) : nlohmann::json(nullptr);
-      row["measurements"] = f.measurements ? nlohmann::json(*f.measurements) : nlohmann::json(nullptr);
+      row["measurements"] =
+          f.measurements ? nlohmann::json(*f.measurements) : nlohmann::json(nullptr);
       row["nearest"] = f.nearest;
       row["nearest_distance_m"] = f.nearest_distance_m;
       row["switch"] = f.switched;
       for (const TrackMetric& m : track_metrics())
-        row[m.key] = !m.handle || f.has_handle ? number_or_null(m.value(f)) : nlohmann::json(nullptr);
+        row[m.key] =
+            !m.handle || f.has_handle ? number_or_null(m.value(f)) : nlohmann::json(nullptr);
     }
     per_frame.push_back(row);
   }
@@ -284,8 +295,8 @@ nlohmann::json tracking_comparison_json(const std::vector<TrackResult>& runs) {
                        {"final", full["final"]},
                        {"handle_recent_abs", full["handle_recent_abs"]}};
     const TrackFrame* last = r.last_target();
-    row["measurements"] = last && last->measurements ? nlohmann::json(*last->measurements)
-                                                     : nlohmann::json(nullptr);
+    row["measurements"] =
+        last && last->measurements ? nlohmann::json(*last->measurements) : nlohmann::json(nullptr);
     rows.push_back(row);
   }
   return rows;

@@ -25,7 +25,9 @@ std::string target_text(double target) {
 }
 
 // Digits by unit: millimetres for metres, tenths for degrees.
-int digits(const TrackMetric& m) { return std::string(m.key).find("_deg") != std::string::npos ? 1 : 3; }
+int digits(const TrackMetric& m) {
+  return std::string(m.key).find("_deg") != std::string::npos ? 1 : 3;
+}
 
 // The k-th frames with a target shown in the convergence table: 1, 5, 10, 20, 50, 100, 200,
 // 500, ... and the last.
@@ -47,8 +49,7 @@ std::string heading(const TrackResult& r) {
 std::string file_label(const std::string& label) {
   if (label.empty()) return "";
   std::string out = "_";
-  for (char c : label)
-    out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+  for (char c : label) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
   return out;
 }
 
@@ -102,12 +103,14 @@ std::string tracking_markdown(const TrackResult& r) {
 
   const TrackFrame* last = r.last_target();
   const TrackFrame* last_handle = r.last_handle();
-  out += "### Errors over frames\n\nAbsolute errors over the frames with a target (handle: frames "
-         "with a handle estimate); final = signed error (estimate − truth) of the last frame (" +
-         std::to_string(last->frame) + "); handle axes in the ground-truth door frame (lateral "
-         "along the width, vertical, along the normal).\n\n";
-  MarkdownTable errors({"error", "frames", "mean", "median", "max", "final", "target",
-                        "final meets target"});
+  out +=
+      "### Errors over frames\n\nAbsolute errors over the frames with a target (handle: frames "
+      "with a handle estimate); final = signed error (estimate − truth) of the last frame (" +
+      std::to_string(last->frame) +
+      "); handle axes in the ground-truth door frame (lateral "
+      "along the width, vertical, along the normal).\n\n";
+  MarkdownTable errors(
+      {"error", "frames", "mean", "median", "max", "final", "target", "final meets target"});
   for (const TrackMetric& m : track_metrics()) {
     std::vector<double> values;
     for (const TrackFrame& f : r.frames)
@@ -129,14 +132,15 @@ std::string tracking_markdown(const TrackResult& r) {
                                : "The target door has no handle in the ground truth.\n\n";
   } else {
     out += "Final = last frame with a handle estimate (" + std::to_string(last_handle->frame) +
-           "); mean |error| over the last " + std::to_string(recent) + " such frames (--last-frames " +
-           std::to_string(r.last_frames) + ").\n\n";
+           "); mean |error| over the last " + std::to_string(recent) +
+           " such frames (--last-frames " + std::to_string(r.last_frames) + ").\n\n";
     MarkdownTable handle({"axis", "final (m)", "mean |error| last frames (m)", "target (m)",
                           "final meets target", "mean meets target"});
     const char* axes[] = {"lateral", "vertical", "normal"};
     for (int i = 0; i < 3; ++i)
       handle.row({axes[i], fixed(last_handle->handle_error[i], 3), fixed(h[i], 3),
-                  target_text(kTrackHandleTargetM), meets(last_handle->handle_error[i], kTrackHandleTargetM),
+                  target_text(kTrackHandleTargetM),
+                  meets(last_handle->handle_error[i], kTrackHandleTargetM),
                   meets(h[i], kTrackHandleTargetM)});
     out += handle.str() + "\n";
   }
@@ -172,9 +176,9 @@ void add_tracking_plots(const TrackResult& r, std::vector<NamedPlot>& plots) {
   for (const TrackFrame& f : r.frames) {
     if (!f.has_target) continue;
     const double x = static_cast<double>(f.frame);
-    for (auto [s, v] : {std::pair{&width, std::abs(f.width_error)},
-                        std::pair{&height, std::abs(f.height_error)},
-                        std::pair{&centre, f.center_error}}) {
+    for (auto [s, v] :
+         {std::pair{&width, std::abs(f.width_error)}, std::pair{&height, std::abs(f.height_error)},
+          std::pair{&centre, f.center_error}}) {
       s->x.push_back(x);
       s->y.push_back(v);
     }
@@ -193,22 +197,24 @@ void add_tracking_plots(const TrackResult& r, std::vector<NamedPlot>& plots) {
     if (!s->x.empty()) handle.series.push_back(*s);
   plots.push_back({"tracking_errors_vs_frame" + suffix + ".svg", errors.title, render_svg(errors)});
   if (!handle.series.empty())
-    plots.push_back({"tracking_handle_vs_frame" + suffix + ".svg", handle.title, render_svg(handle)});
+    plots.push_back(
+        {"tracking_handle_vs_frame" + suffix + ".svg", handle.title, render_svg(handle)});
 }
 
 std::string tracking_comparison_markdown(const std::vector<TrackResult>& runs) {
   std::string out = "## Re-projection strategies (Kalman thesis, section 3.7.2, Fig. 3.24)\n\n";
-  out += "One row per results file. Mean IoU of the selected box with the re-projected "
-         "validation box over the frames whose `track.iou` is not null (the thesis plots 0 for "
-         "the dummy strategy, which has no validation box); frames updated = status init or "
-         "updated; final = signed error of the last frame with a target (handle: with a handle "
-         "estimate).\n\n";
+  out +=
+      "One row per results file. Mean IoU of the selected box with the re-projected "
+      "validation box over the frames whose `track.iou` is not null (the thesis plots 0 for "
+      "the dummy strategy, which has no validation box); frames updated = status init or "
+      "updated; final = signed error of the last frame with a target (handle: with a handle "
+      "estimate).\n\n";
   MarkdownTable table({"run", "strategy", "target", "frames with target", "frames updated",
                        "measurements", "mean IoU", "switches", "width (m)", "height (m)",
                        "centre (m)", "normal (deg)", "handle lateral (m)", "handle vertical (m)",
                        "handle normal (m)"});
-  MarkdownTable recent({"run", "frames", "handle lateral (m)", "handle vertical (m)",
-                        "handle normal (m)"});
+  MarkdownTable recent(
+      {"run", "frames", "handle lateral (m)", "handle vertical (m)", "handle normal (m)"});
   for (const TrackResult& r : runs) {
     const TrackFrame* last = r.last_target();
     const TrackFrame* last_handle = r.last_handle();
@@ -221,13 +227,20 @@ std::string tracking_comparison_markdown(const std::vector<TrackResult>& runs) {
                std::to_string(r.with_target), std::to_string(r.updated()),
                last && last->measurements ? std::to_string(*last->measurements) : "–",
                fixed(iou, 3), std::to_string(r.switches),
-               final_of(last, [](const TrackFrame& f) { return f.width_error; }, 3),
-               final_of(last, [](const TrackFrame& f) { return f.height_error; }, 3),
-               final_of(last, [](const TrackFrame& f) { return f.center_error; }, 3),
-               final_of(last, [](const TrackFrame& f) { return f.normal_error_deg; }, 1),
-               final_of(last_handle, [](const TrackFrame& f) { return f.handle_error.x(); }, 3),
-               final_of(last_handle, [](const TrackFrame& f) { return f.handle_error.y(); }, 3),
-               final_of(last_handle, [](const TrackFrame& f) { return f.handle_error.z(); }, 3)});
+               final_of(
+                   last, [](const TrackFrame& f) { return f.width_error; }, 3),
+               final_of(
+                   last, [](const TrackFrame& f) { return f.height_error; }, 3),
+               final_of(
+                   last, [](const TrackFrame& f) { return f.center_error; }, 3),
+               final_of(
+                   last, [](const TrackFrame& f) { return f.normal_error_deg; }, 1),
+               final_of(
+                   last_handle, [](const TrackFrame& f) { return f.handle_error.x(); }, 3),
+               final_of(
+                   last_handle, [](const TrackFrame& f) { return f.handle_error.y(); }, 3),
+               final_of(
+                   last_handle, [](const TrackFrame& f) { return f.handle_error.z(); }, 3)});
     int n = 0;
     const Eigen::Vector3d h = r.recent_handle_abs(n);
     recent.row({r.label, std::to_string(n), fixed(h.x(), 3), fixed(h.y(), 3), fixed(h.z(), 3)});

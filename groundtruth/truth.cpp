@@ -144,7 +144,8 @@ GroundTruth read_groundtruth(const fs::path& file) {
 
   GroundTruth gt;
   gt.file = file;
-  if (const auto* scenario = f.optional(root, "scenario")) gt.scenario = f.text(*scenario, "scenario");
+  if (const auto* scenario = f.optional(root, "scenario"))
+    gt.scenario = f.text(*scenario, "scenario");
   std::set<std::string> ids;
   auto unique_id = [&](const std::string& id, const std::string& path) {
     if (!ids.insert(id).second) f.fail(path + ".id", "'" + id + "' is used twice");

@@ -43,7 +43,7 @@ struct TruthFrame {
   double t = 0;
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
   std::map<std::string, Eigen::Isometry3d> T_world_sensor;
-  std::map<std::string, double> visible;  // id -> fraction in view; absent = 0
+  std::map<std::string, double> visible;   // id -> fraction in view; absent = 0
   std::map<std::string, int> handle_hits;  // door id -> sensor returns on its handle (laser)
 
   double visibility(const std::string& id) const;

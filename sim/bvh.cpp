@@ -76,8 +76,9 @@ void Bvh::build_node(int index, std::vector<int>& items, int begin, int end,
       }
     }
   }
-  std::sort(items.begin() + begin, items.begin() + end,
-            [&](int x, int y) { return centroids[at(x)][best_axis] < centroids[at(y)][best_axis]; });
+  std::sort(items.begin() + begin, items.begin() + end, [&](int x, int y) {
+    return centroids[at(x)][best_axis] < centroids[at(y)][best_axis];
+  });
   const int middle = begin + best_split;
   const int left = static_cast<int>(nodes_.size());
   nodes_.emplace_back();

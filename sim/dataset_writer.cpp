@@ -53,7 +53,8 @@ std::uint16_t depth_to_mm(float z) {
   return static_cast<std::uint16_t>(std::clamp(mm, 0L, 65535L));
 }
 
-void write_depth_cloud(const std::filesystem::path& file, const DepthImage& depth, const Pinhole& k) {
+void write_depth_cloud(const std::filesystem::path& file, const DepthImage& depth,
+                       const Pinhole& k) {
   pcl::PointCloud<pcl::PointXYZ> cloud(static_cast<std::uint32_t>(depth.width),
                                        static_cast<std::uint32_t>(depth.height));
   cloud.is_dense = false;
@@ -112,14 +113,16 @@ void write_color_png(const std::filesystem::path& file, const ColorImage& rgb) {
   for (int v = 0; v < rgb.height; ++v) {
     for (int u = 0; u < rgb.width; ++u) {
       const std::size_t i = (static_cast<std::size_t>(v) * static_cast<std::size_t>(rgb.width) +
-                             static_cast<std::size_t>(u)) * 3;
+                             static_cast<std::size_t>(u)) *
+                            3;
       image.at<cv::Vec3b>(v, u) = cv::Vec3b(rgb.rgb[i + 2], rgb.rgb[i + 1], rgb.rgb[i]);  // BGR
     }
   }
   check_written(cv::imwrite(file.string(), image), file);
 }
 
-void write_depth_preview_png(const std::filesystem::path& file, const DepthImage& depth, double max_m) {
+void write_depth_preview_png(const std::filesystem::path& file, const DepthImage& depth,
+                             double max_m) {
   cv::Mat gray(depth.height, depth.width, CV_8UC1);
   cv::Mat missing(depth.height, depth.width, CV_8UC1);
   for (int v = 0; v < depth.height; ++v) {
@@ -138,17 +141,21 @@ void write_depth_preview_png(const std::filesystem::path& file, const DepthImage
 }
 
 std::string sensor_yaml(const std::string& description, const std::vector<SensorEntry>& sensors) {
-  std::string text = "format: lintel-dataset\nversion: 1\ndescription: " + quoted(description) + "\nsensors:\n";
+  std::string text =
+      "format: lintel-dataset\nversion: 1\ndescription: " + quoted(description) + "\nsensors:\n";
   for (const SensorEntry& s : sensors) {
     text += "  " + s.name + ":\n";
     text += "    frame: " + s.frame + "\n";
-    text += "    T_base_sensor: {xyz: " + list(s.mount.xyz) + ", rpy_deg: " + list(s.mount.rpy_deg) + "}\n";
+    text += "    T_base_sensor: {xyz: " + list(s.mount.xyz) +
+            ", rpy_deg: " + list(s.mount.rpy_deg) + "}\n";
     if (s.camera != nullptr) {
       const Pinhole& k = *s.camera;
-      text += "    intrinsics: {fx: " + number(k.fx) + ", fy: " + number(k.fy) + ", cx: " + number(k.cx) +
-              ", cy: " + number(k.cy) + ", width: " + std::to_string(k.width) +
-              ", height: " + std::to_string(k.height) + "}\n";
-      if (!k.distortion.empty() && s.name != "cloud") text += "    distortion: " + list(k.distortion) + "\n";
+      text += "    intrinsics: {fx: " + number(k.fx) + ", fy: " + number(k.fy) +
+              ", cx: " + number(k.cx) + ", cy: " + number(k.cy) +
+              ", width: " + std::to_string(k.width) + ", height: " + std::to_string(k.height) +
+              "}\n";
+      if (!k.distortion.empty() && s.name != "cloud")
+        text += "    distortion: " + list(k.distortion) + "\n";
     }
     if (s.depth_scale) text += "    depth_scale: 0.001\n";
     if (s.baseline_m > 0) text += "    baseline_m: " + number(s.baseline_m) + "\n";

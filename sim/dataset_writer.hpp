@@ -16,13 +16,15 @@ namespace lintel::sim {
 std::uint16_t depth_to_mm(float z);
 
 // Organised XYZ cloud (width x height, NaN without return) in the optical frame.
-void write_depth_cloud(const std::filesystem::path& file, const DepthImage& depth, const Pinhole& camera);
+void write_depth_cloud(const std::filesystem::path& file, const DepthImage& depth,
+                       const Pinhole& camera);
 void write_laser_cloud(const std::filesystem::path& file, const std::vector<LaserPoint>& points);
 void write_depth_png(const std::filesystem::path& file, const DepthImage& depth);
 void write_color_png(const std::filesystem::path& file, const ColorImage& image);
 // A colour-mapped depth picture (for documentation): turbo colour map from 0 (blue) to max_m
 // (red), black where there is no return.
-void write_depth_preview_png(const std::filesystem::path& file, const DepthImage& depth, double max_m);
+void write_depth_preview_png(const std::filesystem::path& file, const DepthImage& depth,
+                             double max_m);
 
 // One sensor entry of sensor.yaml.
 struct SensorEntry {

@@ -9,7 +9,9 @@ namespace {
 
 using Eigen::Vector3d;
 
-bool accept(double t, const Hit& hit) { return t > kRayEpsilon && t < hit.t; }
+bool accept(double t, const Hit& hit) {
+  return t > kRayEpsilon && t < hit.t;
+}
 
 bool intersect_box(const Primitive& p, const Vector3d& o, const Vector3d& d, Hit& hit) {
   double t_near = -std::numeric_limits<double>::infinity();
@@ -111,10 +113,14 @@ bool intersect(const Primitive& p, const Ray& ray, Hit& hit) {
   const Vector3d o = p.axes.transpose() * (ray.origin - p.center);
   const Vector3d d = p.axes.transpose() * ray.dir;
   switch (p.shape) {
-    case Shape::Box: return intersect_box(p, o, d, hit);
-    case Shape::Cylinder: return intersect_cylinder(p, o, d, hit);
-    case Shape::Sphere: return intersect_sphere(p, o, d, hit);
-    case Shape::Plane: return intersect_plane(p, o, d, hit);
+    case Shape::Box:
+      return intersect_box(p, o, d, hit);
+    case Shape::Cylinder:
+      return intersect_cylinder(p, o, d, hit);
+    case Shape::Sphere:
+      return intersect_sphere(p, o, d, hit);
+    case Shape::Plane:
+      return intersect_plane(p, o, d, hit);
   }
   return false;
 }

@@ -17,7 +17,9 @@ double tidy(double value) {
   return rounded == 0 ? 0.0 : rounded;  // no "-0.0"
 }
 
-json vec(const Vector3d& v) { return json::array({tidy(v.x()), tidy(v.y()), tidy(v.z())}); }
+json vec(const Vector3d& v) {
+  return json::array({tidy(v.x()), tidy(v.y()), tidy(v.z())});
+}
 
 json quad(const std::array<Vector3d, 4>& corners, const Eigen::Isometry3d& T) {
   json out = json::array();
@@ -36,8 +38,9 @@ json pose(const Eigen::Isometry3d& T) {
 }  // namespace
 
 double visible_fraction(const World& world, const std::array<Vector3d, 4>& quad_corners,
-                        const std::vector<int>& own_objects, const Eigen::Isometry3d& T_scene_sensor,
-                        const FieldOfView& fov, double tolerance) {
+                        const std::vector<int>& own_objects,
+                        const Eigen::Isometry3d& T_scene_sensor, const FieldOfView& fov,
+                        double tolerance) {
   constexpr int kAlong = 16, kUp = 24;  // samples across and up the quad
   const Eigen::Isometry3d T_sensor_scene = T_scene_sensor.inverse();
   const Vector3d origin = T_scene_sensor.translation();
@@ -61,9 +64,10 @@ double visible_fraction(const World& world, const std::array<Vector3d, 4>& quad_
   return static_cast<double>(visible) / (kAlong * kUp);
 }
 
-std::string groundtruth_json(const std::string& scenario, const Scene& scene,
-                             const Eigen::Isometry3d& T, const std::vector<GroundTruthFrame>& frames,
-                             const std::vector<std::pair<std::string, Eigen::Isometry3d>>& T_ee_sensor) {
+std::string groundtruth_json(
+    const std::string& scenario, const Scene& scene, const Eigen::Isometry3d& T,
+    const std::vector<GroundTruthFrame>& frames,
+    const std::vector<std::pair<std::string, Eigen::Isometry3d>>& T_ee_sensor) {
   json root;
   root["format"] = "lintel-groundtruth";
   root["version"] = 1;
@@ -78,8 +82,8 @@ std::string groundtruth_json(const std::string& scenario, const Scene& scene,
     door["normal"] = vec(T.linear() * d.normal);
     door["width"] = tidy(d.width);
     door["height"] = tidy(d.height);
-    door["hinge_axis"] = json{{"point", vec(T * d.hinge_point)},
-                              {"direction", vec(T.linear() * d.hinge_direction)}};
+    door["hinge_axis"] =
+        json{{"point", vec(T * d.hinge_point)}, {"direction", vec(T.linear() * d.hinge_direction)}};
     door["hinge_side"] = d.hinge_side;
     door["opening_angle_deg"] = tidy(d.angle_deg);
     door["state"] = d.state;
@@ -132,7 +136,8 @@ std::string groundtruth_json(const std::string& scenario, const Scene& scene,
     frame["t"] = tidy(f.t);
     frame["T_world_base"] = pose(f.T_world_base);
     json sensors = json::object();
-    for (const auto& [name, pose_world] : f.T_world_sensor) sensors[name] = json{{"T_world_sensor", pose(pose_world)}};
+    for (const auto& [name, pose_world] : f.T_world_sensor)
+      sensors[name] = json{{"T_world_sensor", pose(pose_world)}};
     frame["sensors"] = sensors;
     json visible = json::object();
     for (const auto& [id, fraction] : f.visible) visible[id] = std::round(fraction * 1e4) / 1e4;

@@ -21,8 +21,9 @@ using FieldOfView = std::function<bool(const Eigen::Vector3d& p_sensor)>;
 // inside `fov` and not occluded (the first hit along the ray is at the point, within `tolerance`,
 // or belongs to one of `own_objects`, e.g. the leaf's own handle). Glass never occludes.
 double visible_fraction(const World& world, const std::array<Eigen::Vector3d, 4>& quad,
-                        const std::vector<int>& own_objects, const Eigen::Isometry3d& T_scene_sensor,
-                        const FieldOfView& fov, double tolerance = 0.02);
+                        const std::vector<int>& own_objects,
+                        const Eigen::Isometry3d& T_scene_sensor, const FieldOfView& fov,
+                        double tolerance = 0.02);
 
 struct GroundTruthFrame {
   int frame = 0;
@@ -35,9 +36,9 @@ struct GroundTruthFrame {
 
 // groundtruth.json text. Scene-frame truth is mapped into the world with T_world_scene.
 // `T_ee_sensor` (dataset sensor names on a robot arm's end effector) adds the `arm` extension.
-std::string groundtruth_json(const std::string& scenario, const Scene& scene,
-                             const Eigen::Isometry3d& T_world_scene,
-                             const std::vector<GroundTruthFrame>& frames,
-                             const std::vector<std::pair<std::string, Eigen::Isometry3d>>& T_ee_sensor = {});
+std::string groundtruth_json(
+    const std::string& scenario, const Scene& scene, const Eigen::Isometry3d& T_world_scene,
+    const std::vector<GroundTruthFrame>& frames,
+    const std::vector<std::pair<std::string, Eigen::Isometry3d>>& T_ee_sensor = {});
 
 }  // namespace lintel::sim

@@ -33,15 +33,19 @@ OutputFolder::OutputFolder(fs::path out) : out_(std::move(out)) {
   partial_ = out_;
   partial_ += ".partial";
   if (fs::exists(out_, ec)) {
-    if (!fs::is_directory(out_, ec)) io_error(out_, "exists and is not a folder; refusing to overwrite it");
+    if (!fs::is_directory(out_, ec))
+      io_error(out_, "exists and is not a folder; refusing to overwrite it");
     if (!fs::is_empty(out_, ec) && !is_lintel_dataset(out_))
-      io_error(out_, "is not empty and is not a lintel dataset (no sensor.yaml with format: "
-                     "lintel-dataset); refusing to overwrite it");
+      io_error(out_,
+               "is not empty and is not a lintel dataset (no sensor.yaml with format: "
+               "lintel-dataset); refusing to overwrite it");
   }
   if (fs::exists(partial_, ec)) {
     // Only our own leftovers (an interrupted run) are removed.
-    if (!fs::is_directory(partial_, ec) || (!fs::is_empty(partial_, ec) && !fs::exists(partial_ / kMarker, ec)))
-      io_error(partial_, "exists and was not written by lintel sim; remove it or choose another output");
+    if (!fs::is_directory(partial_, ec) ||
+        (!fs::is_empty(partial_, ec) && !fs::exists(partial_ / kMarker, ec)))
+      io_error(partial_,
+               "exists and was not written by lintel sim; remove it or choose another output");
     fs::remove_all(partial_, ec);
     if (ec) io_error(partial_, "cannot remove the leftover of an interrupted run: " + ec.message());
   }

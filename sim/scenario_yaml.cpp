@@ -12,7 +12,8 @@
 namespace lintel::sim {
 namespace {
 
-Mount read_mount(const YamlCheck& check, const YAML::Node& node, Mount mount, const std::string& what) {
+Mount read_mount(const YamlCheck& check, const YAML::Node& node, Mount mount,
+                 const std::string& what) {
   if (!node) return mount;
   check.only_keys(node, {"xyz", "rpy_deg"}, what);
   if (node["xyz"]) mount.xyz = check.numbers(node["xyz"], 3, what + ".xyz");
@@ -42,9 +43,11 @@ Pinhole read_pinhole(const YamlCheck& check, const YAML::Node& sensor, const std
 
 DepthSpec read_depth(const YamlCheck& check, const YAML::Node& node) {
   const std::string what = "sensors.depth";
-  check.only_keys(node, {"model", "mount", "intrinsics", "noise", "min_range", "max_range",
-                         "lateral_px", "axial_a", "axial_b", "axial_z0", "tof_sigma", "baseline",
-                         "disparity_step_px", "grazing_deg", "specular_dropout"}, what);
+  check.only_keys(node,
+                  {"model", "mount", "intrinsics", "noise", "min_range", "max_range", "lateral_px",
+                   "axial_a", "axial_b", "axial_z0", "tof_sigma", "baseline", "disparity_step_px",
+                   "grazing_deg", "specular_dropout"},
+                  what);
   DepthSpec d;
   d.model = check.get_choice(node, "model", "kinect", {"kinect", "tof"}, what);
   if (d.model == "tof") {  // L515 class
@@ -72,9 +75,11 @@ DepthSpec read_depth(const YamlCheck& check, const YAML::Node& node) {
 
 LaserSpec read_laser(const YamlCheck& check, const YAML::Node& node) {
   const std::string what = "sensors.laser";
-  check.only_keys(node, {"mount", "noise", "fov_deg", "step_deg", "tilt_min_deg", "tilt_max_deg",
-                         "tilt_step_deg", "range_sigma", "min_range", "max_range",
-                         "intensity_scale", "intensity_noise"}, what);
+  check.only_keys(
+      node,
+      {"mount", "noise", "fov_deg", "step_deg", "tilt_min_deg", "tilt_max_deg", "tilt_step_deg",
+       "range_sigma", "min_range", "max_range", "intensity_scale", "intensity_noise"},
+      what);
   LaserSpec l;
   l.mount = read_mount(check, node["mount"], l.mount, what + ".mount");
   l.noise = check.get_bool(node, "noise", true, what);
@@ -93,8 +98,8 @@ LaserSpec read_laser(const YamlCheck& check, const YAML::Node& node) {
 
 CameraSpec read_camera(const YamlCheck& check, const YAML::Node& node, const std::string& what,
                        bool stereo) {
-  std::vector<std::string> keys = {"mount", "intrinsics", "distortion", "noise", "noise_sigma",
-                                   "blur_samples", "exposure_s"};
+  std::vector<std::string> keys = {"mount",       "intrinsics",   "distortion", "noise",
+                                   "noise_sigma", "blur_samples", "exposure_s"};
   if (stereo) keys.push_back("baseline");
   check.only_keys(node, keys, what);
   CameraSpec c;
@@ -151,18 +156,22 @@ TrajectorySpec read_trajectory(const YamlCheck& check, const YAML::Node& node) {
     check.expect_list(poses, what + ".poses");
     t.keyframes.clear();
     for (std::size_t i = 0; i < poses.size(); ++i)
-      t.keyframes.push_back(planar_pose(check, poses[i], what + ".poses[" + std::to_string(i) + "]"));
+      t.keyframes.push_back(
+          planar_pose(check, poses[i], what + ".poses[" + std::to_string(i) + "]"));
     if (t.keyframes.empty()) check.fail(poses, what + ".poses is empty");
   } else {  // grid
-    check.only_keys(node, {"type", "target", "normal_deg", "frames_per_cell", "cells",
-                           "offsets_deg", "distances"}, what);
+    check.only_keys(
+        node,
+        {"type", "target", "normal_deg", "frames_per_cell", "cells", "offsets_deg", "distances"},
+        what);
     t.target = check.vec2(need("target"), what + ".target");
     t.normal_deg = check.get(node, "normal_deg", 180, -360, 360, what);
     t.frames_per_cell = check.get_int(node, "frames_per_cell", 15, 1, 10000, what);
     if (const YAML::Node cells = node["cells"]) {
       check.expect_list(cells, what + ".cells");
       for (std::size_t i = 0; i < cells.size(); ++i) {
-        const auto v = check.numbers(cells[i], 2, what + ".cells[" + std::to_string(i) + "] [offset_deg, distance]");
+        const auto v = check.numbers(
+            cells[i], 2, what + ".cells[" + std::to_string(i) + "] [offset_deg, distance]");
         if (v[1] <= 0) check.fail(cells[i], what + ": a cell distance must be > 0 m");
         t.cells.push_back({v[0], v[1]});
       }
@@ -181,7 +190,8 @@ ArmSpec read_arm(const YamlCheck& check, const YAML::Node& node, const Scenario&
   const std::string what = "arm";
   check.only_keys(node, {"sensors", "poses"}, what);
   ArmSpec arm;
-  if (!node["sensors"] || !node["poses"]) check.fail(node, "arm needs 'sensors' (on the end effector) and 'poses'");
+  if (!node["sensors"] || !node["poses"])
+    check.fail(node, "arm needs 'sensors' (on the end effector) and 'poses'");
   check.expect_list(node["sensors"], "arm.sensors");
   for (std::size_t i = 0; i < node["sensors"].size(); ++i) {
     const YAML::Node item = node["sensors"][i];
@@ -208,7 +218,8 @@ ArmSpec read_arm(const YamlCheck& check, const YAML::Node& node, const Scenario&
 
 Eigen::Isometry3d ArmSpec::at(double frame, int frames) const {
   if (poses.size() == 1 || frames <= 1) return poses.front();
-  const double s = std::clamp(frame / (frames - 1), 0.0, 1.0) * static_cast<double>(poses.size() - 1);
+  const double s =
+      std::clamp(frame / (frames - 1), 0.0, 1.0) * static_cast<double>(poses.size() - 1);
   const std::size_t i = std::min(static_cast<std::size_t>(s), poses.size() - 2);
   const double f = s - static_cast<double>(i);
   const Eigen::Quaterniond a(poses[i].linear()), b(poses[i + 1].linear());
@@ -231,8 +242,10 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     throw SimError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
                    std::to_string(e.mark.column + 1) + ": error: not valid YAML: " + e.msg);
   }
-  check.only_keys(root, {"name", "description", "frames", "rate_hz", "materials", "scene",
-                         "sensors", "main_sensor", "trajectory", "odometry", "arm"}, "the scenario");
+  check.only_keys(root,
+                  {"name", "description", "frames", "rate_hz", "materials", "scene", "sensors",
+                   "main_sensor", "trajectory", "odometry", "arm"},
+                  "the scenario");
   Scenario s;
   s.file = file;
   s.name = check.get_text(root, "name", "", "scenario");
@@ -244,7 +257,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   if (!root["scene"]) check.fail(root, "the scenario needs a 'scene'");
   read_scene(check, root["scene"], s.scene);
 
-  if (!root["sensors"]) check.fail(root, "the scenario needs 'sensors' (depth, laser, color, stereo)");
+  if (!root["sensors"])
+    check.fail(root, "the scenario needs 'sensors' (depth, laser, color, stereo)");
   const YAML::Node sensors = root["sensors"];
   check.only_keys(sensors, {"depth", "laser", "color", "stereo"}, "sensors");
   if (sensors["depth"]) s.depth = read_depth(check, sensors["depth"]);
@@ -253,22 +267,30 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   if (sensors["stereo"]) s.stereo = read_camera(check, sensors["stereo"], "sensors.stereo", true);
   if (!s.depth && !s.laser && !s.color && !s.stereo) check.fail(sensors, "sensors is empty");
   const std::string first = s.depth ? "depth" : s.laser ? "laser" : s.color ? "color" : "stereo";
-  s.main_sensor = check.get_choice(root, "main_sensor", first, {"depth", "laser", "color", "stereo"}, "scenario");
-  const bool present = (s.main_sensor == "depth" && s.depth) || (s.main_sensor == "laser" && s.laser) ||
-                       (s.main_sensor == "color" && s.color) || (s.main_sensor == "stereo" && s.stereo);
-  if (!present) check.fail(root["main_sensor"], "main_sensor '" + s.main_sensor + "' is not under sensors");
+  s.main_sensor = check.get_choice(root, "main_sensor", first,
+                                   {"depth", "laser", "color", "stereo"}, "scenario");
+  const bool present =
+      (s.main_sensor == "depth" && s.depth) || (s.main_sensor == "laser" && s.laser) ||
+      (s.main_sensor == "color" && s.color) || (s.main_sensor == "stereo" && s.stereo);
+  if (!present)
+    check.fail(root["main_sensor"], "main_sensor '" + s.main_sensor + "' is not under sensors");
 
   if (root["trajectory"]) s.trajectory = read_trajectory(check, root["trajectory"]);
   if (root["arm"]) s.arm = read_arm(check, root["arm"], s);
   const int natural = s.trajectory.natural_frames();
-  s.frames = check.get_int(root, "frames", natural > 0 ? natural : s.frames, 1, 1000000, "scenario");
+  s.frames =
+      check.get_int(root, "frames", natural > 0 ? natural : s.frames, 1, 1000000, "scenario");
   if (const YAML::Node odometry = root["odometry"]) {
-    check.only_keys(odometry, {"x_sigma_per_sqrt_m", "y_sigma_per_sqrt_m", "yaw_sigma_deg_per_sqrt_m"}, "odometry");
+    check.only_keys(odometry,
+                    {"x_sigma_per_sqrt_m", "y_sigma_per_sqrt_m", "yaw_sigma_deg_per_sqrt_m"},
+                    "odometry");
     auto& o = s.odometry;
-    o.x_sigma_per_sqrt_m = check.get(odometry, "x_sigma_per_sqrt_m", o.x_sigma_per_sqrt_m, 0, 1, "odometry");
-    o.y_sigma_per_sqrt_m = check.get(odometry, "y_sigma_per_sqrt_m", o.y_sigma_per_sqrt_m, 0, 1, "odometry");
-    o.yaw_sigma_deg_per_sqrt_m =
-        check.get(odometry, "yaw_sigma_deg_per_sqrt_m", o.yaw_sigma_deg_per_sqrt_m, 0, 90, "odometry");
+    o.x_sigma_per_sqrt_m =
+        check.get(odometry, "x_sigma_per_sqrt_m", o.x_sigma_per_sqrt_m, 0, 1, "odometry");
+    o.y_sigma_per_sqrt_m =
+        check.get(odometry, "y_sigma_per_sqrt_m", o.y_sigma_per_sqrt_m, 0, 1, "odometry");
+    o.yaw_sigma_deg_per_sqrt_m = check.get(odometry, "yaw_sigma_deg_per_sqrt_m",
+                                           o.yaw_sigma_deg_per_sqrt_m, 0, 90, "odometry");
   }
   return s;
 }

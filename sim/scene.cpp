@@ -46,7 +46,7 @@ std::optional<bool> TagDecal::white_at(const Eigen::Vector3d& p) const {
   const double c = std::floor(fx), r = std::floor(fy);
   if (c < 0 || r < 0 || c >= cols || r >= rows) return true;
   const double lx = x - x0 - c * pitch, ly = y - y0 - r * pitch;  // inside the tag's square
-  if (lx >= span || ly >= span) return true;  // the paper between tags
+  if (lx >= span || ly >= span) return true;                      // the paper between tags
   const int column = std::min(total_width - 1, static_cast<int>(lx / cell));
   const int row = total_width - 1 - std::min(total_width - 1, static_cast<int>(ly / cell));
   const auto& tag = cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) +
@@ -69,7 +69,8 @@ Eigen::Vector2d occluder_position(const OccluderDesc& occluder, double time_s) {
   }
   for (std::size_t i = 1; i < points.size(); ++i) {
     const double length = (points[i] - points[i - 1]).norm();
-    if (s <= length && length > 0) return points[i - 1] + (s / length) * (points[i] - points[i - 1]);
+    if (s <= length && length > 0)
+      return points[i - 1] + (s / length) * (points[i] - points[i - 1]);
     s -= length;
   }
   return points.back();

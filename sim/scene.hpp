@@ -39,12 +39,12 @@ struct DoorDesc {
   std::string swing = "push";  // push (away from the front) | pull (towards it)
   double angle_deg = 0;        // 0 closed .. 110
   double thickness = 0.04;
-  double inset = 0;            // leaf front face behind the wall front face, m (negative: proud)
-  double gap = 0.005;          // clearance at the sides and top, m
-  double undercut = 0.01;      // clearance above the floor/sill, m
+  double inset = 0;        // leaf front face behind the wall front face, m (negative: proud)
+  double gap = 0.005;      // clearance at the sides and top, m
+  double undercut = 0.01;  // clearance above the floor/sill, m
   std::string material = "door";
-  bool is_double = false;      // a second leaf hinged on the other side
-  std::string second_id;       // id of the second leaf (default: id + "b")
+  bool is_double = false;  // a second leaf hinged on the other side
+  std::string second_id;   // id of the second leaf (default: id + "b")
   double second_angle_deg = 0;
   std::optional<HandleDesc> handle;
 };
@@ -60,8 +60,8 @@ struct OpeningDesc {
   std::string id;
   std::string kind = "doorway";  // doorway | window | niche
   double offset = 0, width = 0.9, height = 2.05, sill = 0;
-  double depth = 0.06;           // niche only: recess depth from the front face, m
-  double glass_recess = -1;      // window only: glass pane this far behind the front face (<0: none)
+  double depth = 0.06;       // niche only: recess depth from the front face, m
+  double glass_recess = -1;  // window only: glass pane this far behind the front face (<0: none)
   std::optional<CasingDesc> casing;
   std::optional<DoorDesc> door;
 };
@@ -85,8 +85,8 @@ struct OccluderDesc {
   std::string id;
   double radius = 0.25, height = 1.75;  // person-sized
   std::vector<Eigen::Vector2d> waypoints;
-  double speed = 1.0, start_time = 0;   // m/s, s
-  bool loop = true;                     // walk back and forth along the waypoints
+  double speed = 1.0, start_time = 0;  // m/s, s
+  bool loop = true;                    // walk back and forth along the waypoints
   std::string material = "person";
 };
 
@@ -96,7 +96,7 @@ struct OccluderDesc {
 // z = out of the printed face, origin at the patch centre.
 struct TagPlacement {
   std::string wall, door;
-  std::string face = "front";  // front | back of the wall / leaf
+  std::string face = "front";                    // front | back of the wall / leaf
   Eigen::Vector2d at = Eigen::Vector2d::Zero();  // wall: along from start, height; door: from
                                                  // the hinge edge across the leaf, height
   double rotate_deg = 0;  // wall/door: in-plane rotation, counter-clockwise seen from the front
@@ -113,9 +113,9 @@ struct TagBoardDesc {
   std::string name;  // ground truth: board of each tag ("" for a single tag)
   std::string family = "tag36h11";
   int first_id = 0, rows = 1, cols = 1;
-  double size = 0.16;    // outer edge of the black border (AprilTag's tag size), m
-  double spacing = 0;    // gap between the border squares of neighbouring tags, m
-  double margin = 0;     // white paper beyond the outer tags' border squares, m
+  double size = 0.16;  // outer edge of the black border (AprilTag's tag size), m
+  double spacing = 0;  // gap between the border squares of neighbouring tags, m
+  double margin = 0;   // white paper beyond the outer tags' border squares, m
   TagPlacement place;
 };
 
@@ -157,7 +157,7 @@ struct DoorTruth {
 };
 
 struct DoorwayTruth {
-  std::string id, door;  // door: first leaf in the opening, "" when empty
+  std::string id, door;            // door: first leaf in the opening, "" when empty
   Eigen::Vector3d center, normal;  // floor centre; wall normal (simulate() orients it)
   double width = 0, height = 0;
   std::array<Eigen::Vector3d, 4> corners;  // the opening in the wall front face

@@ -1,9 +1,9 @@
 // SceneDesc -> primitives + ground truth. Walls are split around their openings into solid
 // boxes (segments, sills, lintels, niche backs); casings are trim boxes proud of the wall face;
 // each door leaf (with its handles) is built in a hinge frame and rotated about the hinge axis.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Geometry>
 #include <stdexcept>
 
 #include "sim/scene.hpp"
@@ -52,14 +52,16 @@ class Builder {
   void box(const WallFrame& f, const Vector3d& lo, const Vector3d& hi, int mat, int obj = -1) {
     if ((hi - lo).minCoeff() <= 1e-9) return;
     const Vector3d mid = 0.5 * (lo + hi);
-    scene_.primitives.push_back(make_box(f.axes(), f.at(mid.x(), mid.y(), mid.z()), hi - lo, mat, obj));
+    scene_.primitives.push_back(
+        make_box(f.axes(), f.at(mid.x(), mid.y(), mid.z()), hi - lo, mat, obj));
   }
 
   void wall(const WallDesc& w);
   void door(const WallFrame& f, double thickness, const OpeningDesc& op, DoorwayTruth& doorway);
   void leaf(const WallFrame& f, double thickness, const OpeningDesc& op, const DoorDesc& d,
             const std::string& id, const std::string& hinge, double angle_deg, double x_open_hinge,
-            double x_open_latch, double leaf_width, const std::string& other, DoorwayTruth& doorway);
+            double x_open_latch, double leaf_width, const std::string& other,
+            DoorwayTruth& doorway);
   void handle(const HandleDesc& h, const DoorDesc& d, const Vector3d& spindle, const Vector3d& out,
               const Vector3d& along, int obj, DoorTruth& truth, bool front);
 
@@ -73,8 +75,8 @@ class Builder {
           make_box(axes, b.center, b.size, material(b.material), b.id.empty() ? -1 : object(b.id)));
     }
     if (desc_.floor)
-      scene_.planes.push_back(make_plane(Vector3d::Zero(), Vector3d::UnitZ(),
-                                         material(desc_.floor_material), -1));
+      scene_.planes.push_back(
+          make_plane(Vector3d::Zero(), Vector3d::UnitZ(), material(desc_.floor_material), -1));
     for (const OccluderDesc& o : desc_.occluders) {
       scene_.occluders.push_back(o);
       scene_.occluder_materials.push_back(material(o.material));
@@ -158,7 +160,8 @@ void Builder::wall(const WallDesc& w) {
         box(f, {a0 - c.width, y0, zb}, {a0, y1, top}, cm);
         box(f, {a1, y0, zb}, {a1 + c.width, y1, top}, cm);
         box(f, {a0, y0, zt}, {a1, y1, top}, cm);
-        if (zb > 0) box(f, {a0 - c.width, y0, std::max(0.0, zb - c.width)}, {a1 + c.width, y1, zb}, cm);
+        if (zb > 0)
+          box(f, {a0 - c.width, y0, std::max(0.0, zb - c.width)}, {a1 + c.width, y1, zb}, cm);
       }
     }
     if (op.kind == "doorway") {
@@ -235,11 +238,18 @@ void Builder::leaf(const WallFrame& f, double thickness, const OpeningDesc& op, 
   const int obj = object(id);
   Matrix3d axes;
   axes << X, N, Vector3d::UnitZ();
-  const Vector3d centre = H + 0.5 * leaf_width * X + (eta_front - 0.5 * th) * N +
-                          0.5 * (zb + zt) * Vector3d::UnitZ();
+  const Vector3d centre =
+      H + 0.5 * leaf_width * X + (eta_front - 0.5 * th) * N + 0.5 * (zb + zt) * Vector3d::UnitZ();
   scene_.primitives.push_back(
       make_box(axes, centre, {leaf_width, th, zt - zb}, material(d.material), obj));
-  leaves_[id] = LeafInfo{H, X, N, eta_front, th, leaf_width, zb, zt,
+  leaves_[id] = LeafInfo{H,
+                         X,
+                         N,
+                         eta_front,
+                         th,
+                         leaf_width,
+                         zb,
+                         zt,
                          static_cast<int>(scene_.primitives.size()) - 1,
                          scene_.materials[static_cast<std::size_t>(material(d.material))].glass};
 
@@ -268,7 +278,8 @@ void Builder::leaf(const WallFrame& f, double thickness, const OpeningDesc& op, 
     const HandleDesc& h = *d.handle;
     const double xi = leaf_width - h.edge_offset;
     if (h.faces != "back")
-      handle(h, d, H + xi * X + eta_front * N + h.height * Vector3d::UnitZ(), N, X, obj, truth, true);
+      handle(h, d, H + xi * X + eta_front * N + h.height * Vector3d::UnitZ(), N, X, obj, truth,
+             true);
     if (h.faces != "front")
       handle(h, d, H + xi * X + (eta_front - th) * N + h.height * Vector3d::UnitZ(), -N, X, obj,
              truth, false);
@@ -294,7 +305,8 @@ void Builder::handle(const HandleDesc& h, const DoorDesc& d, const Vector3d& spi
   DoorTruth::Handle gt;
   gt.type = h.type;
   if (h.type == "knob") {
-    prims.push_back(make_cylinder(spindle, spindle + (h.standoff - 0.8 * r) * out, 0.009, mat, obj));
+    prims.push_back(
+        make_cylinder(spindle, spindle + (h.standoff - 0.8 * r) * out, 0.009, mat, obj));
     prims.push_back(make_sphere(tip, r, mat, obj));
     gt.position = tip;
     gt.axis = out;
@@ -313,7 +325,8 @@ void Builder::handle(const HandleDesc& h, const DoorDesc& d, const Vector3d& spi
 
 void Builder::tag_board(const TagBoardDesc& b) {
   const TagFamily& family = tag_family(b.family);
-  const std::string what = b.name.empty() ? "tag " + std::to_string(b.first_id) : "tag board '" + b.name + "'";
+  const std::string what =
+      b.name.empty() ? "tag " + std::to_string(b.first_id) : "tag board '" + b.name + "'";
   const double cell = b.size / family.width_at_border;
   const double ring = family.ring() * cell;
   if ((b.rows > 1 || b.cols > 1) && b.spacing < 2 * ring - 1e-9)
@@ -322,7 +335,8 @@ void Builder::tag_board(const TagBoardDesc& b) {
                                 std::to_string(2 * ring) + " m) that tags need between them");
   if (b.margin < ring - 1e-9)
     throw std::invalid_argument(what + ": margin " + std::to_string(b.margin) +
-                                " m is less than the tag's outer ring of cells (" + std::to_string(ring) + " m)");
+                                " m is less than the tag's outer ring of cells (" +
+                                std::to_string(ring) + " m)");
   const double grid_w = b.cols * b.size + (b.cols - 1) * b.spacing;
   const double grid_h = b.rows * b.size + (b.rows - 1) * b.spacing;
   TagDecal decal;
@@ -348,7 +362,8 @@ void Builder::tag_board(const TagBoardDesc& b) {
   const auto corners = [&] {
     std::array<Vector3d, 4> c;
     for (int i = 0; i < 4; ++i)
-      c[static_cast<std::size_t>(i)] = decal.origin + ((i & 1) ? 1.0 : -1.0) * decal.half_width * decal.right +
+      c[static_cast<std::size_t>(i)] = decal.origin +
+                                       ((i & 1) ? 1.0 : -1.0) * decal.half_width * decal.right +
                                        ((i & 2) ? 1.0 : -1.0) * decal.half_height * decal.up;
     return c;
   };
@@ -397,7 +412,8 @@ void Builder::tag_board(const TagBoardDesc& b) {
   } else {
     const Matrix3d R = (Eigen::AngleAxisd(p.rpy_deg.z() * kDegToRad, Vector3d::UnitZ()) *
                         Eigen::AngleAxisd(p.rpy_deg.y() * kDegToRad, Vector3d::UnitY()) *
-                        Eigen::AngleAxisd(p.rpy_deg.x() * kDegToRad, Vector3d::UnitX())).toRotationMatrix();
+                        Eigen::AngleAxisd(p.rpy_deg.x() * kDegToRad, Vector3d::UnitX()))
+                           .toRotationMatrix();
     decal.right = R.col(0);
     decal.up = R.col(1);
     decal.out = R.col(2);
@@ -406,17 +422,21 @@ void Builder::tag_board(const TagBoardDesc& b) {
     if (scene_.materials[static_cast<std::size_t>(mat)].glass)
       throw std::invalid_argument(what + ": a tag board cannot be glass");
     scene_.primitives.push_back(make_box(R, p.center - 0.5 * p.thickness * decal.out,
-                                         {2 * decal.half_width, 2 * decal.half_height, p.thickness}, mat, -1));
+                                         {2 * decal.half_width, 2 * decal.half_height, p.thickness},
+                                         mat, -1));
     decal.surfaces.push_back(static_cast<int>(scene_.primitives.size()) - 1);
   }
 
-  const auto at = [&](double x, double y) { return Vector3d(decal.origin + x * decal.right + y * decal.up); };
+  const auto at = [&](double x, double y) {
+    return Vector3d(decal.origin + x * decal.right + y * decal.up);
+  };
   for (int r = 0; r < b.rows; ++r) {
     for (int c = 0; c < b.cols; ++c) {
       const int id = b.first_id + r * b.cols + c;
       if (id >= static_cast<int>(family.codes.size()))
-        throw std::invalid_argument(what + ": tag id " + std::to_string(id) + " is beyond " + family.name +
-                                    "'s " + std::to_string(family.codes.size()) + " codes");
+        throw std::invalid_argument(what + ": tag id " + std::to_string(id) + " is beyond " +
+                                    family.name + "'s " + std::to_string(family.codes.size()) +
+                                    " codes");
       decal.cells.push_back(family.cells(id));
       const double pitch = b.size + b.spacing;
       const double bx = -grid_w / 2 + c * pitch, by = -grid_h / 2 + r * pitch, s = b.size;
@@ -428,7 +448,8 @@ void Builder::tag_board(const TagBoardDesc& b) {
       truth.corners = {at(bx, by), at(bx + s, by), at(bx + s, by + s), at(bx, by + s)};
       truth.pose.translation() = at(bx + s / 2, by + s / 2);
       Matrix3d axes;
-      axes << decal.right, -decal.up, -decal.out;  // apriltag_pose.h: x right, y down, z into the tag
+      axes << decal.right, -decal.up,
+          -decal.out;  // apriltag_pose.h: x right, y down, z into the tag
       truth.pose.linear() = axes;
       scene_.tags.push_back(truth);
     }

@@ -34,8 +34,10 @@ std::string material_name(const YamlCheck& check, const YAML::Node& map, const s
 
 HandleDesc read_handle(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene,
                        const std::string& what) {
-  check.only_keys(node, {"type", "height", "length", "diameter", "standoff", "rose_diameter",
-                         "edge_offset", "faces", "material"}, what);
+  check.only_keys(node,
+                  {"type", "height", "length", "diameter", "standoff", "rose_diameter",
+                   "edge_offset", "faces", "material"},
+                  what);
   HandleDesc h;
   h.type = check.get_choice(node, "type", "lever", {"lever", "knob"}, what);
   h.height = check.get(node, "height", h.height, 0.2, 2.0, what);
@@ -51,9 +53,10 @@ HandleDesc read_handle(const YamlCheck& check, const YAML::Node& node, const Sce
 
 DoorDesc read_door(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene,
                    const std::string& fallback_id, const std::string& what) {
-  check.only_keys(node, {"id", "hinge", "swing", "angle_deg", "thickness", "inset", "gap",
-                         "undercut", "material", "double", "second_id", "second_angle_deg",
-                         "handle"}, what);
+  check.only_keys(node,
+                  {"id", "hinge", "swing", "angle_deg", "thickness", "inset", "gap", "undercut",
+                   "material", "double", "second_id", "second_angle_deg", "handle"},
+                  what);
   DoorDesc d;
   d.id = check.get_text(node, "id", fallback_id, what);
   d.hinge = check.get_choice(node, "hinge", "left", {"left", "right"}, what);
@@ -73,10 +76,13 @@ DoorDesc read_door(const YamlCheck& check, const YAML::Node& node, const SceneDe
 
 OpeningDesc read_opening(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene,
                          const WallDesc& wall, const std::string& what) {
-  check.only_keys(node, {"id", "kind", "offset", "width", "height", "sill", "depth",
-                         "glass_recess", "casing", "door"}, what);
+  check.only_keys(node,
+                  {"id", "kind", "offset", "width", "height", "sill", "depth", "glass_recess",
+                   "casing", "door"},
+                  what);
   OpeningDesc op;
-  op.id = check.get_text(node, "id", wall.id + "_opening" + std::to_string(wall.openings.size()), what);
+  op.id =
+      check.get_text(node, "id", wall.id + "_opening" + std::to_string(wall.openings.size()), what);
   op.kind = check.get_choice(node, "kind", "doorway", {"doorway", "window", "niche"}, what);
   op.offset = check.need(node, "offset", 0, kBig, what);
   op.width = check.need(node, "width", 0.05, 10, what);
@@ -86,12 +92,14 @@ OpeningDesc read_opening(const YamlCheck& check, const YAML::Node& node, const S
   op.glass_recess = check.get(node, "glass_recess", -1, -1, 1, what);
   if (op.kind == "niche" && op.depth >= wall.thickness)
     check.fail(node, what + ": niche depth " + std::to_string(op.depth) +
-                         " m must be less than the wall thickness " + std::to_string(wall.thickness) + " m");
+                         " m must be less than the wall thickness " +
+                         std::to_string(wall.thickness) + " m");
   if (op.kind == "window" && op.glass_recess >= wall.thickness)
     check.fail(node, what + ": glass_recess must be less than the wall thickness");
   if (op.offset + op.width > (wall.end - wall.start).norm() + 1e-9)
     check.fail(node, what + ": the opening ends " + std::to_string(op.offset + op.width) +
-                         " m along a wall of length " + std::to_string((wall.end - wall.start).norm()) + " m");
+                         " m along a wall of length " +
+                         std::to_string((wall.end - wall.start).norm()) + " m");
   if (op.sill + op.height > wall.height + 1e-9)
     check.fail(node, what + ": sill + height exceeds the wall height");
   if (const YAML::Node casing = node["casing"]) {
@@ -113,13 +121,15 @@ OpeningDesc read_opening(const YamlCheck& check, const YAML::Node& node, const S
 
 WallDesc read_wall(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene,
                    const std::string& what) {
-  check.only_keys(node, {"id", "start", "end", "height", "thickness", "material", "openings"}, what);
+  check.only_keys(node, {"id", "start", "end", "height", "thickness", "material", "openings"},
+                  what);
   WallDesc w;
   w.id = check.get_text(node, "id", what, what);
   if (!node["start"] || !node["end"]) check.fail(node, what + " needs 'start' and 'end' [x, y]");
   w.start = check.vec2(node["start"], what + ".start");
   w.end = check.vec2(node["end"], what + ".end");
-  if ((w.end - w.start).norm() < 0.01) check.fail(node, what + ": start and end are the same point");
+  if ((w.end - w.start).norm() < 0.01)
+    check.fail(node, what + ": start and end are the same point");
   w.height = check.get(node, "height", w.height, 0.05, 20, what);
   w.thickness = check.get(node, "thickness", w.thickness, 0.005, 2, what);
   w.material = material_name(check, node, "material", "wall", scene, what);
@@ -151,29 +161,34 @@ std::string cat(const Parts&... parts) {
   return text;
 }
 
-const std::vector<std::string> kPlacementKeys = {"wall", "door", "face", "at", "rotate_deg",
-                                                "center", "rpy_deg", "thickness", "material"};
+const std::vector<std::string> kPlacementKeys = {
+    "wall", "door", "face", "at", "rotate_deg", "center", "rpy_deg", "thickness", "material"};
 
 TagPlacement read_placement(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene,
                             double default_thickness, const std::string& what) {
   TagPlacement p;
   const int where = (node["wall"] ? 1 : 0) + (node["door"] ? 1 : 0) + (node["center"] ? 1 : 0);
   if (where != 1)
-    check.fail(node, cat(what, " needs exactly one of 'wall' (on a wall face), 'door' (on a leaf) or "
-                                "'center' (free-standing board)"));
+    check.fail(node, cat(what,
+                         " needs exactly one of 'wall' (on a wall face), 'door' (on a leaf) or "
+                         "'center' (free-standing board)"));
   if (node["center"]) {
     for (const char* key : {"face", "at", "rotate_deg"})
-      if (node[key]) check.fail(node[key], cat(what, ".", key, " is for tags on a wall or door; a free-standing "
-                                                     "board takes 'center' and 'rpy_deg'"));
+      if (node[key])
+        check.fail(node[key], cat(what, ".", key,
+                                  " is for tags on a wall or door; a free-standing "
+                                  "board takes 'center' and 'rpy_deg'"));
     p.center = check.vec3(node["center"], cat(what, ".center"));
     if (node["rpy_deg"]) p.rpy_deg = check.vec3(node["rpy_deg"], cat(what, ".rpy_deg"));
     p.thickness = check.get(node, "thickness", default_thickness, 0.0005, 0.5, what);
     p.material = material_name(check, node, "material", "paper", scene, what);
-    if (scene.materials.at(p.material).glass) check.fail(node["material"], cat(what, ": a tag board cannot be glass"));
+    if (scene.materials.at(p.material).glass)
+      check.fail(node["material"], cat(what, ": a tag board cannot be glass"));
     return p;
   }
   for (const char* key : {"rpy_deg", "thickness", "material"})
-    if (node[key]) check.fail(node[key], cat(what, ".", key, " is for free-standing boards ('center')"));
+    if (node[key])
+      check.fail(node[key], cat(what, ".", key, " is for free-standing boards ('center')"));
   if (node["wall"]) p.wall = check.get_text(node, "wall", "", what);
   if (node["door"]) p.door = check.get_text(node, "door", "", what);
   p.face = check.get_choice(node, "face", "front", {"front", "back"}, what);
@@ -183,12 +198,13 @@ TagPlacement read_placement(const YamlCheck& check, const YAML::Node& node, cons
   return p;
 }
 
-TagBoardDesc read_tags(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene, bool board,
-                       std::size_t index, const std::string& what) {
+TagBoardDesc read_tags(const YamlCheck& check, const YAML::Node& node, const SceneDesc& scene,
+                       bool board, std::size_t index, const std::string& what) {
   std::vector<std::string> keys = kPlacementKeys;
   for (const char* key : {"family", "size", "margin"}) keys.emplace_back(key);
-  for (const char* key : board ? std::vector<const char*>{"name", "first_id", "rows", "cols", "spacing"}
-                               : std::vector<const char*>{"id"})
+  for (const char* key :
+       board ? std::vector<const char*>{"name", "first_id", "rows", "cols", "spacing"}
+             : std::vector<const char*>{"id"})
     keys.emplace_back(key);
   check.only_keys(node, keys, what);
   TagBoardDesc b;
@@ -207,11 +223,13 @@ TagBoardDesc read_tags(const YamlCheck& check, const YAML::Node& node, const Sce
     b.spacing = check.get(node, "spacing", 0.3 * b.size, 2 * ring, 5, what);
     if (b.first_id + b.rows * b.cols - 1 > last_id)
       check.fail(node, cat(what, ": ids ", std::to_string(b.first_id), "..",
-                           std::to_string(b.first_id + b.rows * b.cols - 1), " go beyond ", b.family,
-                           "'s last id ", std::to_string(last_id)));
+                           std::to_string(b.first_id + b.rows * b.cols - 1), " go beyond ",
+                           b.family, "'s last id ", std::to_string(last_id)));
     b.margin = check.get(node, "margin", std::max(ring, b.spacing), ring, 5, what);
   } else {
-    if (!node["id"]) check.fail(node, cat(what, " needs the tag 'id' (0-", std::to_string(last_id), " in ", b.family, ")"));
+    if (!node["id"])
+      check.fail(node, cat(what, " needs the tag 'id' (0-", std::to_string(last_id), " in ",
+                           b.family, ")"));
     b.first_id = check.get_int(node, "id", 0, 0, last_id, what);
     b.margin = check.get(node, "margin", ring, ring, 5, what);
   }
@@ -239,17 +257,21 @@ void read_materials(const YamlCheck& check, const YAML::Node& node, SceneDesc& s
     material.reflectivity = check.get(m, "reflectivity", material.reflectivity, 0, 1, what);
     material.specular = check.get_bool(m, "specular", material.specular, what);
     material.glass = check.get_bool(m, "glass", material.glass, what);
-    const std::string texture = check.get_choice(
-        m, "texture",
-        material.texture == Texture::Wood ? "wood" : material.texture == Texture::Noise ? "noise" : "none",
-        {"none", "wood", "noise"}, what);
-    material.texture = texture == "wood" ? Texture::Wood : texture == "noise" ? Texture::Noise : Texture::None;
+    const std::string texture = check.get_choice(m, "texture",
+                                                 material.texture == Texture::Wood    ? "wood"
+                                                 : material.texture == Texture::Noise ? "noise"
+                                                                                      : "none",
+                                                 {"none", "wood", "noise"}, what);
+    material.texture = texture == "wood"    ? Texture::Wood
+                       : texture == "noise" ? Texture::Noise
+                                            : Texture::None;
     scene.materials[name] = material;
   }
 }
 
 void read_scene(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene) {
-  check.only_keys(node, {"floor", "light", "walls", "boxes", "occluders", "tags", "tag_boards"}, "scene");
+  check.only_keys(node, {"floor", "light", "walls", "boxes", "occluders", "tags", "tag_boards"},
+                  "scene");
   if (const YAML::Node floor = node["floor"]) {
     if (floor.IsScalar()) {
       scene.floor = check.get_bool(node, "floor", true, "scene");
@@ -260,15 +282,18 @@ void read_scene(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene
   }
   if (const YAML::Node light = node["light"]) {
     check.only_keys(light, {"direction", "ambient", "diffuse"}, "scene.light");
-    if (light["direction"]) scene.light.direction = check.vec3(light["direction"], "scene.light.direction");
-    if (scene.light.direction.norm() < 1e-6) check.fail(light, "scene.light.direction must not be zero");
+    if (light["direction"])
+      scene.light.direction = check.vec3(light["direction"], "scene.light.direction");
+    if (scene.light.direction.norm() < 1e-6)
+      check.fail(light, "scene.light.direction must not be zero");
     scene.light.ambient = check.get(light, "ambient", scene.light.ambient, 0, 2, "scene.light");
     scene.light.diffuse = check.get(light, "diffuse", scene.light.diffuse, 0, 2, "scene.light");
   }
   if (const YAML::Node walls = node["walls"]) {
     check.expect_list(walls, "scene.walls");
     for (std::size_t i = 0; i < walls.size(); ++i)
-      scene.walls.push_back(read_wall(check, walls[i], scene, "scene.walls[" + std::to_string(i) + "]"));
+      scene.walls.push_back(
+          read_wall(check, walls[i], scene, "scene.walls[" + std::to_string(i) + "]"));
   }
   if (const YAML::Node boxes = node["boxes"]) {
     check.expect_list(boxes, "scene.boxes");
@@ -278,7 +303,8 @@ void read_scene(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene
       check.only_keys(b, {"id", "center", "size", "yaw_deg", "material"}, what);
       BoxDesc box;
       box.id = check.get_text(b, "id", "", what);
-      if (!b["center"] || !b["size"]) check.fail(b, what + " needs 'center' [x, y, z] and 'size' [sx, sy, sz]");
+      if (!b["center"] || !b["size"])
+        check.fail(b, what + " needs 'center' [x, y, z] and 'size' [sx, sy, sz]");
       box.center = check.vec3(b["center"], what + ".center");
       box.size = check.vec3(b["size"], what + ".size");
       if (box.size.minCoeff() <= 0) check.fail(b["size"], what + ".size must be positive");
@@ -292,7 +318,9 @@ void read_scene(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene
     for (std::size_t i = 0; i < people.size(); ++i) {
       const std::string what = "scene.occluders[" + std::to_string(i) + "]";
       const YAML::Node p = people[i];
-      check.only_keys(p, {"id", "radius", "height", "waypoints", "speed", "start_time", "loop", "material"}, what);
+      check.only_keys(
+          p, {"id", "radius", "height", "waypoints", "speed", "start_time", "loop", "material"},
+          what);
       OccluderDesc o;
       o.id = check.get_text(p, "id", "occluder" + std::to_string(i), what);
       o.radius = check.get(p, "radius", o.radius, 0.02, 2, what);
@@ -300,7 +328,8 @@ void read_scene(const YamlCheck& check, const YAML::Node& node, SceneDesc& scene
       if (!p["waypoints"]) check.fail(p, what + " needs 'waypoints' [[x, y], ...]");
       check.expect_list(p["waypoints"], what + ".waypoints");
       for (std::size_t k = 0; k < p["waypoints"].size(); ++k)
-        o.waypoints.push_back(check.vec2(p["waypoints"][k], what + ".waypoints[" + std::to_string(k) + "]"));
+        o.waypoints.push_back(
+            check.vec2(p["waypoints"][k], what + ".waypoints[" + std::to_string(k) + "]"));
       if (o.waypoints.empty()) check.fail(p["waypoints"], what + ".waypoints is empty");
       o.speed = check.get(p, "speed", o.speed, 0, 10, what);
       o.start_time = check.get(p, "start_time", o.start_time, 0, 1e6, what);

@@ -51,7 +51,8 @@ Vector3d albedo(const Material& m, const Vector3d& local) {
     }
     case Texture::Noise:
       return m.color * (0.93 + 0.10 * value_noise(local * 9) + 0.04 * value_noise(local * 70));
-    case Texture::None: break;
+    case Texture::None:
+      break;
   }
   return m.color;
 }
@@ -65,7 +66,8 @@ const Vector3d kInk(0.03, 0.03, 0.03);
 std::optional<Vector3d> printed(const World& world, const Ray& ray, const Hit& hit) {
   const Scene& scene = world.scene();
   const auto index = static_cast<std::size_t>(hit.primitive);
-  if (index >= scene.primitive_decals.size() || scene.primitive_decals[index].empty()) return std::nullopt;
+  if (index >= scene.primitive_decals.size() || scene.primitive_decals[index].empty())
+    return std::nullopt;
   const Vector3d p = ray.origin + hit.t * ray.dir;
   for (const int d : scene.primitive_decals[index]) {
     const TagDecal& decal = scene.decals[static_cast<std::size_t>(d)];
@@ -108,7 +110,8 @@ Vector3d shade(const World& world, const Ray& ray) {
 }  // namespace
 
 std::vector<Vector3d> pixel_rays(const Pinhole& k) {
-  std::vector<Vector3d> rays(static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height));
+  std::vector<Vector3d> rays(static_cast<std::size_t>(k.width) *
+                             static_cast<std::size_t>(k.height));
   const auto coef = [&](std::size_t i) { return i < k.distortion.size() ? k.distortion[i] : 0.0; };
   const double k1 = coef(0), k2 = coef(1), p1 = coef(2), p2 = coef(3), k3 = coef(4);
   for (int v = 0; v < k.height; ++v) {
@@ -183,7 +186,8 @@ std::vector<int> render_object_ids(const World& world, const Pinhole& camera,
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i < range.end(); ++i) {
                         const Hit hit = world.cast(
-                            Ray{T_scene_camera.translation(), T_scene_camera.linear() * rays[i]}, true);
+                            Ray{T_scene_camera.translation(), T_scene_camera.linear() * rays[i]},
+                            true);
                         if (hit.found()) ids[i] = world.primitive(hit.primitive).object;
                       }
                     });

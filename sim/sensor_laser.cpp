@@ -20,9 +20,9 @@ std::vector<LaserPoint> render_laser(const World& world, const LaserSpec& spec,
                                      int frame, std::vector<int>* hits_per_object) {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   const int beams = static_cast<int>(std::lround(spec.fov_deg / spec.step_deg)) + 1;
-  const int lines =
-      static_cast<int>(std::floor((spec.tilt_max_deg - spec.tilt_min_deg) / spec.tilt_step_deg +
-                                  1e-9)) + 1;
+  const int lines = static_cast<int>(std::floor(
+                        (spec.tilt_max_deg - spec.tilt_min_deg) / spec.tilt_step_deg + 1e-9)) +
+                    1;
   std::vector<std::vector<LaserPoint>> per_line(static_cast<std::size_t>(lines));
   std::vector<std::vector<int>> objects_per_line(static_cast<std::size_t>(lines));
   const Eigen::Matrix3d R = T_scene_sensor.linear();
@@ -53,7 +53,8 @@ std::vector<LaserPoint> render_laser(const World& world, const LaserSpec& spec,
         const Eigen::Vector3d p = range_m * dir;
         out.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
                        static_cast<float>(p.z()), static_cast<float>(intensity)});
-        objects_per_line[static_cast<std::size_t>(i)].push_back(world.primitive(hit.primitive).object);
+        objects_per_line[static_cast<std::size_t>(i)].push_back(
+            world.primitive(hit.primitive).object);
       }
     }
   });

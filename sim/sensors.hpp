@@ -42,15 +42,15 @@ struct DepthSpec {
   std::string model = "kinect";  // kinect | tof
   Mount mount;
   Pinhole camera;
-  bool noise = true;             // false: exact ray-cast depth (no noise, no quantisation)
-  double min_range = 0.5, max_range = 8.0;  // m, along the optical axis
+  bool noise = true;  // false: exact ray-cast depth (no noise, no quantisation)
+  double min_range = 0.5, max_range = 8.0;                    // m, along the optical axis
   double axial_a = 0.0012, axial_b = 0.0019, axial_z0 = 0.4;  // Nguyen 2012 eq. 1, m
-  double lateral_px = 0.8;                  // Nguyen 2012, theta < 60 deg
-  double tof_sigma = 0.0025;                // m
-  double baseline = 0.075;                  // Kinect projector-camera baseline, m
-  double disparity_step_px = 0.125;         // Kinect: 1/8 px sub-pixel disparity
-  double grazing_deg = 80;                  // no return beyond this incidence angle
-  double specular_dropout = 0.7;            // probability of no return on specular surfaces
+  double lateral_px = 0.8;                                    // Nguyen 2012, theta < 60 deg
+  double tof_sigma = 0.0025;                                  // m
+  double baseline = 0.075;                                    // Kinect projector-camera baseline, m
+  double disparity_step_px = 0.125;                           // Kinect: 1/8 px sub-pixel disparity
+  double grazing_deg = 80;        // no return beyond this incidence angle
+  double specular_dropout = 0.7;  // probability of no return on specular surfaces
 };
 
 struct LaserSpec {
@@ -67,10 +67,10 @@ struct CameraSpec {
   Mount mount;
   Pinhole camera;
   bool noise = true;
-  double noise_sigma = 0.01;     // pixel noise, fraction of full scale
-  int blur_samples = 1;          // > 1: motion blur, poses spread over the exposure
+  double noise_sigma = 0.01;  // pixel noise, fraction of full scale
+  int blur_samples = 1;       // > 1: motion blur, poses spread over the exposure
   double exposure_s = 0.03;
-  double baseline = 0.12;        // stereo only: right camera this far along the left's +x
+  double baseline = 0.12;  // stereo only: right camera this far along the left's +x
 };
 
 // Depth along the optical axis in metres per pixel, row-major; 0 = no return.
@@ -99,8 +99,8 @@ std::vector<LaserPoint> render_laser(const World& world, const LaserSpec& spec,
 
 // `poses` are the camera poses over the exposure (one pose: no blur); the image is their mean.
 ColorImage render_color(const World& world, const CameraSpec& spec,
-                        const std::vector<Eigen::Isometry3d>& poses, std::uint64_t seed,
-                        int frame, std::uint64_t stream);
+                        const std::vector<Eigen::Isometry3d>& poses, std::uint64_t seed, int frame,
+                        std::uint64_t stream);
 
 // Object (Scene::object_names index, -1 = none) of the first surface each pixel's ray meets,
 // glass included as the colour image shows it; row-major. For image labels (2D boxes).

@@ -49,8 +49,8 @@ bool in_image(const Pinhole& k, const Eigen::Vector3d& p, double min_z, double m
 
 FieldOfView main_fov(const Scenario& s) {
   if (s.main_sensor == "depth")
-    return [k = s.depth->camera, lo = s.depth->min_range, hi = s.depth->max_range](
-               const Eigen::Vector3d& p) { return in_image(k, p, lo, hi); };
+    return [k = s.depth->camera, lo = s.depth->min_range,
+            hi = s.depth->max_range](const Eigen::Vector3d& p) { return in_image(k, p, lo, hi); };
   if (s.main_sensor == "laser")
     return [l = *s.laser](const Eigen::Vector3d& p) {
       constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -73,7 +73,8 @@ std::string scenario_sensor(const Scenario& s, const std::string& dataset_name) 
 }
 
 // T_base_sensor at a (fractional) frame: the mount, or for sensors on the arm T_base_ee * mount.
-Isometry3d in_base(const Scenario& s, const std::string& sensor, const Mount& mount, double frame, int frames) {
+Isometry3d in_base(const Scenario& s, const std::string& sensor, const Mount& mount, double frame,
+                   int frames) {
   if (s.arm && s.arm->carries(sensor)) return s.arm->at(frame, frames) * mount.T_base_sensor();
   return mount.T_base_sensor();
 }
@@ -88,12 +89,17 @@ std::vector<SensorEntry> sensor_entries(const Scenario& s) {
   std::vector<SensorEntry> entries;
   if (s.laser) entries.push_back({"cloud", "laser", s.laser->mount, nullptr, false, 0});
   if (s.depth) {
-    if (!s.laser) entries.push_back({"cloud", "camera_depth_optical", s.depth->mount, &s.depth->camera, false, 0});
+    if (!s.laser)
+      entries.push_back(
+          {"cloud", "camera_depth_optical", s.depth->mount, &s.depth->camera, false, 0});
     entries.push_back({"depth", "camera_depth_optical", s.depth->mount, &s.depth->camera, true, 0});
   }
-  if (s.color) entries.push_back({"color", "camera_color_optical", s.color->mount, &s.color->camera, false, 0});
+  if (s.color)
+    entries.push_back(
+        {"color", "camera_color_optical", s.color->mount, &s.color->camera, false, 0});
   if (s.stereo) {
-    entries.push_back({"left", "left_optical", s.stereo->mount, &s.stereo->camera, false, s.stereo->baseline});
+    entries.push_back(
+        {"left", "left_optical", s.stereo->mount, &s.stereo->camera, false, s.stereo->baseline});
     entries.push_back({"right", "right_optical", right_of(s.stereo->mount, s.stereo->baseline),
                        &s.stereo->camera, false, s.stereo->baseline});
   }
@@ -104,15 +110,17 @@ void check_unique_ids(const Scenario& s, const Scene& scene) {
   std::set<std::string> ids;
   const auto add = [&](const std::string& id) {
     if (!ids.insert(id).second)
-      throw SimError(s.file + ": error: id '" + id + "' is used by two doors/doorways; ids must be unique");
+      throw SimError(s.file + ": error: id '" + id +
+                     "' is used by two doors/doorways; ids must be unique");
   };
   for (const auto& d : scene.doors) add(d.id);
   for (const auto& w : scene.doorways) add(w.id);
 }
 
 // Camera poses over the exposure ending at `frame` (one pose without motion blur).
-std::vector<Isometry3d> exposure_poses(const Scenario& s, const CameraSpec& c, const std::string& sensor,
-                                       const Mount& mount, int frame, int frames) {
+std::vector<Isometry3d> exposure_poses(const Scenario& s, const CameraSpec& c,
+                                       const std::string& sensor, const Mount& mount, int frame,
+                                       int frames) {
   std::vector<Isometry3d> poses;
   const int n = std::max(1, c.blur_samples);
   for (int i = 0; i < n; ++i) {
@@ -172,11 +180,12 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     gt.t = t;
     gt.T_world_base = truth[static_cast<std::size_t>(k)];
     for (const SensorEntry& e : entries)
-      gt.T_world_sensor.emplace_back(e.name, gt.T_world_base * in_base(s, scenario_sensor(s, e.name), e.mount, k, frames));
+      gt.T_world_sensor.emplace_back(
+          e.name, gt.T_world_base * in_base(s, scenario_sensor(s, e.name), e.mount, k, frames));
     const Isometry3d& base = T_scene_base[static_cast<std::size_t>(k)];
     if (s.depth) {
-      const DepthImage depth = render_depth(world, *s.depth, base * in_base(s, "depth", s.depth->mount, k, frames),
-                                            options.seed, k);
+      const DepthImage depth = render_depth(
+          world, *s.depth, base * in_base(s, "depth", s.depth->mount, k, frames), options.seed, k);
       files["depth"] = frame_file("depth", k, "png");
       write_depth_png(out.partial() / files["depth"], depth);
       if (!s.laser) {
@@ -187,9 +196,10 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     if (s.laser) {
       files["cloud"] = frame_file("cloud", k, "pcd");
       std::vector<int> hits;
-      write_laser_cloud(out.partial() / files["cloud"],
-                        render_laser(world, *s.laser, base * in_base(s, "laser", s.laser->mount, k, frames),
-                                     options.seed, k, &hits));
+      write_laser_cloud(
+          out.partial() / files["cloud"],
+          render_laser(world, *s.laser, base * in_base(s, "laser", s.laser->mount, k, frames),
+                       options.seed, k, &hits));
       for (const DoorTruth& d : scene.doors)
         if (d.handle_object >= 0)
           gt.handle_hits.emplace_back(d.id, static_cast<std::size_t>(d.handle_object) < hits.size()
@@ -199,19 +209,23 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     if (s.color) {
       files["color"] = frame_file("color", k, "png");
       write_color_png(out.partial() / files["color"],
-                      render_color(world, *s.color, exposure_poses(s, *s.color, "color", s.color->mount, k, frames),
+                      render_color(world, *s.color,
+                                   exposure_poses(s, *s.color, "color", s.color->mount, k, frames),
                                    options.seed, k, kColorStream));
     }
     if (s.stereo) {
       const Mount right = right_of(s.stereo->mount, s.stereo->baseline);
       files["left"] = frame_file("left", k, "png");
       files["right"] = frame_file("right", k, "png");
-      write_color_png(out.partial() / files["left"],
-                      render_color(world, *s.stereo, exposure_poses(s, *s.stereo, "stereo", s.stereo->mount, k, frames),
-                                   options.seed, k, kLeftStream));
-      write_color_png(out.partial() / files["right"],
-                      render_color(world, *s.stereo, exposure_poses(s, *s.stereo, "stereo", right, k, frames),
-                                   options.seed, k, kRightStream));
+      write_color_png(
+          out.partial() / files["left"],
+          render_color(world, *s.stereo,
+                       exposure_poses(s, *s.stereo, "stereo", s.stereo->mount, k, frames),
+                       options.seed, k, kLeftStream));
+      write_color_png(
+          out.partial() / files["right"],
+          render_color(world, *s.stereo, exposure_poses(s, *s.stereo, "stereo", right, k, frames),
+                       options.seed, k, kRightStream));
     }
     // 2D labels for the colour camera, else the left stereo camera (docs/sim.md).
     if (const CameraSpec* labelled = s.color ? &*s.color : (s.stereo ? &*s.stereo : nullptr)) {
@@ -225,9 +239,11 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     }
     const Isometry3d T_scene_main = base * in_base(s, s.main_sensor, main_mount(s), k, frames);
     for (const DoorTruth& d : scene.doors)
-      gt.visible.emplace_back(d.id, visible_fraction(world, d.corners, {d.object}, T_scene_main, fov));
+      gt.visible.emplace_back(d.id,
+                              visible_fraction(world, d.corners, {d.object}, T_scene_main, fov));
     for (const DoorwayTruth& w : scene.doorways)
-      gt.visible.emplace_back(w.id, visible_fraction(world, w.corners, w.door_objects, T_scene_main, fov));
+      gt.visible.emplace_back(
+          w.id, visible_fraction(world, w.corners, w.door_objects, T_scene_main, fov));
     gt_frames.push_back(gt);
 
     const Isometry3d& odom = odometry[static_cast<std::size_t>(k)];
@@ -251,8 +267,8 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
       qe.normalize();
       if (qe.w() < 0) qe.coeffs() *= -1;
       robot_csv += std::to_string(k);
-      for (const double v : {ee.translation().x(), ee.translation().y(), ee.translation().z(), qe.x(), qe.y(),
-                             qe.z(), qe.w()}) {
+      for (const double v : {ee.translation().x(), ee.translation().y(), ee.translation().z(),
+                             qe.x(), qe.y(), qe.z(), qe.w()}) {
         robot_csv += ",";
         robot_csv += csv_number(v);
       }
@@ -269,9 +285,11 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
   if (s.arm) {
     out.write_text("robot_poses.csv", robot_csv);
     for (const SensorEntry& e : entries)
-      if (s.arm->carries(scenario_sensor(s, e.name))) T_ee_sensor.emplace_back(e.name, e.mount.T_base_sensor());
+      if (s.arm->carries(scenario_sensor(s, e.name)))
+        T_ee_sensor.emplace_back(e.name, e.mount.T_base_sensor());
   }
-  out.write_text("groundtruth.json", groundtruth_json(s.name, scene, T_world_scene, gt_frames, T_ee_sensor));
+  out.write_text("groundtruth.json",
+                 groundtruth_json(s.name, scene, T_world_scene, gt_frames, T_ee_sensor));
   out.commit();
 
   SimSummary summary;

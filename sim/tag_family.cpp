@@ -55,11 +55,14 @@ std::vector<bool> TagFamily::cells(int id) const {
   const std::uint64_t code = codes[static_cast<std::size_t>(id)];
   for (int i = 0; i < nbits; ++i)
     if ((code >> (nbits - i - 1)) & 1U)
-      set(bit_y[static_cast<std::size_t>(i)] + border_start, bit_x[static_cast<std::size_t>(i)] + border_start);
+      set(bit_y[static_cast<std::size_t>(i)] + border_start,
+          bit_x[static_cast<std::size_t>(i)] + border_start);
   return white;
 }
 
-std::vector<std::string> tag_family_names() { return {"tag36h11", "tagStandard41h12"}; }
+std::vector<std::string> tag_family_names() {
+  return {"tag36h11", "tagStandard41h12"};
+}
 
 const TagFamily& tag_family(const std::string& name) {
   static std::once_flag once;
@@ -70,7 +73,8 @@ const TagFamily& tag_family(const std::string& name) {
   });
   if (name == "tag36h11") return t36h11;
   if (name == "tagStandard41h12") return t41h12;
-  throw std::invalid_argument("unknown tag family '" + name + "' (known: tag36h11, tagStandard41h12)");
+  throw std::invalid_argument("unknown tag family '" + name +
+                              "' (known: tag36h11, tagStandard41h12)");
 }
 
 }  // namespace lintel::sim

@@ -22,17 +22,19 @@ Eigen::Isometry3d planar(double x, double y, double yaw_rad) {
 Eigen::Isometry3d base_pose(const TrajectorySpec& spec, double frame, int frames) {
   if (spec.type == "grid" && !spec.cells.empty()) {
     const int index = std::max(0, static_cast<int>(std::floor(frame)));
-    const auto& cell = spec.cells[static_cast<std::size_t>(index / spec.frames_per_cell) %
-                                  spec.cells.size()];
+    const auto& cell =
+        spec.cells[static_cast<std::size_t>(index / spec.frames_per_cell) % spec.cells.size()];
     const double angle = (spec.normal_deg + cell.offset_deg) * kDeg;
-    const Eigen::Vector2d p = spec.target + cell.distance * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d p =
+        spec.target + cell.distance * Eigen::Vector2d(std::cos(angle), std::sin(angle));
     const Eigen::Vector2d to_target = spec.target - p;
     return planar(p.x(), p.y(), std::atan2(to_target.y(), to_target.x()));
   }
   const auto& keys = spec.keyframes;
   PlanarPose pose = keys.front();
   if (keys.size() > 1 && frames > 1) {
-    const double s = std::clamp(frame / (frames - 1), 0.0, 1.0) * static_cast<double>(keys.size() - 1);
+    const double s =
+        std::clamp(frame / (frames - 1), 0.0, 1.0) * static_cast<double>(keys.size() - 1);
     const std::size_t i = std::min(static_cast<std::size_t>(s), keys.size() - 2);
     const double f = s - static_cast<double>(i);
     const PlanarPose& a = keys[i];

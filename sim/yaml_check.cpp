@@ -78,7 +78,8 @@ double YamlCheck::number(const YAML::Node& node, const std::string& what, double
   if (!parsed) fail(node, what + " must be a finite number, got '" + text + "'");
   const double value = *parsed;
   if (value < lo || value > hi)
-    fail(node, what + " must be in [" + format_number(lo) + ", " + format_number(hi) + "], got " + text);
+    fail(node,
+         what + " must be in [" + format_number(lo) + ", " + format_number(hi) + "], got " + text);
   return value;
 }
 

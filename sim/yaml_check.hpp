@@ -25,8 +25,8 @@ class YamlCheck {
 
   double number(const YAML::Node& node, const std::string& what, double lo, double hi) const;
   // map[key] as a number in [lo, hi], or `fallback` when absent.
-  double get(const YAML::Node& map, const std::string& key, double fallback, double lo,
-             double hi, const std::string& what) const;
+  double get(const YAML::Node& map, const std::string& key, double fallback, double lo, double hi,
+             const std::string& what) const;
   double need(const YAML::Node& map, const std::string& key, double lo, double hi,
               const std::string& what) const;
   int get_int(const YAML::Node& map, const std::string& key, int fallback, int lo, int hi,
@@ -35,10 +35,10 @@ class YamlCheck {
                 const std::string& what) const;
   std::string get_text(const YAML::Node& map, const std::string& key, const std::string& fallback,
                        const std::string& what) const;
-  std::string get_choice(const YAML::Node& map, const std::string& key,
-                         const std::string& fallback, const std::vector<std::string>& choices,
-                         const std::string& what) const;
-  std::vector<double> numbers(const YAML::Node& node, std::size_t count, const std::string& what) const;
+  std::string get_choice(const YAML::Node& map, const std::string& key, const std::string& fallback,
+                         const std::vector<std::string>& choices, const std::string& what) const;
+  std::vector<double> numbers(const YAML::Node& node, std::size_t count,
+                              const std::string& what) const;
   Eigen::Vector2d vec2(const YAML::Node& node, const std::string& what) const;
   Eigen::Vector3d vec3(const YAML::Node& node, const std::string& what) const;
 

@@ -37,7 +37,8 @@ struct Loaded {
   graph::Diagnostics diagnostics;
   std::optional<graph::Plan> plan;
 };
-Loaded load_text(const TempDir& dir, const std::string& yaml, const graph::LoadOptions& options = {},
+Loaded load_text(const TempDir& dir, const std::string& yaml,
+                 const graph::LoadOptions& options = {},
                  const graph::Registry& registry = probe_registry());
 
 // Runs a valid plan.

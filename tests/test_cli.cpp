@@ -33,7 +33,8 @@ CliResult lintel(const TempDir& dir, const std::string& args) {
 
 // An ASCII PCD of `points` x y z intensity rows.
 std::string pcd(const std::vector<std::array<float, 4>>& points) {
-  std::string text = "VERSION .7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n";
+  std::string text =
+      "VERSION .7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n";
   text += "WIDTH " + std::to_string(points.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n";
   text += "POINTS " + std::to_string(points.size()) + "\nDATA ascii\n";
   for (const auto& p : points) {
@@ -80,9 +81,17 @@ nodes:
 )");
   const auto result = lintel(dir, "validate " + file);
   EXPECT_EQ(result.code, 2);
-  EXPECT_NE(result.err.find("bad.yaml:5:11: error: unknown node type 'cloud.crop_bx' (did you mean 'cloud.crop_box'?)"), std::string::npos) << result.err;
-  EXPECT_NE(result.err.find("bad.yaml:10:14: error: unknown parameter 'leaf' for node 'voxel'"), std::string::npos) << result.err;
-  EXPECT_NE(result.err.find("bad.yaml:14:45: error: port type mismatch: input.cloud (CloudXYZ) cannot feed move.transform (Pose)"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("bad.yaml:5:11: error: unknown node type 'cloud.crop_bx' (did you mean "
+                            "'cloud.crop_box'?)"),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("bad.yaml:10:14: error: unknown parameter 'leaf' for node 'voxel'"),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("bad.yaml:14:45: error: port type mismatch: input.cloud (CloudXYZ) "
+                            "cannot feed move.transform (Pose)"),
+            std::string::npos)
+      << result.err;
 }
 
 TEST(Cli, ValidateAcceptsTheBundledPipelines) {
@@ -91,15 +100,17 @@ TEST(Cli, ValidateAcceptsTheBundledPipelines) {
     const auto result = lintel(dir, std::string("validate ") + pipeline);
     EXPECT_EQ(result.code, 0) << pipeline << "\n" << result.err;
   }
-  const auto result = lintel(dir, "validate pipelines/cloud_preprocess.yaml --robot example_tilting_laser");
+  const auto result =
+      lintel(dir, "validate pipelines/cloud_preprocess.yaml --robot example_tilting_laser");
   EXPECT_EQ(result.code, 0) << result.err;
 }
 
 TEST(Cli, RunOnTheBundledDatasetWritesOneLinePerFrame) {
   TempDir dir;
   const fs::path output = dir.path() / "out" / "results.jsonl";
-  const auto result = lintel(dir, "run pipelines/cloud_preprocess.yaml --input examples/doorway_scan --output " +
-                                      output.string() + " --quiet");
+  const auto result =
+      lintel(dir, "run pipelines/cloud_preprocess.yaml --input examples/doorway_scan --output " +
+                      output.string() + " --quiet");
   ASSERT_EQ(result.code, 0) << result.err;
   EXPECT_FALSE(fs::exists(output.string() + ".partial"));
   const auto lines = read_jsonl(output);
@@ -122,9 +133,10 @@ TEST(Cli, SameResultsWithOneAndTwoThreads) {
   std::vector<std::string> texts;
   for (int threads : {1, 2}) {
     const fs::path output = dir.path() / ("threads" + std::to_string(threads) + ".jsonl");
-    const auto result = lintel(dir, "run pipelines/cloud_preprocess.yaml --input examples/doorway_scan --output " +
-                                        output.string() + " --quiet --max-in-flight 3 --threads " +
-                                        std::to_string(threads));
+    const auto result =
+        lintel(dir, "run pipelines/cloud_preprocess.yaml --input examples/doorway_scan --output " +
+                        output.string() + " --quiet --max-in-flight 3 --threads " +
+                        std::to_string(threads));
     ASSERT_EQ(result.code, 0) << result.err;
     texts.push_back(read_text(output));
   }
@@ -143,8 +155,9 @@ TEST(Cli, RobotProfileAndSensorPoseMoveABarePcdIntoTheBaseFrame) {
     EXPECT_EQ(result.code, 0) << result.err;
     return read_jsonl(output).at(0)["cloud"]["min"][2].get<double>();
   };
-  const std::string robot = dir.write("robots/laser_bot.yaml",
-                                      "robot: laser_bot\nsensors:\n  laser: {xyz: [0, 0, 1.2], rpy_deg: [0, 0, 0]}\n");
+  const std::string robot =
+      dir.write("robots/laser_bot.yaml",
+                "robot: laser_bot\nsensors:\n  laser: {xyz: [0, 0, 1.2], rpy_deg: [0, 0, 0]}\n");
   EXPECT_NEAR(min_z(""), 0.0, 1e-6);  // bare PCD: already in the base frame
   EXPECT_NEAR(min_z("--robot " + robot), 1.2, 1e-6);
   EXPECT_NEAR(min_z("--robot laser_bot"), 1.2, 1e-6);  // found beside the pipeline
@@ -158,8 +171,9 @@ TEST(Cli, OneCorruptFileFailsOnlyItsFrameAndExits1) {
   dir.write("scans/c.pcd", pcd({{2, 0, 1, 1}, {3, 0, 1, 1}}));
   const std::string pipeline = dir.write("transform.yaml", kTransformOnly);
   const fs::path output = dir.path() / "r.jsonl";
-  const auto result = lintel(dir, "run " + pipeline + " --input " + (dir.path() / "scans").string() +
-                                      " --output " + output.string() + " --quiet");
+  const auto result =
+      lintel(dir, "run " + pipeline + " --input " + (dir.path() / "scans").string() + " --output " +
+                      output.string() + " --quiet");
   EXPECT_EQ(result.code, 1);
   EXPECT_NE(result.err.find("b.pcd"), std::string::npos) << result.err;
   const auto lines = read_jsonl(output);
@@ -176,8 +190,9 @@ TEST(Cli, AbortLeavesOnlyAPartialFile) {
   dir.write("scans/b.pcd", "garbage");
   const std::string pipeline = dir.write("transform.yaml", kTransformOnly);
   const fs::path output = dir.path() / "r.jsonl";
-  const auto result = lintel(dir, "run " + pipeline + " --input " + (dir.path() / "scans").string() +
-                                      " --output " + output.string() + " --quiet --on-error abort");
+  const auto result =
+      lintel(dir, "run " + pipeline + " --input " + (dir.path() / "scans").string() + " --output " +
+                      output.string() + " --quiet --on-error abort");
   EXPECT_EQ(result.code, 1);
   EXPECT_FALSE(fs::exists(output));
   EXPECT_TRUE(fs::exists(output.string() + ".partial"));
@@ -188,7 +203,8 @@ TEST(Cli, ConfigurationMistakesExit2WithAClearMessage) {
   TempDir dir;
   const fs::path output = dir.path() / "r.jsonl";
   auto run = [&](const std::string& args) {
-    return lintel(dir, "run pipelines/cloud_preprocess.yaml --output " + output.string() + " " + args);
+    return lintel(dir,
+                  "run pipelines/cloud_preprocess.yaml --output " + output.string() + " " + args);
   };
   auto missing = run("--input /nonexistent/scan.pcd");
   EXPECT_EQ(missing.code, 2);
@@ -196,7 +212,10 @@ TEST(Cli, ConfigurationMistakesExit2WithAClearMessage) {
 
   auto bad_set = run("--input examples/doorway_scan --set voxel.leaf=0.1");
   EXPECT_EQ(bad_set.code, 2);
-  EXPECT_NE(bad_set.err.find("--set voxel.leaf=0.1: error: unknown parameter 'leaf' for node 'voxel' (cloud.voxel_downsample) (did you mean 'leaf_m'?)"), std::string::npos) << bad_set.err;
+  EXPECT_NE(bad_set.err.find("--set voxel.leaf=0.1: error: unknown parameter 'leaf' for node "
+                             "'voxel' (cloud.voxel_downsample) (did you mean 'leaf_m'?)"),
+            std::string::npos)
+      << bad_set.err;
 
   auto bad_range = run("--input examples/doorway_scan --set voxel.leaf_m=-1");
   EXPECT_EQ(bad_range.code, 2);
@@ -204,11 +223,13 @@ TEST(Cli, ConfigurationMistakesExit2WithAClearMessage) {
 
   auto bad_pose = run("--input examples/doorway_scan --sensor-pose 1,2,x");
   EXPECT_EQ(bad_pose.code, 2);
-  EXPECT_NE(bad_pose.err.find("--sensor-pose: error: 'x' is not a number"), std::string::npos) << bad_pose.err;
+  EXPECT_NE(bad_pose.err.find("--sensor-pose: error: 'x' is not a number"), std::string::npos)
+      << bad_pose.err;
 
   auto no_robot = run("--input examples/doorway_scan --robot no_such_robot");
   EXPECT_EQ(no_robot.code, 2);
-  EXPECT_NE(no_robot.err.find("no robot profile 'no_such_robot.yaml'"), std::string::npos) << no_robot.err;
+  EXPECT_NE(no_robot.err.find("no robot profile 'no_such_robot.yaml'"), std::string::npos)
+      << no_robot.err;
 
   auto no_output = lintel(dir, "run pipelines/cloud_preprocess.yaml --input examples/doorway_scan");
   EXPECT_EQ(no_output.code, 2);
@@ -240,7 +261,8 @@ TEST(Cli, SimulateRunAndEvaluateTheDefaultScenario) {
   const auto eval = lintel(dir, "eval --gt " + dataset.string() + " --pred " + results.string() +
                                     " --report " + (dir.path() / "report").string());
   ASSERT_EQ(eval.code, 0) << eval.err;
-  EXPECT_NE(eval.out.find("## Doorways (wheelchair paper, Table I)"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("## Doorways (wheelchair paper, Table I)"), std::string::npos)
+      << eval.out;
   EXPECT_TRUE(fs::exists(dir.path() / "report" / "report.md"));
   EXPECT_TRUE(fs::exists(dir.path() / "report" / "report.json"));
 }
@@ -284,8 +306,9 @@ TEST(Cli, LaserPipelineFindsTheFlushDoorAndItsHandle) {
 // row is 75 deg at 3.2 m, 15 frames), no false positives.
 TEST(Cli, WheelchairPipelineFindsTheDoorwayAtSeventyFiveDegrees) {
   TempDir dir;
-  const auto report = sim_run_eval(dir, "sim/scenarios/wheelchair_table1_single_door_white_wall.yaml",
-                                   "pipelines/wheelchair_kinect.yaml", "doorways", "15");
+  const auto report =
+      sim_run_eval(dir, "sim/scenarios/wheelchair_table1_single_door_white_wall.yaml",
+                   "pipelines/wheelchair_kinect.yaml", "doorways", "15");
   const auto& total = report["doorways"]["total"];
   EXPECT_EQ(total["observations"], 15);
   EXPECT_GE(total["true_positives"].get<int>(), 12);
@@ -301,12 +324,13 @@ TEST(Cli, DataCommandsRejectBadInputWithExit2) {
   const auto eval = lintel(dir, "eval --gt examples/doorway_scan --pred /nonexistent.jsonl");
   EXPECT_EQ(eval.code, 2);
   EXPECT_NE(eval.err.find("/nonexistent.jsonl"), std::string::npos) << eval.err;
-  const auto unpaired = lintel(dir, "eval --gt examples/doorway_scan --gt examples/doorway_scan "
-                                    "--pred a.jsonl");
+  const auto unpaired = lintel(dir,
+                               "eval --gt examples/doorway_scan --gt examples/doorway_scan "
+                               "--pred a.jsonl");
   EXPECT_EQ(unpaired.code, 2);
   EXPECT_NE(unpaired.err.find("2 --gt but 1 --pred"), std::string::npos) << unpaired.err;
-  const auto convert = lintel(dir, "convert depth " + dir.path().string() + " --out " +
-                                       (dir.path() / "y").string());
+  const auto convert =
+      lintel(dir, "convert depth " + dir.path().string() + " --out " + (dir.path() / "y").string());
   EXPECT_EQ(convert.code, 2);
   EXPECT_NE(convert.err.find("--intrinsics"), std::string::npos) << convert.err;
 }
@@ -316,8 +340,13 @@ TEST(Cli, GraphWritesDotWithPortTypes) {
   const auto result = lintel(dir, "graph pipelines/cloud_preprocess.yaml");
   ASSERT_EQ(result.code, 0) << result.err;
   EXPECT_NE(result.out.find("digraph"), std::string::npos);
-  EXPECT_NE(result.out.find("\"input\" -> \"to_base\" [label=\"T_base_sensor -> transform : Pose\"]"), std::string::npos) << result.out;
-  EXPECT_NE(result.out.find("\"crop\" -> \"voxel\" [label=\"cloud -> cloud : CloudXYZ\"]"), std::string::npos) << result.out;
+  EXPECT_NE(
+      result.out.find("\"input\" -> \"to_base\" [label=\"T_base_sensor -> transform : Pose\"]"),
+      std::string::npos)
+      << result.out;
+  EXPECT_NE(result.out.find("\"crop\" -> \"voxel\" [label=\"cloud -> cloud : CloudXYZ\"]"),
+            std::string::npos)
+      << result.out;
 }
 
 TEST(Cli, NodesListsEveryTypeAndVersionAndHelpWork) {

@@ -36,7 +36,8 @@ nodes:
   EXPECT_EQ(report.frames, 50u);
   const auto run = graph::collected("chain");
   EXPECT_EQ(run.seqs, iota_seqs(50));
-  for (std::size_t i = 0; i < run.values.size(); ++i) EXPECT_EQ(run.values[i], static_cast<int>(i) + 1);
+  for (std::size_t i = 0; i < run.values.size(); ++i)
+    EXPECT_EQ(run.values[i], static_cast<int>(i) + 1);
   EXPECT_TRUE(run.finished && run.complete);
 }
 
@@ -55,7 +56,8 @@ nodes:
   graph::RunOptions options;
   options.threads = 2;
   const auto report = run_plan(plan, options);
-  for (const auto& f : report.failures) ADD_FAILURE() << f.node << " frame " << f.seq << ": " << f.message;
+  for (const auto& f : report.failures)
+    ADD_FAILURE() << f.node << " frame " << f.seq << ": " << f.message;
   EXPECT_TRUE(report.ok());
   EXPECT_EQ(graph::collected("ordered").seqs, iota_seqs(48));
 }
@@ -184,7 +186,8 @@ nodes:
   }
   ASSERT_EQ(results[0].size(), 200u);
   EXPECT_EQ(results[0], results[1]);
-  for (std::size_t i = 0; i < 200; ++i) EXPECT_EQ(results[0][i], 2 * static_cast<std::int64_t>(i) + 1);
+  for (std::size_t i = 0; i < 200; ++i)
+    EXPECT_EQ(results[0][i], 2 * static_cast<std::int64_t>(i) + 1);
 }
 
 TEST(Executor, TenThousandNodeChainValidatesAndRuns) {

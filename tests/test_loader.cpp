@@ -104,8 +104,9 @@ vars: {step: 1}
 )");
   EXPECT_FALSE(loaded.plan);
   const std::string text = loaded.diagnostics.format();
-  EXPECT_NE(text.find("pipeline.yaml:5:24: error: unknown variable '${stp}' (did you mean 'step'?)"),
-            std::string::npos)
+  EXPECT_NE(
+      text.find("pipeline.yaml:5:24: error: unknown variable '${stp}' (did you mean 'step'?)"),
+      std::string::npos)
       << text;
 }
 
@@ -134,7 +135,8 @@ nodes:
 TEST(Loader, IncludeCycleAndErrorsInsideIncludedFilesNameThatFile) {
   TempDir dir;
   dir.write("a.yaml", "nodes:\n  - include: b.yaml\n");
-  dir.write("b.yaml", "nodes:\n  - include: a.yaml\n  - id: x\n    type: probe.add\n    bogus: 1\n");
+  dir.write("b.yaml",
+            "nodes:\n  - include: a.yaml\n  - id: x\n    type: probe.add\n    bogus: 1\n");
   auto loaded = load_text(dir, "source: {type: probe.counter}\nnodes:\n  - include: a.yaml\n");
   EXPECT_FALSE(loaded.plan);
   const std::string text = loaded.diagnostics.format();
@@ -193,7 +195,8 @@ sensors:
       << loaded.diagnostics.format();
 
   Diagnostics d;
-  EXPECT_EQ(graph::profile_pipeline(options.robot_profile, d), (dir.path() / "pipeline.yaml").string());
+  EXPECT_EQ(graph::profile_pipeline(options.robot_profile, d),
+            (dir.path() / "pipeline.yaml").string());
 }
 
 TEST(Loader, RobotProfileVarsAndSetApply) {
@@ -214,7 +217,8 @@ TEST(Loader, OutputsBecomeASinkNode) {
   auto loaded = load_text(dir, R"(source: {type: probe.counter}
 nodes: []
 outputs: {value: source.value}
-)", options);
+)",
+                          options);
   ASSERT_TRUE(loaded.plan) << loaded.diagnostics.format();
   EXPECT_EQ(loaded.plan->nodes.back().id, "results");
   EXPECT_EQ(loaded.plan->nodes.back().spec->type, "probe.collect");

@@ -30,7 +30,8 @@ const graph::Registry& registry_with_text() {
   static const graph::Registry registry = [] {
     graph::Registry r;
     graph::register_probe(r);
-    r.add(graph::SpecBuilder("test.text_sink", "takes text").input(TextSink::kText).make<TextSink>());
+    r.add(
+        graph::SpecBuilder("test.text_sink", "takes text").input(TextSink::kText).make<TextSink>());
     return r;
   }();
   return registry;
@@ -43,11 +44,13 @@ nodes:
   - id: sink
     type: test.text_sink
     inputs: {text: source.value}
-)", {}, registry_with_text());
+)",
+                          {}, registry_with_text());
   ASSERT_FALSE(loaded.plan);
-  EXPECT_NE(loaded.diagnostics.format().find(
-                "5:20: error: port type mismatch: source.value (Int64) cannot feed sink.text (Text)"),
-            std::string::npos)
+  EXPECT_NE(
+      loaded.diagnostics.format().find(
+          "5:20: error: port type mismatch: source.value (Int64) cannot feed sink.text (Text)"),
+      std::string::npos)
       << loaded.diagnostics.format();
 }
 
@@ -76,9 +79,14 @@ nodes:
     type: probe.collect
     inputs: {value: slow.valeu}
 )");
-  expect_has(text, "pipeline.yaml:4:11: error: unknown node type 'probe.ad' (did you mean 'probe.add'?)");
-  expect_has(text, "pipeline.yaml:8:14: error: unknown parameter 'delay_usec' for node 'slow' (probe.slow) (did you mean 'delay_us'?)");
-  expect_has(text, "pipeline.yaml:12:21: error: node 'slow' (probe.slow) has no output 'valeu' (did you mean 'value'?)");
+  expect_has(text,
+             "pipeline.yaml:4:11: error: unknown node type 'probe.ad' (did you mean 'probe.add'?)");
+  expect_has(text,
+             "pipeline.yaml:8:14: error: unknown parameter 'delay_usec' for node 'slow' "
+             "(probe.slow) (did you mean 'delay_us'?)");
+  expect_has(text,
+             "pipeline.yaml:12:21: error: node 'slow' (probe.slow) has no output 'valeu' (did you "
+             "mean 'value'?)");
 }
 
 TEST(Validator, WrongValueTypeAndRange) {
@@ -89,9 +97,12 @@ nodes:
     params: {delay_us: fast, reorder: 3}
     inputs: {value: source.value}
 )");
-  expect_has(text, "1:47: error: parameter 'count' of node 'source' = -1 is out of range [0, inf] frames");
-  expect_has(text, "5:24: error: parameter 'delay_us' of node 'slow' expects an integer, got 'fast'");
-  expect_has(text, "5:39: error: parameter 'reorder' of node 'slow' expects true or false, got '3'");
+  expect_has(
+      text, "1:47: error: parameter 'count' of node 'source' = -1 is out of range [0, inf] frames");
+  expect_has(text,
+             "5:24: error: parameter 'delay_us' of node 'slow' expects an integer, got 'fast'");
+  expect_has(text,
+             "5:39: error: parameter 'reorder' of node 'slow' expects true or false, got '3'");
 }
 
 TEST(Validator, MissingAndDoublyFedInputs) {
@@ -115,10 +126,12 @@ TEST(Validator, DoublyFedThroughOutputsAndSinkInputs) {
   auto loaded = load_text(dir, R"(source: {type: probe.counter}
 nodes: []
 outputs: {value: source.value, valu: source.value}
-)", options);
+)",
+                          options);
   ASSERT_FALSE(loaded.plan);
-  expect_has(loaded.diagnostics.format(),
-             "3:38: error: node 'results' (probe.collect) has no input 'valu' (did you mean 'value'?)");
+  expect_has(
+      loaded.diagnostics.format(),
+      "3:38: error: node 'results' (probe.collect) has no input 'valu' (did you mean 'value'?)");
 }
 
 TEST(Validator, UnknownReferencedNode) {

@@ -24,8 +24,8 @@ namespace lintel::batch {
 Shard parse_shard(const std::string& text);
 
 struct Item {
-  std::string name;   // the entry's file name: the output folder OUT/<name>
-  std::string input;  // path given to the pipeline's source (its `path` parameter)
+  std::string name;       // the entry's file name: the output folder OUT/<name>
+  std::string input;      // path given to the pipeline's source (its `path` parameter)
   std::size_t index = 0;  // position in the sorted list of all items (before sharding)
 };
 
@@ -43,26 +43,26 @@ std::vector<Item> shard_items(const std::vector<Item>& all, const Shard& shard);
 std::string manifest_name(const Shard& shard);
 
 struct Options {
-  std::string pipeline;       // pipeline YAML (resolved, e.g. from a robot profile)
-  std::string robot_profile;  // resolved path or empty
+  std::string pipeline;           // pipeline YAML (resolved, e.g. from a robot profile)
+  std::string robot_profile;      // resolved path or empty
   std::vector<std::string> sets;  // node.param=value
   std::vector<std::string> vars;  // name=value
   std::string inputs;
   std::string out;
   int jobs = 1;
   Shard shard;
-  bool force = false;        // discard a previous run made with a different fingerprint
-  std::string version;       // lintel version, part of the fingerprint
+  bool force = false;   // discard a previous run made with a different fingerprint
+  std::string version;  // lintel version, part of the fingerprint
 };
 
 // What the progress bar shows.
 struct LiveStatus {
-  std::size_t total = 0;    // items of this run (this shard)
-  std::size_t done = 0;     // finished (ok, failed, or skipped as already complete)
+  std::size_t total = 0;  // items of this run (this shard)
+  std::size_t done = 0;   // finished (ok, failed, or skipped as already complete)
   std::size_t failed = 0;
   std::size_t skipped = 0;
   std::size_t running = 0;
-  std::size_t frames = 0;   // frames processed by this run
+  std::size_t frames = 0;  // frames processed by this run
   double elapsed_s = 0;
   bool stopping = false;
 };
@@ -72,9 +72,9 @@ struct Summary {
   std::size_t frames = 0;
   double seconds = 0;
   bool interrupted = false;
-  std::vector<ItemRecord> failures;  // failed items, in index order
+  std::vector<ItemRecord> failures;        // failed items, in index order
   std::vector<std::string> pending_items;  // names of items not run (or interrupted)
-  std::string manifest;              // path of the manifest written
+  std::string manifest;                    // path of the manifest written
   bool all_ok() const { return failed == 0 && pending == 0 && !interrupted; }
 };
 

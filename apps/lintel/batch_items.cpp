@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 namespace {
 
 bool ends_with(const std::string& text, const std::string& tail) {
-  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+  return text.size() >= tail.size() &&
+         text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
 }
 
 std::string trim(const std::string& text) {
@@ -64,7 +65,8 @@ std::vector<Item> list_items(const std::string& inputs) {
     if (ec) throw BatchError("--inputs " + inputs + ": cannot list: " + ec.message());
     items = folders.empty() ? std::move(files) : std::move(folders);
     if (items.empty())
-      throw BatchError("--inputs " + inputs + ": no items (the folder holds no dataset folders or files)");
+      throw BatchError("--inputs " + inputs +
+                       ": no items (the folder holds no dataset folders or files)");
   } else {
     std::ifstream in(inputs);
     if (!in) throw BatchError("--inputs " + inputs + ": cannot read");
@@ -81,12 +83,14 @@ std::vector<Item> list_items(const std::string& inputs) {
       std::string name = p.filename().string();
       if (name.empty()) name = p.parent_path().filename().string();  // "dir/"
       if (name.empty() || name == "." || name == "..")
-        throw BatchError(inputs + ":" + std::to_string(number) + ": '" + path + "' has no file or folder name");
+        throw BatchError(inputs + ":" + std::to_string(number) + ": '" + path +
+                         "' has no file or folder name");
       items.push_back({name, p.string(), 0});
     }
     if (items.empty()) throw BatchError("--inputs " + inputs + ": the list names no items");
   }
-  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.name < b.name; });
+  std::sort(items.begin(), items.end(),
+            [](const Item& a, const Item& b) { return a.name < b.name; });
   for (std::size_t i = 0; i < items.size(); ++i) {
     items[i].index = i;
     if (i > 0 && items[i].name == items[i - 1].name)
@@ -109,7 +113,8 @@ std::vector<Item> shard_items(const std::vector<Item>& all, const Shard& shard) 
 
 std::string manifest_name(const Shard& shard) {
   if (shard.count <= 1) return "manifest.json";
-  return "manifest.shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json";
+  return "manifest.shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) +
+         ".json";
 }
 
 }  // namespace lintel::batch

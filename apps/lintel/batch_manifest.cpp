@@ -203,7 +203,8 @@ std::optional<Manifest> read_manifest(const fs::path& file) {
 }
 
 void write_manifest(const fs::path& file, const Manifest& manifest) {
-  const std::string text = to_json(manifest).dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
+  const std::string text =
+      to_json(manifest).dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
   fs::path temp = file;
   temp += ".tmp";
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -223,7 +224,9 @@ void write_manifest(const fs::path& file, const Manifest& manifest) {
   if (!synced) throw BatchError(temp.string() + ": fsync failed");
   std::error_code ec;
   fs::rename(temp, file, ec);
-  if (ec) throw BatchError("cannot rename " + temp.string() + " to " + file.string() + ": " + ec.message());
+  if (ec)
+    throw BatchError("cannot rename " + temp.string() + " to " + file.string() + ": " +
+                     ec.message());
 }
 
 std::vector<OutputFile> describe_outputs(const fs::path& root, const std::string& item) {

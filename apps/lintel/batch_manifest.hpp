@@ -50,14 +50,14 @@ struct ItemRecord {
 };
 
 struct Manifest {
-  std::string fingerprint;                 // SHA-256 of the parts below
+  std::string fingerprint;                   // SHA-256 of the parts below
   nlohmann::ordered_json fingerprint_parts;  // what went into it, for the mismatch message
   std::string inputs;
   Shard shard;
-  std::size_t total_items = 0;  // items before sharding
-  std::string items_sha256;     // SHA-256 of the sorted names of all items
+  std::size_t total_items = 0;           // items before sharding
+  std::string items_sha256;              // SHA-256 of the sorted names of all items
   std::vector<std::string> merged_from;  // batch-merge: the shard manifests joined
-  std::vector<ItemRecord> items;  // this shard's items, by index
+  std::vector<ItemRecord> items;         // this shard's items, by index
 };
 
 std::string sha256_hex(std::string_view data);
@@ -71,7 +71,8 @@ std::optional<Manifest> read_manifest(const std::filesystem::path& file);  // nu
 void write_manifest(const std::filesystem::path& file, const Manifest& manifest);
 
 // Every regular file under root/<item>, sorted, with sizes and hashes.
-std::vector<OutputFile> describe_outputs(const std::filesystem::path& root, const std::string& item);
+std::vector<OutputFile> describe_outputs(const std::filesystem::path& root,
+                                         const std::string& item);
 // True when every recorded output exists under root with its size and hash (and nothing
 // recorded is missing); otherwise false and `why` says what differs.
 bool outputs_intact(const std::filesystem::path& root, const ItemRecord& item, std::string& why);

@@ -24,9 +24,11 @@ std::vector<ShardFile> find_shards(const std::vector<std::string>& dirs) {
     if (!fs::is_directory(dir, ec)) throw BatchError(dir + ": no such folder");
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(dir, ec))
-      if (std::regex_match(entry.path().filename().string(), pattern)) files.push_back(entry.path());
+      if (std::regex_match(entry.path().filename().string(), pattern))
+        files.push_back(entry.path());
     if (files.empty())
-      throw BatchError(dir + ": no shard manifests (manifest.shard-I-of-N.json, written by "
+      throw BatchError(dir +
+                       ": no shard manifests (manifest.shard-I-of-N.json, written by "
                        "lintel batch --shard I/N)");
     std::sort(files.begin(), files.end());
     for (const fs::path& file : files) {
@@ -45,10 +47,13 @@ void copy_item(const fs::path& src, const fs::path& dst) {
   fs::remove_all(temp, ec);
   fs::create_directories(temp.parent_path(), ec);
   fs::copy(src, temp, fs::copy_options::recursive, ec);
-  if (ec) throw BatchError("cannot copy " + src.string() + " to " + temp.string() + ": " + ec.message());
+  if (ec)
+    throw BatchError("cannot copy " + src.string() + " to " + temp.string() + ": " + ec.message());
   fs::remove_all(dst, ec);
   fs::rename(temp, dst, ec);
-  if (ec) throw BatchError("cannot rename " + temp.string() + " to " + dst.string() + ": " + ec.message());
+  if (ec)
+    throw BatchError("cannot rename " + temp.string() + " to " + dst.string() + ": " +
+                     ec.message());
 }
 
 }  // namespace
@@ -64,8 +69,9 @@ Summary merge(const std::vector<std::string>& dirs, const std::string& out) {
     if (m.fingerprint != first.fingerprint)
       throw BatchError(s.file.string() + " and " + first_file +
                        " come from runs with different pipelines, parameters or lintel versions "
-                       "(fingerprints " + m.fingerprint.substr(0, 12) + " and " +
-                       first.fingerprint.substr(0, 12) + "); they cannot be merged");
+                       "(fingerprints " +
+                       m.fingerprint.substr(0, 12) + " and " + first.fingerprint.substr(0, 12) +
+                       "); they cannot be merged");
     if (m.shard.count != first.shard.count)
       throw BatchError(s.file.string() + " is shard " + std::to_string(m.shard.index) + " of " +
                        std::to_string(m.shard.count) + ", " + first_file + " one of " +
@@ -74,12 +80,14 @@ Summary merge(const std::vector<std::string>& dirs, const std::string& out) {
       throw BatchError(s.file.string() + " and " + first_file +
                        " were run over different item lists (--inputs changed between shards)");
     if (!by_index.emplace(m.shard.index, &s).second)
-      throw BatchError("shard " + std::to_string(m.shard.index) + "/" + std::to_string(m.shard.count) +
-                       " appears twice: " + by_index[m.shard.index]->file.string() + " and " + s.file.string());
+      throw BatchError(
+          "shard " + std::to_string(m.shard.index) + "/" + std::to_string(m.shard.count) +
+          " appears twice: " + by_index[m.shard.index]->file.string() + " and " + s.file.string());
   }
   std::string missing_shards;
   for (int i = 0; i < first.shard.count; ++i)
-    if (!by_index.count(i)) missing_shards += " " + std::to_string(i) + "/" + std::to_string(first.shard.count);
+    if (!by_index.count(i))
+      missing_shards += " " + std::to_string(i) + "/" + std::to_string(first.shard.count);
   if (!missing_shards.empty())
     throw BatchError("batch-merge: no manifest for shard(s)" + missing_shards +
                      "; run lintel batch ... --shard I/N for them (or pass their folders)");
@@ -96,18 +104,22 @@ Summary merge(const std::vector<std::string>& dirs, const std::string& out) {
   for (const auto& [index, s] : by_index) {
     merged.merged_from.push_back(s->file.string());
     for (const ItemRecord& item : s->manifest.items) {
-      if (item.index % static_cast<std::size_t>(first.shard.count) != static_cast<std::size_t>(index))
-        throw BatchError(s->file.string() + ": item '" + item.name + "' (index " + std::to_string(item.index) +
-                         ") does not belong to shard " + std::to_string(index));
+      if (item.index % static_cast<std::size_t>(first.shard.count) !=
+          static_cast<std::size_t>(index))
+        throw BatchError(s->file.string() + ": item '" + item.name + "' (index " +
+                         std::to_string(item.index) + ") does not belong to shard " +
+                         std::to_string(index));
       const auto [it, fresh] = owner.emplace(item.name, s->file.string());
       if (!fresh || items.count(item.index))
-        throw BatchError("item '" + item.name + "' is in both " + it->second + " and " + s->file.string());
+        throw BatchError("item '" + item.name + "' is in both " + it->second + " and " +
+                         s->file.string());
       items.emplace(item.index, std::make_pair(item, s));
     }
   }
   if (items.size() != first.total_items)
-    throw BatchError("batch-merge: the shard manifests list " + std::to_string(items.size()) + " of " +
-                     std::to_string(first.total_items) + " items; a shard run did not list all of its items");
+    throw BatchError("batch-merge: the shard manifests list " + std::to_string(items.size()) +
+                     " of " + std::to_string(first.total_items) +
+                     " items; a shard run did not list all of its items");
 
   const fs::path out_dir(out);
   std::error_code ec;
@@ -124,7 +136,8 @@ Summary merge(const std::vector<std::string>& dirs, const std::string& out) {
         item.error = "output damaged after the shard run: " + why;
       } else if (!fs::equivalent(source.dir, out_dir, ec)) {
         copy_item(fs::path(source.dir) / item.name, out_dir / item.name);
-        if (!outputs_intact(out_dir, item, why)) throw BatchError("copy to " + out + " is damaged: " + why);
+        if (!outputs_intact(out_dir, item, why))
+          throw BatchError("copy to " + out + " is damaged: " + why);
       }
     }
     if (item.status == "ok") ++summary.ok;

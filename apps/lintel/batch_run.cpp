@@ -1,7 +1,7 @@
 // Running a batch (batch.hpp): the fingerprint, resuming from the manifest, the item
 // workers on one task arena, atomic outputs and the monitor thread (progress, stop).
-#include <sys/file.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <oneapi/tbb/task_arena.h>
@@ -13,9 +13,9 @@
 #include <fstream>
 #include <mutex>
 #include <set>
-#include <unordered_map>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #include "apps/lintel/batch.hpp"
 #include "graph/executor.hpp"
@@ -60,16 +60,19 @@ void fingerprint(const Options& options, const std::vector<std::string>& include
     text += parts[key].get<std::string>();
     text += '\n';
   }
-  for (const auto& include : includes) text += "include=" + include["sha256"].get<std::string>() + '\n';
+  for (const auto& include : includes)
+    text += "include=" + include["sha256"].get<std::string>() + '\n';
   for (const auto& s : options.sets) text += "set=" + s + '\n';
   for (const auto& v : options.vars) text += "var=" + v + '\n';
   manifest.fingerprint = sha256_hex(text);
   manifest.fingerprint_parts = std::move(parts);
 }
 
-std::string describe_difference(const nlohmann::ordered_json& before, const nlohmann::ordered_json& now) {
+std::string describe_difference(const nlohmann::ordered_json& before,
+                                const nlohmann::ordered_json& now) {
   std::string out;
-  for (const char* key : {"lintel_version", "pipeline_sha256", "includes", "robot_profile_sha256", "sets", "vars"}) {
+  for (const char* key :
+       {"lintel_version", "pipeline_sha256", "includes", "robot_profile_sha256", "sets", "vars"}) {
     // Manifests written before includes were fingerprinted had none recorded.
     if (std::string(key) == "includes" && !before.contains(key) && now[key].empty()) continue;
     if (!before.contains(key) || before[key] != now[key]) {
@@ -118,14 +121,17 @@ std::optional<graph::Plan> item_plan(const graph::Registry& registry, const Opti
 std::string failure_text(const graph::RunReport& report) {
   std::string text;
   if (report.failed_frames > 0) {
-    text = std::to_string(report.failed_frames) + " of " + std::to_string(report.frames) + " frames failed";
+    text = std::to_string(report.failed_frames) + " of " + std::to_string(report.frames) +
+           " frames failed";
     if (!report.failures.empty()) {
       const graph::FrameFailure& f = report.failures.front();
-      text += "; first: frame " + std::to_string(f.frame) + (f.source.empty() ? "" : " (" + f.source + ")") +
-              ": node '" + f.node + "': " + f.message;
+      text += "; first: frame " + std::to_string(f.frame) +
+              (f.source.empty() ? "" : " (" + f.source + ")") + ": node '" + f.node +
+              "': " + f.message;
     }
   }
-  if (report.aborted) text += text.empty() ? "aborted (on_error: abort)" : "; aborted (on_error: abort)";
+  if (report.aborted)
+    text += text.empty() ? "aborted (on_error: abort)" : "; aborted (on_error: abort)";
   for (const auto& e : report.finish_errors) text += (text.empty() ? "" : "; ") + e;
   return text.empty() ? std::string("the run did not complete") : text;
 }
@@ -139,7 +145,9 @@ std::uintmax_t input_bytes(const std::string& input) {
     return ec ? 0 : size;
   }
   std::uintmax_t total = 0;
-  for (fs::recursive_directory_iterator it(input, fs::directory_options::skip_permission_denied, ec), end;
+  for (fs::recursive_directory_iterator
+           it(input, fs::directory_options::skip_permission_denied, ec),
+       end;
        !ec && it != end; it.increment(ec)) {
     std::error_code size_ec;
     if (it->is_regular_file(size_ec)) {
@@ -160,7 +168,8 @@ class OutLock {
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
       throw BatchError("another lintel batch is writing " + file.parent_path().string() +
-                       " (lock " + file.filename().string() + " is held); wait for it or use another --out");
+                       " (lock " + file.filename().string() +
+                       " is held); wait for it or use another --out");
     }
   }
   ~OutLock() { ::close(fd_); }
@@ -232,7 +241,8 @@ void Runner::monitor() {
   for (;;) {
     {
       std::unique_lock wait_lock(wake_mutex_);
-      if (wake_.wait_for(wait_lock, std::chrono::milliseconds(100), [this] { return finished_.load(); }))
+      if (wake_.wait_for(wait_lock, std::chrono::milliseconds(100),
+                         [this] { return finished_.load(); }))
         return;
     }
     if (!stopping_.load() && hooks_.should_stop && hooks_.should_stop()) stop_all();
@@ -281,7 +291,8 @@ void Runner::run_item(std::size_t position) {
   record.status = "failed";
   bool interrupted = false;
   graph::Diagnostics diagnostics;
-  std::optional<graph::Plan> plan = item_plan(registry_, options_, record.input, staging, record.name, diagnostics);
+  std::optional<graph::Plan> plan =
+      item_plan(registry_, options_, record.input, staging, record.name, diagnostics);
   if (!plan) {
     record.error = diagnostics.format();
   } else {
@@ -328,7 +339,8 @@ void Runner::run_item(std::size_t position) {
     fs::rename(staging, final_dir, ec);
     if (ec) {
       record.status = "failed";
-      record.error = "cannot rename " + staging.string() + " to " + final_dir.string() + ": " + ec.message();
+      record.error =
+          "cannot rename " + staging.string() + " to " + final_dir.string() + ": " + ec.message();
     } else {
       record.outputs = describe_outputs(out_, record.name);
     }
@@ -373,8 +385,8 @@ Summary Runner::run() {
     graph::Diagnostics diagnostics;
     const std::string probe_input = all.front().input;
     // Loading and validating only: nothing is written to the staging path given here.
-    if (!item_plan(registry_, options_, probe_input, out_ / ".tmp" / ".check", all.front().name, diagnostics,
-                   &included_files))
+    if (!item_plan(registry_, options_, probe_input, out_ / ".tmp" / ".check", all.front().name,
+                   diagnostics, &included_files))
       throw BatchError(diagnostics.format() + options_.pipeline + ": the pipeline has errors");
   }
   fingerprint(options_, included_files, manifest_);
@@ -387,11 +399,13 @@ Summary Runner::run() {
       throw BatchError(std::string(e.what()) + "; remove it or pass --force to start over");
   }
   if (previous && previous->fingerprint != manifest_.fingerprint && !options_.force)
-    throw BatchError(manifest_path_.string() + " was written by a run with a different pipeline, "
-                     "parameters or lintel version:" +
-                     describe_difference(previous->fingerprint_parts, manifest_.fingerprint_parts) +
-                     "\nResuming would mix results of both. Use another --out folder, or pass --force "
-                     "to discard the earlier results and start over.");
+    throw BatchError(
+        manifest_path_.string() +
+        " was written by a run with a different pipeline, "
+        "parameters or lintel version:" +
+        describe_difference(previous->fingerprint_parts, manifest_.fingerprint_parts) +
+        "\nResuming would mix results of both. Use another --out folder, or pass --force "
+        "to discard the earlier results and start over.");
   const bool reuse = previous && previous->fingerprint == manifest_.fingerprint;
 
   std::unordered_map<std::string, const ItemRecord*> earlier;
@@ -428,7 +442,8 @@ Summary Runner::run() {
   // at the end (the manifest keeps the sorted order; only the start order changes).
   std::vector<std::uintmax_t> work(manifest_.items.size(), 0);
   for (std::size_t i : todo_) work[i] = input_bytes(manifest_.items[i].input);
-  std::stable_sort(todo_.begin(), todo_.end(), [&](std::size_t a, std::size_t b) { return work[a] > work[b]; });
+  std::stable_sort(todo_.begin(), todo_.end(),
+                   [&](std::size_t a, std::size_t b) { return work[a] > work[b]; });
   write_manifest(manifest_path_, manifest_);
 
   std::thread monitor_thread([this] { monitor(); });
@@ -437,7 +452,8 @@ Summary Runner::run() {
     tbb::task_arena arena(jobs);
     arena.execute([&] {
       tbb::task_group group;
-      const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), todo_.size()));
+      const int workers =
+          static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), todo_.size()));
       for (int w = 0; w < workers; ++w) group.run([this] { worker(); });
       group.wait();
     });

@@ -118,12 +118,15 @@ std::string progress_line(const graph::Progress& p) {
   char text[200];
   const double rate = p.elapsed_s > 0 ? static_cast<double>(p.done) / p.elapsed_s : 0.0;
   if (p.total && *p.total > 0) {
-    const double eta = rate > 0 ? static_cast<double>(*p.total - std::min(*p.total, p.done)) / rate : 0;
-    std::snprintf(text, sizeof text, "frames %zu/%zu (%3.0f%%)  %.1f frames/s  ETA %.0f s  %zu failed",
-                  p.done, *p.total, 100.0 * static_cast<double>(p.done) / static_cast<double>(*p.total),
+    const double eta =
+        rate > 0 ? static_cast<double>(*p.total - std::min(*p.total, p.done)) / rate : 0;
+    std::snprintf(text, sizeof text,
+                  "frames %zu/%zu (%3.0f%%)  %.1f frames/s  ETA %.0f s  %zu failed", p.done,
+                  *p.total, 100.0 * static_cast<double>(p.done) / static_cast<double>(*p.total),
                   rate, eta, p.failed);
   } else {
-    std::snprintf(text, sizeof text, "frames %zu  %.1f frames/s  %zu failed", p.done, rate, p.failed);
+    std::snprintf(text, sizeof text, "frames %zu  %.1f frames/s  %zu failed", p.done, rate,
+                  p.failed);
   }
   return text;
 }
@@ -211,12 +214,13 @@ int run(const graph::Registry& registry, const RunArgs& args) {
 
   if (args.profile) {
     std::cerr << graph::format_profile(report.profile);
-    const std::string profile_file = (args.output.empty() ? std::string("lintel") : args.output) +
-                                     ".profile.json";
+    const std::string profile_file =
+        (args.output.empty() ? std::string("lintel") : args.output) + ".profile.json";
     std::ofstream(profile_file) << graph::profile_json(report.profile, report);
     std::cerr << "lintel: profile written to " << profile_file << "\n";
   }
-  if (has_results && report.complete() && report.finish_errors.empty()) print_results_preview(args.output);
+  if (has_results && report.complete() && report.finish_errors.empty())
+    print_results_preview(args.output);
 
   char timing[96];
   std::snprintf(timing, sizeof timing, "%.3f s (%.1f frames/s)", report.wall_s,
@@ -251,7 +255,8 @@ int validate(const graph::Registry& registry, const PipelineArgs& args) {
   return kExitOk;
 }
 
-int graph_dot(const graph::Registry& registry, const PipelineArgs& args, const std::string& output) {
+int graph_dot(const graph::Registry& registry, const PipelineArgs& args,
+              const std::string& output) {
   Prepared prepared = prepare(registry, args, {});
   if (!prepared.plan || prepared.diagnostics.has_errors()) {
     print_diagnostics(prepared.diagnostics);

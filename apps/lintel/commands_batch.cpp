@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" void on_batch_signal(int signal) { g_stop_signal = signal; }
+extern "C" void on_batch_signal(int signal) {
+  g_stop_signal = signal;
+}
 
 // SIGINT / SIGTERM ask the batch to stop; the handler is one-shot (SA_RESETHAND), so a
 // second Ctrl-C kills the process at once (the manifest still leaves a resumable state).
@@ -54,7 +56,7 @@ std::string find_robot(const std::string& robot, const std::string& pipeline) {
 
 std::string shell_quote(const std::string& word) {
   if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                               "0123456789_-./=:,+@%") == std::string::npos)
+                                              "0123456789_-./=:,+@%") == std::string::npos)
     return word;
   std::string out = "'";
   for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -64,9 +66,11 @@ std::string shell_quote(const std::string& word) {
 std::string format_seconds(double s) {
   char text[32];
   if (s >= 3600) {
-    std::snprintf(text, sizeof text, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+    std::snprintf(text, sizeof text, "%dh%02dm", static_cast<int>(s / 3600),
+                  static_cast<int>(s / 60) % 60);
   } else if (s >= 60) {
-    std::snprintf(text, sizeof text, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+    std::snprintf(text, sizeof text, "%dm%02ds", static_cast<int>(s / 60),
+                  static_cast<int>(s) % 60);
   } else {
     std::snprintf(text, sizeof text, "%.0fs", s);
   }
@@ -76,7 +80,8 @@ std::string format_seconds(double s) {
 // "[#######.......] 7/20 items  0.9 items/s  412 frames/s  ETA 14s  1 failed  2 running"
 std::string progress_text(const batch::LiveStatus& s, bool bar) {
   std::string text;
-  const double fraction = s.total ? static_cast<double>(s.done) / static_cast<double>(s.total) : 1.0;
+  const double fraction =
+      s.total ? static_cast<double>(s.done) / static_cast<double>(s.total) : 1.0;
   if (bar) {
     constexpr int kWidth = 24;
     const int filled = static_cast<int>(fraction * kWidth);
@@ -87,9 +92,12 @@ std::string progress_text(const batch::LiveStatus& s, bool bar) {
   const double item_rate = s.elapsed_s > 0 ? static_cast<double>(ran) / s.elapsed_s : 0.0;
   const double frame_rate = s.elapsed_s > 0 ? static_cast<double>(s.frames) / s.elapsed_s : 0.0;
   char line[256];
-  std::snprintf(line, sizeof line, "%zu/%zu items  %.2f items/s  %.1f frames/s  ETA %s  %zu failed  %zu running",
+  std::snprintf(line, sizeof line,
+                "%zu/%zu items  %.2f items/s  %.1f frames/s  ETA %s  %zu failed  %zu running",
                 s.done, s.total, item_rate, frame_rate,
-                item_rate > 0 ? format_seconds(static_cast<double>(s.total - s.done) / item_rate).c_str() : "?",
+                item_rate > 0
+                    ? format_seconds(static_cast<double>(s.total - s.done) / item_rate).c_str()
+                    : "?",
                 s.failed, s.running);
   text += line;
   if (s.skipped) text += "  (" + std::to_string(s.skipped) + " already done)";
@@ -99,12 +107,14 @@ std::string progress_text(const batch::LiveStatus& s, bool bar) {
 
 void print_failures(const batch::Summary& summary) {
   for (const auto& item : summary.failures)
-    std::cerr << "lintel batch: FAILED " << item.name << " (" << item.input << "): " << item.error << "\n";
+    std::cerr << "lintel batch: FAILED " << item.name << " (" << item.input << "): " << item.error
+              << "\n";
   if (!summary.pending_items.empty()) {
     std::cerr << "lintel batch: not done:";
     for (std::size_t i = 0; i < summary.pending_items.size() && i < 20; ++i)
       std::cerr << " " << summary.pending_items[i];
-    if (summary.pending_items.size() > 20) std::cerr << " ... (" << summary.pending_items.size() << ")";
+    if (summary.pending_items.size() > 20)
+      std::cerr << " ... (" << summary.pending_items.size() << ")";
     std::cerr << "\n";
   }
 }
@@ -121,8 +131,10 @@ int batch(const graph::Registry& registry, const BatchArgs& args, const std::str
       options.pipeline = graph::profile_pipeline(options.robot_profile, diagnostics);
       if (diagnostics.has_errors()) throw batch::BatchError(diagnostics.format());
     }
-    if (options.pipeline.empty()) throw batch::BatchError("no pipeline given (and no robot profile naming one)");
-    if (!fs::exists(options.pipeline)) throw batch::BatchError(options.pipeline + ": pipeline file not found");
+    if (options.pipeline.empty())
+      throw batch::BatchError("no pipeline given (and no robot profile naming one)");
+    if (!fs::exists(options.pipeline))
+      throw batch::BatchError(options.pipeline + ": pipeline file not found");
     if (!args.shard.empty()) options.shard = batch::parse_shard(args.shard);
   } catch (const batch::BatchError& e) {
     std::cerr << "lintel batch: error: " << e.what() << "\n";
@@ -150,8 +162,8 @@ int batch(const graph::Registry& registry, const BatchArgs& args, const std::str
         std::cerr << (tty ? "\n" : "") << "lintel batch: stopping (signal): no new items; "
                   << "running items are cancelled after their current frame\n";
       }
-      std::cerr << (tty ? "\r" : "lintel batch: ") << progress_text(s, tty) << (tty ? "\x1b[K" : "\n")
-                << std::flush;
+      std::cerr << (tty ? "\r" : "lintel batch: ") << progress_text(s, tty)
+                << (tty ? "\x1b[K" : "\n") << std::flush;
     };
   }
   install_signal_handlers();
@@ -169,15 +181,19 @@ int batch(const graph::Registry& registry, const BatchArgs& args, const std::str
   print_failures(summary);
   char timing[128];
   std::snprintf(timing, sizeof timing, "%zu frames in %.2f s (%.1f frames/s)", summary.frames,
-                summary.seconds, summary.seconds > 0 ? static_cast<double>(summary.frames) / summary.seconds : 0.0);
-  std::cerr << "lintel batch: " << summary.total << " items: " << summary.ok << " ok, " << summary.skipped
-            << " already done, " << summary.failed << " failed, " << summary.pending << " not done; " << timing
-            << "; manifest: " << summary.manifest << "\n";
+                summary.seconds,
+                summary.seconds > 0 ? static_cast<double>(summary.frames) / summary.seconds : 0.0);
+  std::cerr << "lintel batch: " << summary.total << " items: " << summary.ok << " ok, "
+            << summary.skipped << " already done, " << summary.failed << " failed, "
+            << summary.pending << " not done; " << timing << "; manifest: " << summary.manifest
+            << "\n";
   if (summary.interrupted)
-    std::cerr << "lintel batch: interrupted. Finished items are kept; resume with the same command:\n  "
-              << command_line << "\n";
+    std::cerr
+        << "lintel batch: interrupted. Finished items are kept; resume with the same command:\n  "
+        << command_line << "\n";
   else if (summary.failed > 0)
-    std::cerr << "lintel batch: " << summary.failed << " item(s) failed; fix them and re-run the same "
+    std::cerr << "lintel batch: " << summary.failed
+              << " item(s) failed; fix them and re-run the same "
               << "command to redo only those\n";
   return summary.all_ok() ? kExitOk : kExitProcessing;
 }
@@ -191,40 +207,50 @@ int batch_merge(const BatchMergeArgs& args) {
     return kExitConfig;
   }
   print_failures(summary);
-  std::cerr << "lintel batch-merge: " << summary.total << " items: " << summary.ok + summary.skipped << " ok, "
-            << summary.failed << " failed, " << summary.pending << " not done; " << summary.frames
-            << " frames; manifest: " << summary.manifest << "\n";
+  std::cerr << "lintel batch-merge: " << summary.total << " items: " << summary.ok + summary.skipped
+            << " ok, " << summary.failed << " failed, " << summary.pending << " not done; "
+            << summary.frames << " frames; manifest: " << summary.manifest << "\n";
   return summary.all_ok() ? kExitOk : kExitProcessing;
 }
 
 BatchCommands::BatchCommands(CLI::App& app) {
-  batch_ = app.add_subcommand("batch", "run a pipeline over many datasets or files (docs/batch.md)");
+  batch_ =
+      app.add_subcommand("batch", "run a pipeline over many datasets or files (docs/batch.md)");
   batch_->add_option("pipeline", batch_args_.pipeline, "pipeline YAML file");
   batch_->add_option("--robot", batch_args_.robot,
                      "robot profile: NAME (pipelines/robots/NAME.yaml) or a file path");
-  batch_->add_option("--set", batch_args_.sets, "override a parameter: node.param=value (repeatable)")
+  batch_
+      ->add_option("--set", batch_args_.sets, "override a parameter: node.param=value (repeatable)")
       ->take_all();
-  batch_->add_option("--var", batch_args_.vars, "set a pipeline ${variable}: name=value (repeatable)")
+  batch_
+      ->add_option("--var", batch_args_.vars, "set a pipeline ${variable}: name=value (repeatable)")
       ->take_all();
-  batch_->add_option("--inputs", batch_args_.inputs,
-                     "folder of dataset folders (or of files), or a list file with one path a line")
+  batch_
+      ->add_option("--inputs", batch_args_.inputs,
+                   "folder of dataset folders (or of files), or a list file with one path a line")
       ->required();
-  batch_->add_option("--out", batch_args_.out, "output folder: OUT/<item>/results.jsonl and the manifest")
+  batch_
+      ->add_option("--out", batch_args_.out,
+                   "output folder: OUT/<item>/results.jsonl and the manifest")
       ->required();
   batch_->add_option("-j,--jobs", batch_args_.jobs, "items processed side by side, one thread each")
       ->check(CLI::Range(1, 1024));
-  batch_->add_option("--shard", batch_args_.shard,
-                     "I/N: only the items whose index (sorted by name) is I mod N (e.g. a Slurm array task)");
+  batch_->add_option(
+      "--shard", batch_args_.shard,
+      "I/N: only the items whose index (sorted by name) is I mod N (e.g. a Slurm array task)");
   batch_->add_flag("--force", batch_args_.force,
                    "start over when OUT holds results of a different pipeline or parameters");
   batch_->add_flag("-q,--quiet", batch_args_.quiet, "no progress bar");
 
   merge_ = app.add_subcommand("batch-merge", "join the manifests of lintel batch --shard runs");
   merge_->add_option("dirs", merge_args_.dirs, "output folders of the shard runs")->required();
-  merge_->add_option("--out", merge_args_.out, "folder for the merged manifest (and item folders)")->required();
+  merge_->add_option("--out", merge_args_.out, "folder for the merged manifest (and item folders)")
+      ->required();
 }
 
-bool BatchCommands::selected() const { return batch_->parsed() || merge_->parsed(); }
+bool BatchCommands::selected() const {
+  return batch_->parsed() || merge_->parsed();
+}
 
 int BatchCommands::run(const graph::Registry& registry, int argc, char** argv) const {
   if (merge_->parsed()) return batch_merge(merge_args_);

@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   nodes->add_option("-o,--output", nodes_output, "write to this file instead of stdout");
 
   cli::SimArgs sim_args;
-  CLI::App* sim = app.add_subcommand("sim", "simulate a scenario into a dataset folder with ground truth");
+  CLI::App* sim =
+      app.add_subcommand("sim", "simulate a scenario into a dataset folder with ground truth");
   sim->add_option("scenario", sim_args.scenario, "scenario YAML (sim/scenarios/)")->required();
   sim->add_option("--out", sim_args.out, "dataset folder to write")->required();
   sim->add_option("--frames", sim_args.frames, "number of frames (default: the scenario's)")
@@ -77,7 +78,8 @@ int main(int argc, char** argv) {
   sim->add_flag("-q,--quiet", sim_args.quiet, "no progress line");
 
   cli::EvalArgs eval_args;
-  CLI::App* eval = app.add_subcommand("eval", "score results against ground truth (the papers' tables)");
+  CLI::App* eval =
+      app.add_subcommand("eval", "score results against ground truth (the papers' tables)");
   eval->add_option("--gt", eval_args.gt,
                    "dataset folder with groundtruth.json, or an image folder with YOLO labels; "
                    "repeat --gt/--pred to score several runs (e.g. a scenario grid) as one table")
@@ -86,7 +88,8 @@ int main(int argc, char** argv) {
                    "results file (JSON Lines), one per --gt; several for one --gt (or LABEL=FILE) "
                    "compare tracker runs, e.g. --pred bold=b.jsonl")
       ->required();
-  eval->add_option("--report", eval_args.report_dir, "write report.md, report.json and SVG plots here");
+  eval->add_option("--report", eval_args.report_dir,
+                   "write report.md, report.json and SVG plots here");
   eval->add_option("--metrics", eval_args.metrics,
                    "score only these sections: doorways, doors, boxes, tracking (default: all "
                    "that apply except tracking)")
@@ -98,7 +101,8 @@ int main(int argc, char** argv) {
   eval->add_option("--last-frames", eval_args.last_frames,
                    "tracking: average the handle error over this many last frames (default 10)")
       ->check(CLI::Range(1, 1000000));
-  eval->add_option("--iou", eval_args.iou, "IoU threshold for image boxes")->check(CLI::Range(0.05, 1.0));
+  eval->add_option("--iou", eval_args.iou, "IoU threshold for image boxes")
+      ->check(CLI::Range(0.05, 1.0));
 
   cli::ConvertArgs convert_args;
   CLI::App* convert = app.add_subcommand("convert", "turn recordings into a dataset folder");
@@ -113,21 +117,31 @@ int main(int argc, char** argv) {
                       "CSV frame,t,x,y,z,qx,qy,qz,qw of T_world_camera (depth)");
 
   cli::CalibrateArgs calibrate_args;
-  CLI::App* calibrate = app.add_subcommand("calibrate", "hand-eye (camera-arm) calibration from AprilTag board views");
-  calibrate->add_option("config", calibrate_args.config, "calibration config YAML (docs/calibration.md)");
-  calibrate->add_option("-o,--output", calibrate_args.output, "result YAML (overrides the config's output)");
-  calibrate->add_flag("--monte-carlo", calibrate_args.monte_carlo,
-                      "evaluate the solver against OpenCV's methods on synthetic data (docs/accuracy.md)");
-  calibrate->add_option("--trials", calibrate_args.trials, "Monte-Carlo trials per row")->check(CLI::Range(1, 100000));
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "hand-eye (camera-arm) calibration from AprilTag board views");
+  calibrate->add_option("config", calibrate_args.config,
+                        "calibration config YAML (docs/calibration.md)");
+  calibrate->add_option("-o,--output", calibrate_args.output,
+                        "result YAML (overrides the config's output)");
+  calibrate->add_flag(
+      "--monte-carlo", calibrate_args.monte_carlo,
+      "evaluate the solver against OpenCV's methods on synthetic data (docs/accuracy.md)");
+  calibrate->add_option("--trials", calibrate_args.trials, "Monte-Carlo trials per row")
+      ->check(CLI::Range(1, 100000));
   calibrate->add_option("--seed", calibrate_args.seed, "Monte-Carlo seed");
 
   cli::GroundtruthArgs groundtruth_args;
-  CLI::App* groundtruth = app.add_subcommand("groundtruth", "door ground truth from AprilTags into groundtruth.json");
-  groundtruth->add_option("layout", groundtruth_args.layout, "door tag layout YAML (docs/groundtruth.md)")->required();
+  CLI::App* groundtruth =
+      app.add_subcommand("groundtruth", "door ground truth from AprilTags into groundtruth.json");
+  groundtruth
+      ->add_option("layout", groundtruth_args.layout, "door tag layout YAML (docs/groundtruth.md)")
+      ->required();
   groundtruth->add_option("--input", groundtruth_args.input, "dataset folder")->required();
-  groundtruth->add_option("--out", groundtruth_args.out, "file to write (default: INPUT/groundtruth.json)");
-  groundtruth->add_flag("--force", groundtruth_args.force,
-                        "replace a groundtruth.json not written by lintel groundtruth (kept as .bak)");
+  groundtruth->add_option("--out", groundtruth_args.out,
+                          "file to write (default: INPUT/groundtruth.json)");
+  groundtruth->add_flag(
+      "--force", groundtruth_args.force,
+      "replace a groundtruth.json not written by lintel groundtruth (kept as .bak)");
   groundtruth->add_flag("-q,--quiet", groundtruth_args.quiet, "no progress line");
 
   const cli::BatchCommands batch_commands(app);
@@ -152,7 +166,8 @@ int main(int argc, char** argv) {
     if (*calibrate) return cli::calibrate(calibrate_args);
     if (*groundtruth) return cli::groundtruth_tags(groundtruth_args);
     if (*convert) {
-      if (convert_args.kind == "depth" && (convert_args.intrinsics.empty() || convert_args.poses.empty())) {
+      if (convert_args.kind == "depth" &&
+          (convert_args.intrinsics.empty() || convert_args.poses.empty())) {
         std::cerr << "lintel convert depth: give --intrinsics FILE and --poses FILE\n";
         return cli::kExitConfig;
       }

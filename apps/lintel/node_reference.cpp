@@ -49,7 +49,8 @@ std::string type_of(const graph::ParamSpec& p) {
 }
 
 void ports_table(std::string& out, const std::vector<graph::PortSpec>& ports, bool inputs) {
-  out += inputs ? "| input | type | doc |\n|---|---|---|\n" : "| output | type | doc |\n|---|---|---|\n";
+  out += inputs ? "| input | type | doc |\n|---|---|---|\n"
+                : "| output | type | doc |\n|---|---|---|\n";
   for (const auto& port : ports) {
     std::string type(port.type->name);
     if (!port.same_as.empty()) type += " (same as input `" + port.same_as + "`)";
@@ -87,9 +88,9 @@ std::string node_reference_markdown(const graph::Registry& registry) {
     out += "## " + family + "\n\n";
     for (const auto* spec : specs) {
       out += "### `" + spec->type + "`\n\n" + spec->doc + "\n\n";
-      out += spec->is_source() ? "Source." : spec->concurrency == graph::Concurrency::Serial
-                                                 ? "Serial (frames in order)."
-                                                 : "Stateless (frames in parallel).";
+      out += spec->is_source()                                 ? "Source."
+             : spec->concurrency == graph::Concurrency::Serial ? "Serial (frames in order)."
+                                                               : "Stateless (frames in parallel).";
       if (spec->sees_failed_frames) out += " Also called for failed frames.";
       out += "\n\n";
       if (!spec->inputs.empty()) ports_table(out, spec->inputs, true);
@@ -108,7 +109,8 @@ std::string node_reference_markdown(const graph::Registry& registry) {
         }
         out += "\n";
       }
-      if (!spec->example.empty()) out += "```yaml\n" + spec->example + (spec->example.back() == '\n' ? "" : "\n") + "```\n\n";
+      if (!spec->example.empty())
+        out += "```yaml\n" + spec->example + (spec->example.back() == '\n' ? "" : "\n") + "```\n\n";
     }
   }
   return out;

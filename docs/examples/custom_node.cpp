@@ -29,7 +29,9 @@ class Scale final : public graph::Node {
         .input(kIn)
         .output(kOut)
         .param_int("factor", 2, "", -1000, 1000, "multiplier")
-        .example("- {id: twice, type: example.scale, params: {factor: 2}, inputs: {value: source.value}}")
+        .example(
+            "- {id: twice, type: example.scale, params: {factor: 2}, inputs: {value: "
+            "source.value}}")
         .make<Scale>();
   }
 

@@ -44,7 +44,8 @@ class CropBox final : public graph::Node {
   }
 
   void process(graph::ProcessContext& ctx) override {
-    ctx.set_packet(kOut.name, visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
+    ctx.set_packet(kOut.name,
+                   visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
                      return cloud_packet(crop(cloud));
                    }));
   }

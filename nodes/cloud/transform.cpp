@@ -30,7 +30,8 @@ std::shared_ptr<pcl::PointCloud<PointT>> transformed(const pcl::PointCloud<Point
     const Eigen::Vector3d q = R * p.getVector3fMap().template cast<double>() + t;
     p.getVector3fMap() = q.cast<float>();
     if constexpr (std::is_same_v<PointT, pcl::PointXYZINormal>)
-      p.getNormalVector3fMap() = (R * p.getNormalVector3fMap().template cast<double>()).template cast<float>();
+      p.getNormalVector3fMap() =
+          (R * p.getNormalVector3fMap().template cast<double>()).template cast<float>();
   }
   return out;
 }

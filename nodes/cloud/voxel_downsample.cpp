@@ -41,7 +41,8 @@ class VoxelDownsample final : public graph::Node {
         min_points_per_voxel_(static_cast<unsigned>(params.get_int("min_points_per_voxel"))) {}
 
   void process(graph::ProcessContext& ctx) override {
-    ctx.set_packet(kOut.name, visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
+    ctx.set_packet(kOut.name,
+                   visit_cloud_or_normals(*ctx.packet(kIn.name), [this](const auto& cloud) {
                      return cloud_packet(downsample(cloud));
                    }));
   }

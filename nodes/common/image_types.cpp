@@ -12,7 +12,8 @@ namespace lintel {
 
 std::optional<Eigen::Vector2d> project(const Camera& camera, const Eigen::Vector3d& p) {
   if (p.z() <= 1e-3) return std::nullopt;
-  return Eigen::Vector2d(camera.fx * p.x() / p.z() + camera.cx, camera.fy * p.y() / p.z() + camera.cy);
+  return Eigen::Vector2d(camera.fx * p.x() / p.z() + camera.cx,
+                         camera.fy * p.y() / p.z() + camera.cy);
 }
 
 Eigen::Vector3d back_project(const Camera& camera, const Eigen::Vector2d& pixel, double z) {

@@ -41,12 +41,12 @@ struct DoorAttributes {
 // What a door tracker (fusion.door_tracker, docs/fusion.md "Tracker") says about its target
 // in this frame: the results extension `doors[].track` (docs/formats.md).
 struct DoorTrack {
-  std::string status = "init";     // init | updated | predicted | suspended | lost
-  std::optional<double> iou;       // selected detection vs validation box; none: no such pair
-  int measurements = 0;            // measurements the filter has taken so far
-  std::string strategy;            // conservative | bold | aggressive | dummy
-  std::string hinge = "unknown";   // left | right | unknown (as seen from the front)
-  bool complete = false;           // the whole leaf was in view this frame
+  std::string status = "init";    // init | updated | predicted | suspended | lost
+  std::optional<double> iou;      // selected detection vs validation box; none: no such pair
+  int measurements = 0;           // measurements the filter has taken so far
+  std::string strategy;           // conservative | bold | aggressive | dummy
+  std::string hinge = "unknown";  // left | right | unknown (as seen from the front)
+  bool complete = false;          // the whole leaf was in view this frame
   std::vector<std::string> updated_blocks;  // "door", "handle": updated this frame
   std::vector<std::string> gated_blocks;    // refused by the innovation gate this frame
   Eigen::Vector3d handle_in_door = Eigen::Vector3d::Zero();  // m: normal, lateral, up
@@ -75,7 +75,7 @@ struct Doorway {
 };
 
 struct Box {
-  std::string class_name;  // door | handle
+  std::string class_name;                 // door | handle
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels
   double score = 0;
 };

@@ -24,8 +24,9 @@ namespace lintel {
 
 Eigen::Isometry3d pose_from_xyz_rpy_deg(const std::vector<double>& v) {
   if (v.size() != 6)
-    throw std::invalid_argument("a pose needs 6 numbers [x, y, z, roll_deg, pitch_deg, yaw_deg], got " +
-                                std::to_string(v.size()));
+    throw std::invalid_argument(
+        "a pose needs 6 numbers [x, y, z, roll_deg, pitch_deg, yaw_deg], got " +
+        std::to_string(v.size()));
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = (Eigen::AngleAxisd(v[5] * kDeg, Eigen::Vector3d::UnitZ()) *

@@ -31,7 +31,8 @@ std::optional<double> to_number(std::string_view word) {
   return value;
 }
 
-std::string class_name(long long id, const std::vector<std::string>& names, const std::string& where) {
+std::string class_name(long long id, const std::vector<std::string>& names,
+                       const std::string& where) {
   if (id < 0) throw BoxFileError(where + "class id " + std::to_string(id) + " is negative");
   if (names.empty()) return std::to_string(id);
   if (static_cast<std::size_t>(id) >= names.size())
@@ -91,9 +92,12 @@ Boxes parse_yolo(std::string_view text, int width, int height,
     const char* names_of[5] = {"cx", "cy", "w", "h", "score"};
     for (std::size_t k = 1; k < words.size(); ++k) {
       const std::optional<double> v = to_number(words[k]);
-      if (!v) throw BoxFileError(where + names_of[k - 1] + " '" + std::string(words[k]) + "' is not a number");
+      if (!v)
+        throw BoxFileError(where + names_of[k - 1] + " '" + std::string(words[k]) +
+                           "' is not a number");
       if (!std::isfinite(*v))
-        throw BoxFileError(where + names_of[k - 1] + " is " + std::string(words[k]) + ", not a finite number");
+        throw BoxFileError(where + names_of[k - 1] + " is " + std::string(words[k]) +
+                           ", not a finite number");
       if (*v < -1e-6 || *v > 1 + 1e-6)
         throw BoxFileError(where + names_of[k - 1] + " " + std::string(words[k]) +
                            " is outside 0..1 (YOLO boxes are normalised to the image size; "
@@ -158,7 +162,8 @@ std::vector<std::size_t> box_offsets(std::string_view text) {
 
 Boxes parse_json(std::string_view text, int width, int height,
                  const std::vector<std::string>& names, const std::string& origin) {
-  if (std::all_of(text.begin(), text.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); }))
+  if (std::all_of(text.begin(), text.end(),
+                  [](char c) { return std::isspace(static_cast<unsigned char>(c)); }))
     return {};
   json document;
   try {
@@ -174,7 +179,8 @@ Boxes parse_json(std::string_view text, int width, int height,
   if (document.is_object()) {
     const auto it = document.find("boxes");
     if (it == document.end())
-      throw BoxFileError(at_line(origin, 1) + "no \"boxes\" array (expected {\"boxes\": [...]}, "
+      throw BoxFileError(at_line(origin, 1) +
+                         "no \"boxes\" array (expected {\"boxes\": [...]}, "
                          "a results line or a bare array of boxes)");
     array = &*it;
   }

@@ -37,7 +37,8 @@ namespace lintel::detect {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr graph::Input<Image> kImage{"image", "the frame's image (its size scales and clips the boxes)"};
+constexpr graph::Input<Image> kImage{"image",
+                                     "the frame's image (its size scales and clips the boxes)"};
 constexpr graph::Output<Boxes> kBoxes{"boxes", "the frame's boxes from its file"};
 
 constexpr const char* kExample = R"(- id: detections
@@ -59,9 +60,11 @@ class BoxFile final : public graph::Node {
         match_(p.get_string("match")),
         min_score_(p.get_double("min_score")),
         missing_is_error_(p.get_string("missing") == "error") {
-    if (folder_.empty()) throw graph::NodeError("parameter 'path' is empty: give the folder of box files");
+    if (folder_.empty())
+      throw graph::NodeError("parameter 'path' is empty: give the folder of box files");
     if (!fs::is_directory(folder_))
-      throw graph::NodeError("box folder '" + folder_.string() + "' does not exist (or is not a folder)");
+      throw graph::NodeError("box folder '" + folder_.string() +
+                             "' does not exist (or is not a folder)");
     bool any = false;
     for (const auto& entry : fs::directory_iterator(folder_))
       if (entry.is_regular_file() && is_box_file(entry.path())) {
@@ -97,10 +100,13 @@ class BoxFile final : public graph::Node {
     if (!in) throw graph::NodeError("cannot read box file '" + file.string() + "'");
     std::ostringstream text;
     text << in.rdbuf();
-    const std::string format = format_ != "auto" ? format_ : file.extension() == ".json" ? "json" : "yolo";
+    const std::string format = format_ != "auto"             ? format_
+                               : file.extension() == ".json" ? "json"
+                                                             : "yolo";
     Boxes parsed;
     try {
-      parsed = parse_box_text(text.str(), format, image->mat.cols, image->mat.rows, names_, file.string());
+      parsed = parse_box_text(text.str(), format, image->mat.cols, image->mat.rows, names_,
+                              file.string());
     } catch (const BoxFileError& e) {
       throw graph::NodeError(e.what());
     }
@@ -119,7 +125,8 @@ class BoxFile final : public graph::Node {
   // The frame's box file, or an empty path when there is none.
   fs::path find_file(const graph::FrameInfo& frame) const {
     std::vector<std::string> stems;
-    if (match_ != "frame" && !frame.source.empty()) stems.push_back(fs::path(frame.source).stem().string());
+    if (match_ != "frame" && !frame.source.empty())
+      stems.push_back(fs::path(frame.source).stem().string());
     if (match_ != "stem") {
       char padded[32];
       std::snprintf(padded, sizeof padded, "%06lld", static_cast<long long>(frame.frame));

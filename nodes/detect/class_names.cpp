@@ -33,8 +33,8 @@ std::vector<std::string> split_names(const std::string& text, const std::string&
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string name = trim(text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                                 : comma - start));
+    const std::string name =
+        trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (name.empty())
       throw graph::NodeError("parameter '" + param + "' ('" + text +
                              "') has an empty name; write names separated by commas");

@@ -83,33 +83,43 @@ class HandleHeatmap final : public graph::Node {
     const std::vector<int>& shape = model_.output_shapes().front();
     const std::string& layout = p.get_string("layout");
     const std::optional<HeatmapLayout> found = detect_heatmap_layout(shape);
-    const std::string where = "model '" + model_.file().string() + "': output shape " + shape_text(shape);
+    const std::string where =
+        "model '" + model_.file().string() + "': output shape " + shape_text(shape);
     if (!found)
-      throw graph::NodeError(where + " is not a 5-channel map [1, 5, H, W] or [1, H, W, 5] (channel 0 "
+      throw graph::NodeError(where +
+                             " is not a 5-channel map [1, 5, H, W] or [1, H, W, 5] (channel 0 "
                              "centre probability, 1-4 orientation quaternion)");
-    layout_ = layout == "nchw" ? HeatmapLayout::Nchw : layout == "nhwc" ? HeatmapLayout::Nhwc : *found;
+    layout_ = layout == "nchw"   ? HeatmapLayout::Nchw
+              : layout == "nhwc" ? HeatmapLayout::Nhwc
+                                 : *found;
     if (layout != "auto" && layout_ != *found)
-      throw graph::NodeError(where + " is not " + (layout == "nchw" ? "[1, 5, H, W]" : "[1, H, W, 5]"));
+      throw graph::NodeError(where + " is not " +
+                             (layout == "nchw" ? "[1, 5, H, W]" : "[1, H, W, 5]"));
   }
 
   void process(graph::ProcessContext& ctx) override {
     const auto image = ctx.get(kImage);
     const auto depth = ctx.get(kDepth);
     const auto camera = ctx.get(kCamera);
-    if (!image || !depth || !camera) throw graph::NodeError("inputs image, depth and camera are required");
+    if (!image || !depth || !camera)
+      throw graph::NodeError("inputs image, depth and camera are required");
     if (!camera->known)
-      throw graph::NodeError("the camera has no intrinsics (a bare photo): the handle's 3D position "
-                             "needs fx, fy, cx, cy");
+      throw graph::NodeError(
+          "the camera has no intrinsics (a bare photo): the handle's 3D position "
+          "needs fx, fy, cx, cy");
     const cv::Mat& z = depth->metres;
     if (z.type() != CV_32FC1) throw graph::NodeError("input 'depth' must be CV_32FC1 metres");
     if (z.size() != image->mat.size())
       throw graph::NodeError("depth is " + std::to_string(z.cols) + "x" + std::to_string(z.rows) +
                              " but the image " + std::to_string(image->mat.cols) + "x" +
-                             std::to_string(image->mat.rows) + ": register the depth to the colour image");
-    if (camera->width > 0 && (camera->width != image->mat.cols || camera->height != image->mat.rows))
-      throw graph::NodeError("the camera's intrinsics are for " + std::to_string(camera->width) + "x" +
-                             std::to_string(camera->height) + " images, the image is " +
-                             std::to_string(image->mat.cols) + "x" + std::to_string(image->mat.rows));
+                             std::to_string(image->mat.rows) +
+                             ": register the depth to the colour image");
+    if (camera->width > 0 &&
+        (camera->width != image->mat.cols || camera->height != image->mat.rows))
+      throw graph::NodeError("the camera's intrinsics are for " + std::to_string(camera->width) +
+                             "x" + std::to_string(camera->height) + " images, the image is " +
+                             std::to_string(image->mat.cols) + "x" +
+                             std::to_string(image->mat.rows));
 
     InputMapping mapping;
     const std::vector<cv::Mat> outputs = model_.forward(make_blob(image->mat, pre_, mapping));
@@ -138,7 +148,8 @@ class HandleHeatmap final : public graph::Node {
       const int ui = std::clamp(static_cast<int>(std::lround(u)), 0, z.cols - 1);
       const int vi = std::clamp(static_cast<int>(std::lround(v)), 0, z.rows - 1);
       int used = 0;
-      const std::optional<double> d = median_depth(z, ui, vi, depth_window_, min_depth_pixels_, &used);
+      const std::optional<double> d =
+          median_depth(z, ui, vi, depth_window_, min_depth_pixels_, &used);
       if (!d) continue;
       Handle handle;
       // Eq. 1 of the paper: the pixel's ray scaled to depth d, in the camera optical frame.
@@ -147,7 +158,8 @@ class HandleHeatmap final : public graph::Node {
       const std::optional<Eigen::Quaterniond> q_camera =
           orientation_at(heatmap, peak, orientation_window_, order_);
       if (q_camera) {
-        const Eigen::Quaterniond q_base(camera->T_base_camera.rotation() * q_camera->toRotationMatrix());
+        const Eigen::Quaterniond q_base(camera->T_base_camera.rotation() *
+                                        q_camera->toRotationMatrix());
         handle.orientation = q_base.normalized();
         handle.axis = *handle.orientation * Eigen::Vector3d::UnitX();
       }
@@ -175,9 +187,10 @@ class HandleHeatmap final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec handle_heatmap_spec() {
-  return graph::SpecBuilder("detect.handle_heatmap",
-                            "Handle position (depth + intrinsics) and orientation quaternion from a "
-                            "5-channel heat-map network run by OpenCV DNN.")
+  return graph::SpecBuilder(
+             "detect.handle_heatmap",
+             "Handle position (depth + intrinsics) and orientation quaternion from a "
+             "5-channel heat-map network run by OpenCV DNN.")
       .input(kImage)
       .input(kDepth)
       .input(kCamera)
@@ -198,8 +211,9 @@ graph::NodeSpec handle_heatmap_spec() {
                   "order of the quaternion in channels 1-4 (camera optical frame)")
       .param_double("min_score", 0.5, "", 0, 1, "minimum centre probability of a handle")
       .param_int("max_handles", 1, "", 1, 100, "at most this many handles per frame")
-      .param_double("region_fraction", 0.5, "", 0.01, 1,
-                    "a peak's region (box, suppression) = connected pixels >= this x its probability")
+      .param_double(
+          "region_fraction", 0.5, "", 0.01, 1,
+          "a peak's region (box, suppression) = connected pixels >= this x its probability")
       .param_int("depth_window_px", 3, "px", 0, 50,
                  "depth = median of the valid depths within this radius of the peak")
       .param_int("min_depth_pixels", 3, "", 1, 10000,

@@ -29,10 +29,9 @@ Heatmap split_heatmap(const cv::Mat& output, HeatmapLayout layout, bool sigmoid)
     for (int r = 0; r < rows; ++r) {
       float* dst = channels[c].ptr<float>(r);
       for (int col = 0; col < cols; ++col) {
-        const std::size_t index =
-            layout == HeatmapLayout::Nchw
-                ? (static_cast<std::size_t>(c) * rows + r) * cols + col
-                : (static_cast<std::size_t>(r) * cols + col) * 5 + c;
+        const std::size_t index = layout == HeatmapLayout::Nchw
+                                      ? (static_cast<std::size_t>(c) * rows + r) * cols + col
+                                      : (static_cast<std::size_t>(r) * cols + col) * 5 + c;
         dst[col] = data[index];
       }
     }
@@ -88,7 +87,9 @@ std::vector<HeatmapPeak> find_peaks(const cv::Mat& probability, double min_score
     peak.y0 = y0;
     peak.x1 = x1 + 1;
     peak.y1 = y1 + 1;
-    const auto sample = [&](int x, int y) { return static_cast<double>(probability.at<float>(y, x)); };
+    const auto sample = [&](int x, int y) {
+      return static_cast<double>(probability.at<float>(y, x));
+    };
     peak.x = at.x;
     peak.y = at.y;
     if (at.x > 0 && at.x + 1 < probability.cols)
@@ -125,7 +126,8 @@ std::optional<double> median_depth(const cv::Mat& depth, int u, int v, int radiu
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
   double median = values[mid];
   if (values.size() % 2 == 0) {
-    const float below = *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
+    const float below =
+        *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
     median = 0.5 * (median + below);
   }
   return median;

@@ -28,9 +28,9 @@ std::optional<HeatmapLayout> detect_heatmap_layout(const std::vector<int>& shape
 Heatmap split_heatmap(const cv::Mat& output, HeatmapLayout layout, bool sigmoid);
 
 struct HeatmapPeak {
-  double x = 0, y = 0;         // sub-pixel centre, heat-map pixels (integer = pixel centre)
-  int px = 0, py = 0;          // the peak pixel
-  double score = 0;            // probability at the peak pixel
+  double x = 0, y = 0;                 // sub-pixel centre, heat-map pixels (integer = pixel centre)
+  int px = 0, py = 0;                  // the peak pixel
+  double score = 0;                    // probability at the peak pixel
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // region around it, heat-map pixels, [x0, x1) x [y0, y1)
 };
 

@@ -73,27 +73,27 @@ class OnnxDetector final : public graph::Node {
         class_agnostic_(p.get_bool("class_agnostic_nms")) {
     const std::vector<int>& shape = model_.output_shapes().front();
     const std::string& layout = p.get_string("layout");
-    const std::string where = "model '" + model_.file().string() + "': output shape " +
-                              shape_text(shape);
+    const std::string where =
+        "model '" + model_.file().string() + "': output shape " + shape_text(shape);
     const int named = static_cast<int>(names_.size());
     if (layout == "auto") {
       const auto found = detect_layout(shape, named);
       if (!found)
-        throw graph::NodeError(where + " fits neither YOLOv5 [1, N, 5 + C] nor YOLOv8 [1, 4 + C, N]" +
-                               (named > 0 ? " with C = " + std::to_string(named) +
-                                                " classes (the names in 'classes')"
-                                          : std::string()));
+        throw graph::NodeError(
+            where + " fits neither YOLOv5 [1, N, 5 + C] nor YOLOv8 [1, 4 + C, N]" +
+            (named > 0 ? " with C = " + std::to_string(named) + " classes (the names in 'classes')"
+                       : std::string()));
       options_.layout = *found;
     } else {
       options_.layout = layout == "v5" ? YoloLayout::V5 : YoloLayout::V8;
     }
     const int classes = layout_classes(shape, options_.layout);
-    const char* expected = options_.layout == YoloLayout::V5 ? "YOLOv5 [1, N, 5 + C]"
-                                                             : "YOLOv8 [1, 4 + C, N]";
+    const char* expected =
+        options_.layout == YoloLayout::V5 ? "YOLOv5 [1, N, 5 + C]" : "YOLOv8 [1, 4 + C, N]";
     if (classes < 1) throw graph::NodeError(where + " is not " + std::string(expected));
     if (named > 0 && classes != named)
-      throw graph::NodeError(where + " has " + std::to_string(classes) + " classes as " +
-                             expected + ", but 'classes' names " + std::to_string(named) +
+      throw graph::NodeError(where + " has " + std::to_string(classes) + " classes as " + expected +
+                             ", but 'classes' names " + std::to_string(named) +
                              ": give one name per class");
     if (names_.empty())
       for (int c = 0; c < classes; ++c) names_.push_back(std::to_string(c));
@@ -107,8 +107,8 @@ class OnnxDetector final : public graph::Node {
     InputMapping mapping;
     const cv::Mat blob = make_blob(image->mat, pre_, mapping);
     const std::vector<cv::Mat> outputs = model_.forward(blob);
-    std::vector<RawBox> raw = non_max_suppression(decode_yolo(outputs.front(), options_),
-                                                  nms_iou_, max_detections_, class_agnostic_);
+    std::vector<RawBox> raw = non_max_suppression(decode_yolo(outputs.front(), options_), nms_iou_,
+                                                  max_detections_, class_agnostic_);
     const double w = mapping.image_width, h = mapping.image_height;
     Boxes boxes;
     boxes.reserve(raw.size());
@@ -155,7 +155,8 @@ graph::NodeSpec onnx_spec() {
       .param_string("classes", "door,handle",
                     "class names by id, comma-separated (empty with no classes_file: the ids "
                     "as names); must match the model's class count")
-      .param_string("classes_file", "", "file with one class name per line; replaces classes when given")
+      .param_string("classes_file", "",
+                    "file with one class name per line; replaces classes when given")
       .param_string("class_filter", "", "comma-separated class names to keep (empty: all)")
       .param_double("score_threshold", 0.25, "", 0, 1,
                     "minimum score (v5: objectness x class score; v8: class score)")

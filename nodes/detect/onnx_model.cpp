@@ -100,8 +100,8 @@ OnnxModel::OnnxModel(const fs::path& file, const Preprocess& pre)
   try {
     impl_->net = cv::dnn::readNetFromONNX(name);
   } catch (const cv::Exception& e) {
-    throw graph::NodeError("model file '" + name + "' cannot be loaded by OpenCV DNN: " +
-                           first_line(e.what()));
+    throw graph::NodeError("model file '" + name +
+                           "' cannot be loaded by OpenCV DNN: " + first_line(e.what()));
   }
   if (impl_->net.empty())
     throw graph::NodeError("model file '" + name + "' holds no network OpenCV DNN can run");
@@ -115,10 +115,10 @@ OnnxModel::OnnxModel(const fs::path& file, const Preprocess& pre)
   try {
     outputs = forward(make_blob(blank, pre, mapping));
   } catch (const cv::Exception& e) {
-    throw graph::NodeError("model '" + name + "' does not run on a 1x3x" +
-                           std::to_string(pre.height) + "x" + std::to_string(pre.width) +
-                           " input (set input_size to the size it was exported with): " +
-                           first_line(e.what()));
+    throw graph::NodeError(
+        "model '" + name + "' does not run on a 1x3x" + std::to_string(pre.height) + "x" +
+        std::to_string(pre.width) +
+        " input (set input_size to the size it was exported with): " + first_line(e.what()));
   }
   if (outputs.empty()) throw graph::NodeError("model '" + name + "' has no outputs");
   for (const cv::Mat& out : outputs) output_shapes_.push_back(mat_shape(out));

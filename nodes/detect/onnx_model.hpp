@@ -21,8 +21,8 @@ enum class Resize {
 struct Preprocess {
   int width = 640, height = 640;  // network input, px
   Resize resize = Resize::Letterbox;
-  double pad_value = 114;        // grey level of the letterbox border (8-bit)
-  bool swap_rb = true;           // BGR images -> RGB network input
+  double pad_value = 114;  // grey level of the letterbox border (8-bit)
+  bool swap_rb = true;     // BGR images -> RGB network input
   double pixel_scale = 1 / 255.0;
 };
 

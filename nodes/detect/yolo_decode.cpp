@@ -63,9 +63,10 @@ std::vector<RawBox> decode_yolo(const cv::Mat& output, const DecodeOptions& opti
     if (!(score >= threshold) || !wanted(id)) return;  // also drops NaN scores
     if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(w) || !std::isfinite(h) ||
         !std::isfinite(score) || w < 0 || h < 0)
-      throw graph::NodeError("the model output holds a box that is not finite or has a negative "
-                             "size (anchor with score " + std::to_string(score) +
-                             "): is the layout right?");
+      throw graph::NodeError(
+          "the model output holds a box that is not finite or has a negative "
+          "size (anchor with score " +
+          std::to_string(score) + "): is the layout right?");
     boxes.push_back({cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2, score, id});
   };
   if (options.layout == YoloLayout::V5) {

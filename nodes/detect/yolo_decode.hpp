@@ -6,8 +6,8 @@
 // Boxes come out in network-input pixels; the caller undoes the letterbox.
 #pragma once
 
-#include <optional>
 #include <opencv2/core/mat.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 

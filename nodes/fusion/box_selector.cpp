@@ -17,17 +17,23 @@ Strategy strategy_from_name(const std::string& name) {
 
 const char* name_of(Strategy strategy) {
   switch (strategy) {
-    case Strategy::Conservative: return "conservative";
-    case Strategy::Bold: return "bold";
-    case Strategy::Aggressive: return "aggressive";
-    case Strategy::Dummy: return "dummy";
+    case Strategy::Conservative:
+      return "conservative";
+    case Strategy::Bold:
+      return "bold";
+    case Strategy::Aggressive:
+      return "aggressive";
+    case Strategy::Dummy:
+      return "dummy";
   }
   return "?";
 }
 
 namespace {
 
-double area(const Box& b) { return std::max(0.0, b.x1 - b.x0) * std::max(0.0, b.y1 - b.y0); }
+double area(const Box& b) {
+  return std::max(0.0, b.x1 - b.x0) * std::max(0.0, b.y1 - b.y0);
+}
 
 double overlap(const Box& a, const Box& b) {
   const double w = std::min(a.x1, b.x1) - std::max(a.x0, b.x0);
@@ -37,7 +43,8 @@ double overlap(const Box& a, const Box& b) {
 
 }  // namespace
 
-std::optional<Box> handle_inside(const Boxes& candidates, const Box& door, const std::string& handle_class) {
+std::optional<Box> handle_inside(const Boxes& candidates, const Box& door,
+                                 const std::string& handle_class) {
   std::optional<Box> best;
   for (const Box& b : candidates) {
     if (b.class_name != handle_class) continue;
@@ -48,8 +55,9 @@ std::optional<Box> handle_inside(const Boxes& candidates, const Box& door, const
   return best;
 }
 
-Selection select_box(const Boxes& candidates, const std::optional<Box>& validation, Strategy strategy,
-                     double iou_threshold, const std::string& door_class, const std::string& handle_class) {
+Selection select_box(const Boxes& candidates, const std::optional<Box>& validation,
+                     Strategy strategy, double iou_threshold, const std::string& door_class,
+                     const std::string& handle_class) {
   Selection out;
   int doors = 0;
   for (const Box& b : candidates)

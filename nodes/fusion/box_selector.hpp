@@ -14,8 +14,8 @@
 #pragma once
 
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "nodes/common/results.hpp"
 
@@ -26,16 +26,17 @@ Strategy strategy_from_name(const std::string& name);  // throws std::invalid_ar
 const char* name_of(Strategy strategy);
 
 struct Selection {
-  std::optional<Box> door;            // the box to measure, nullopt: skip the frame
-  std::optional<Box> handle;          // the best handle box inside it
-  std::optional<double> iou;          // of the selected detection with the validation box
-  bool from_validation = false;       // the validation box was taken (bold, aggressive)
+  std::optional<Box> door;       // the box to measure, nullopt: skip the frame
+  std::optional<Box> handle;     // the best handle box inside it
+  std::optional<double> iou;     // of the selected detection with the validation box
+  bool from_validation = false;  // the validation box was taken (bold, aggressive)
 };
 
 // `validation` is nullopt when the state re-projects outside the image (or before the target
 // is known; then use select_initial).
 Selection select_box(const Boxes& candidates, const std::optional<Box>& validation,
-                     Strategy strategy, double iou_threshold = 0.5, const std::string& door_class = "door",
+                     Strategy strategy, double iou_threshold = 0.5,
+                     const std::string& door_class = "door",
                      const std::string& handle_class = "handle");
 
 // The first target (the thesis used a click in a window, section 3.2): with a region of
@@ -43,9 +44,9 @@ Selection select_box(const Boxes& candidates, const std::optional<Box>& validati
 // score); without one, the door box of the highest score (ties: the one whose centre is
 // nearest the image centre (cx, cy) — the robot is pointed at its target —, or, with no image
 // centre given, the larger box).
-std::optional<Box> select_initial(const Boxes& candidates, const std::optional<Box>& roi,
-                                  const std::string& door_class = "door",
-                                  std::optional<std::pair<double, double>> image_centre = std::nullopt);
+std::optional<Box> select_initial(
+    const Boxes& candidates, const std::optional<Box>& roi, const std::string& door_class = "door",
+    std::optional<std::pair<double, double>> image_centre = std::nullopt);
 
 // The highest-scoring box of `handle_class` whose centre lies inside `door`.
 std::optional<Box> handle_inside(const Boxes& candidates, const Box& door,

@@ -154,7 +154,8 @@ Cloud statistical_outlier_removal(const Cloud& points, const Eigen::Vector3d& no
     // Neighbours beyond the 5 x 5 cells are at least kReach cells away: the missing ones count
     // with that distance, so an isolated point gets the large mean a k-d tree would give it.
     const std::size_t take = std::min(squared.size(), static_cast<std::size_t>(k));
-    std::partial_sort(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(take), squared.end());
+    std::partial_sort(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(take),
+                      squared.end());
     double sum = static_cast<double>(static_cast<std::size_t>(k) - take) * kReach * cell;
     for (std::size_t j = 0; j < take; ++j) sum += std::sqrt(squared[j]);
     mean_distance[i] = sum / static_cast<double>(k);

@@ -17,15 +17,15 @@
 namespace lintel::fusion {
 
 struct MeasurementParams {
-  double box_shrink = 0.0;          // fraction of the box trimmed on each side before cropping
-  double min_depth = 0.2;           // m, depth returns outside [min_depth, max_depth] are ignored
-  double max_depth = 6.0;           // m
-  double voxel_size = 0.02;         // m
-  double plane_threshold = 0.015;   // m, RANSAC inlier distance (tight, section 2.4.2)
+  double box_shrink = 0.0;         // fraction of the box trimmed on each side before cropping
+  double min_depth = 0.2;          // m, depth returns outside [min_depth, max_depth] are ignored
+  double max_depth = 6.0;          // m
+  double voxel_size = 0.02;        // m
+  double plane_threshold = 0.015;  // m, RANSAC inlier distance (tight, section 2.4.2)
   int ransac_iterations = 200;
-  double min_inlier_fraction = 0.5; // of the voxelised points; fewer -> frame skipped
+  double min_inlier_fraction = 0.5;  // of the voxelised points; fewer -> frame skipped
   int min_inliers = 50;
-  int outlier_neighbours = 20;      // statistical outlier removal (section 2.4.3)
+  int outlier_neighbours = 20;  // statistical outlier removal (section 2.4.3)
   double outlier_stddev = 1.0;
   double handle_min_offset = 0.01;  // m in front of the leaf plane for handle points
   double handle_max_offset = 0.12;  // m
@@ -34,7 +34,8 @@ struct MeasurementParams {
   // is not taken for a handle, and at least handle_min_points must do so.
   double axial_sigma_a = 0.0012, axial_sigma_b = 0.0019, axial_sigma_z0 = 0.4;  // m, 1/m, m
   double handle_sigmas = 3.0;
-  double plane_sigmas = 1.5;  // the RANSAC threshold is at least this many sigmas at the crop's median depth
+  double plane_sigmas =
+      1.5;  // the RANSAC threshold is at least this many sigmas at the crop's median depth
   int handle_min_points = 5;
   // World up expressed in the camera frame: the box's vertical axis is the in-plane direction
   // closest to it (height along it, width across). Zero -> the in-plane PCA axes instead (the
@@ -44,15 +45,15 @@ struct MeasurementParams {
   // leaf plane and what surrounds it (casing, wall, gap, floor) instead of taking the extent
   // of the plane's points, which runs into a coplanar wall for a closed door (thesis 3.9.2).
   bool refine_edges = true;
-  double edge_step = 0.01;        // m off the leaf plane that ends the leaf
-  double edge_search = 0.15;      // fraction of the box size searched either side of a box side
-  double border_margin = 3.0;     // px: a box closer than this to the image border is incomplete
+  double edge_step = 0.01;     // m off the leaf plane that ends the leaf
+  double edge_search = 0.15;   // fraction of the box size searched either side of a box side
+  double border_margin = 3.0;  // px: a box closer than this to the image border is incomplete
 };
 
 struct DoorMeasurement {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // camera frame, m
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); // unit, pointing towards the camera
-  double width = 0, height = 0;                      // m
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   // camera frame, m
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, pointing towards the camera
+  double width = 0, height = 0;                       // m
   // Corners in the camera frame: top-left, top-right, bottom-right, bottom-left as seen from
   // the camera (y down = up in the world is -y).
   std::array<Eigen::Vector3d, 4> corners{};
@@ -75,8 +76,9 @@ struct DoorMeasurement {
 // `depth` registered to `camera` (same size). `handle_box` may be null. Returns nullopt and
 // fills `why` (e.g. "142 of 600 points on the plane, below 0.5") when the frame must be
 // skipped. Never throws on empty or NaN depth.
-std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& camera, const Box& door_box,
-                                            const Box* handle_box, const MeasurementParams& params,
+std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& camera,
+                                            const Box& door_box, const Box* handle_box,
+                                            const MeasurementParams& params,
                                             std::string* why = nullptr);
 
 }  // namespace lintel::fusion

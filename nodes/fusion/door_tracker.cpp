@@ -40,10 +40,12 @@ namespace {
 
 constexpr graph::Input<Boxes> kBoxesIn{"boxes", "door and handle detections of this frame"};
 constexpr graph::Input<Depth> kDepth{"depth", "depth registered to the colour camera, metres"};
-constexpr graph::Input<Camera> kCamera{"camera", "intrinsics and T_base_camera of the colour camera"};
+constexpr graph::Input<Camera> kCamera{"camera",
+                                       "intrinsics and T_base_camera of the colour camera"};
 constexpr graph::Input<Pose> kOdometry{"odometry", "T_world_base (odometry); absent: identity"};
 constexpr graph::Output<Doors> kDoors{"doors", "the target door with `track`, base frame"};
-constexpr graph::Output<Boxes> kBoxesOut{"boxes", "selected door/handle box and the validation box"};
+constexpr graph::Output<Boxes> kBoxesOut{"boxes",
+                                         "selected door/handle box and the validation box"};
 
 constexpr const char* kExample = R"(- id: tracker
   type: fusion.door_tracker
@@ -59,7 +61,8 @@ TrackerParams tracker_params(const graph::Params& p) {
   const std::vector<double>& roi = p.get_list("initial_roi");
   if (!roi.empty()) {
     if (roi.size() != 4 || roi[2] <= roi[0] || roi[3] <= roi[1])
-      throw graph::NodeError("initial_roi must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0 (pixels)");
+      throw graph::NodeError(
+          "initial_roi must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0 (pixels)");
     Box b;
     b.class_name = "roi";
     b.x0 = roi[0];
@@ -82,7 +85,8 @@ TrackerParams tracker_params(const graph::Params& p) {
   t.measurement = read_measurement_params(p);
   // `voxel_m` is the name this parameter had before the measurement parameters were shared
   // with fusion.measure_door; it still works until the next release (docs/fusion.md).
-  if (const double old_voxel = p.get_double("voxel_m"); old_voxel > 0) t.measurement.voxel_size = old_voxel;
+  if (const double old_voxel = p.get_double("voxel_m"); old_voxel > 0)
+    t.measurement.voxel_size = old_voxel;
   t.lost_after = static_cast<int>(p.get_int("lost_after"));
   t.handle_needs_complete_door = p.get_bool("handle_needs_complete_door");
   return t;
@@ -98,12 +102,15 @@ class DoorTrackerNode final : public graph::Node {
     const auto camera = ctx.get(kCamera);
     const auto odometry = ctx.get(kOdometry);
     if (!camera->known || camera->fx <= 0 || camera->fy <= 0)
-      throw graph::NodeError("the camera has no intrinsics; the tracker needs metric depth (feed io.rgbd_source's camera)");
-    if (depth->metres.empty() || depth->metres.cols != camera->width || depth->metres.rows != camera->height ||
-        depth->metres.type() != CV_32FC1)
+      throw graph::NodeError(
+          "the camera has no intrinsics; the tracker needs metric depth (feed io.rgbd_source's "
+          "camera)");
+    if (depth->metres.empty() || depth->metres.cols != camera->width ||
+        depth->metres.rows != camera->height || depth->metres.type() != CV_32FC1)
       throw graph::NodeError("depth is " + std::to_string(depth->metres.cols) + "x" +
-                             std::to_string(depth->metres.rows) + " (CV_32FC1 expected), the camera " +
-                             std::to_string(camera->width) + "x" + std::to_string(camera->height) +
+                             std::to_string(depth->metres.rows) +
+                             " (CV_32FC1 expected), the camera " + std::to_string(camera->width) +
+                             "x" + std::to_string(camera->height) +
                              ": register the depth to the colour camera");
     const Eigen::Isometry3d T_world_base = odometry ? odometry->T : Eigen::Isometry3d::Identity();
     if (!T_world_base.matrix().allFinite()) throw graph::NodeError("odometry is not finite");
@@ -122,8 +129,9 @@ class DoorTrackerNode final : public graph::Node {
 
 graph::NodeSpec door_tracker_spec() {
   const TrackerParams d;
-  graph::SpecBuilder spec("fusion.door_tracker",
-                          "Kalman tracking of one target door and its handle from RGB-D detections and odometry.");
+  graph::SpecBuilder spec(
+      "fusion.door_tracker",
+      "Kalman tracking of one target door and its handle from RGB-D detections and odometry.");
   spec.input(kBoxesIn)
       .input(kDepth)
       .input(kCamera)
@@ -132,22 +140,33 @@ graph::NodeSpec door_tracker_spec() {
       .output(kBoxesOut)
       .param_enum("strategy", "conservative", {"conservative", "bold", "aggressive", "dummy"},
                   "re-projection strategy (thesis 3.7.2)")
-      .param_double("iou_threshold", 0.5, "", 0, 1, "IoU with the validation box to accept a detection (Algorithm 1)")
+      .param_double("iou_threshold", 0.5, "", 0, 1,
+                    "IoU with the validation box to accept a detection (Algorithm 1)")
       .param_list("initial_roi", std::vector<double>{}, 0, "px",
-                  "[x0, y0, x1, y1] region of the first frames holding the target; [] = best-scoring detection")
-      .param_double("initial_sigma", d.kalman.initial_sigma, "", 1e-4, 10, "P0 = sigma^2 I (eq. 2.12)")
-      .param_double("q_centre_m", d.kalman.q_centre, "m", 0, 1, "process noise of the centre per frame")
-      .param_double("q_normal", d.kalman.q_normal, "", 0, 1, "process noise of the normal per frame")
-      .param_double("q_size_m", d.kalman.q_size, "m", 0, 1, "process noise of width and height per frame")
-      .param_double("q_handle_m", d.kalman.q_handle, "m", 0, 1, "process noise of the handle per frame")
-      .param_double("gate_chi2", 30.0, "", 0, 1e6,
-                    "innovation gate, Mahalanobis^2 per block group (0 = off; 30: p < 1e-4 at 8 dof)")
+                  "[x0, y0, x1, y1] region of the first frames holding the target; [] = "
+                  "best-scoring detection")
+      .param_double("initial_sigma", d.kalman.initial_sigma, "", 1e-4, 10,
+                    "P0 = sigma^2 I (eq. 2.12)")
+      .param_double("q_centre_m", d.kalman.q_centre, "m", 0, 1,
+                    "process noise of the centre per frame")
+      .param_double("q_normal", d.kalman.q_normal, "", 0, 1,
+                    "process noise of the normal per frame")
+      .param_double("q_size_m", d.kalman.q_size, "m", 0, 1,
+                    "process noise of width and height per frame")
+      .param_double("q_handle_m", d.kalman.q_handle, "m", 0, 1,
+                    "process noise of the handle per frame")
+      .param_double(
+          "gate_chi2", 30.0, "", 0, 1e6,
+          "innovation gate, Mahalanobis^2 per block group (0 = off; 30: p < 1e-4 at 8 dof)")
       .param_int("max_independent_points", d.noise.max_independent_points, "", 1, 1000000,
                  "points of the plane fit counted as independent in R")
-      .param_double("centre_floor_m", d.noise.centre_floor, "m", 0, 1, "R floor: in-plane centre sigma")
+      .param_double("centre_floor_m", d.noise.centre_floor, "m", 0, 1,
+                    "R floor: in-plane centre sigma")
       .param_double("size_floor_m", d.noise.size_floor, "m", 0, 1, "R floor: width/height sigma")
-      .param_double("normal_floor", d.noise.normal_floor, "", 0, 1, "R floor: normal component sigma")
-      .param_double("handle_floor_m", d.noise.handle_floor, "m", 0, 1, "R floor: handle sigma per axis")
+      .param_double("normal_floor", d.noise.normal_floor, "", 0, 1,
+                    "R floor: normal component sigma")
+      .param_double("handle_floor_m", d.noise.handle_floor, "m", 0, 1,
+                    "R floor: handle sigma per axis")
       .param_double("voxel_m", 0.0, "m", 0, 1,
                     "deprecated name of voxel_size_m (0: not set), removed in the next release")
       .param_int("lost_after", d.lost_after, "frames", 1, 100000,

@@ -30,7 +30,8 @@ bool has(const std::vector<Block>& blocks, Block b) {
 
 }  // namespace
 
-DoorTracker::DoorTracker(TrackerParams params) : params_(std::move(params)), filter_(params_.kalman) {}
+DoorTracker::DoorTracker(TrackerParams params)
+    : params_(std::move(params)), filter_(params_.kalman) {}
 
 std::array<Eigen::Vector3d, 4> DoorTracker::corners_world() const {
   const Eigen::Matrix3d D = door_rotation(filter_.normal());
@@ -64,7 +65,8 @@ Door DoorTracker::door_in_base(const Eigen::Isometry3d& T_base_world) const {
   const Eigen::Vector2d first(reference_normal_.x(), reference_normal_.y());
   double angle = 0;
   if (now.norm() > 1e-6 && first.norm() > 1e-6)
-    angle = std::acos(std::clamp(now.normalized().dot(first.normalized()), -1.0, 1.0)) * 180.0 / kPi;
+    angle =
+        std::acos(std::clamp(now.normalized().dot(first.normalized()), -1.0, 1.0)) * 180.0 / kPi;
   door.angle_deg = angle;
   door.state = angle < 2 ? "closed" : angle <= 45 ? "ajar" : "open";
   door.score = last_score_;
@@ -92,13 +94,15 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
   Selection selection;
   if (was_initialised) {
     filter_.predict();
-    validation = reproject(corners_world(), T_world_camera, camera, params_.near_m, params_.margin_px);
+    validation =
+        reproject(corners_world(), T_world_camera, camera, params_.near_m, params_.margin_px);
     selection = select_box(detections, validation.box, params_.strategy, params_.iou_threshold,
                            params_.door_class, params_.handle_class);
   } else {
     selection.door = select_initial(detections, params_.initial_roi, params_.door_class,
                                     std::make_pair(camera.cx, camera.cy));
-    if (selection.door) selection.handle = handle_inside(detections, *selection.door, params_.handle_class);
+    if (selection.door)
+      selection.handle = handle_inside(detections, *selection.door, params_.handle_class);
   }
   track.iou = selection.from_validation ? std::nullopt : selection.iou;
 
@@ -107,7 +111,8 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
     MeasurementParams mp = params_.measurement;
     mp.up = T_world_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
     std::string why;
-    m = measure_door(depth, camera, *selection.door, selection.handle ? &*selection.handle : nullptr, mp, &why);
+    m = measure_door(depth, camera, *selection.door,
+                     selection.handle ? &*selection.handle : nullptr, mp, &why);
     if (!m) out.note = "measurement skipped: " + why;
   } else {
     out.note = was_initialised ? (validation.box ? "no detection matches the validation box"
@@ -125,17 +130,22 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
     auto cut = [&](const std::optional<Box>& b, int side) {
       if (!b) return false;
       switch (side) {
-        case 0: return b->x0 <= margin;
-        case 1: return b->x1 >= camera.width - margin;
-        case 2: return b->y0 <= margin;
-        default: return b->y1 >= camera.height - margin;
+        case 0:
+          return b->x0 <= margin;
+        case 1:
+          return b->x1 >= camera.width - margin;
+        case 2:
+          return b->y0 <= margin;
+        default:
+          return b->y1 >= camera.height - margin;
       }
     };
     bool side_cut[4];
     for (int k = 0; k < 4; ++k) side_cut[k] = cut(selection.door, k) || cut(validation.box, k);
     const bool lateral_ok = !side_cut[0] && !side_cut[1];
     const bool vertical_ok = !side_cut[2] && !side_cut[3];
-    const bool complete = lateral_ok && vertical_ok && (!was_initialised || validation.corners_inside);
+    const bool complete =
+        lateral_ok && vertical_ok && (!was_initialised || validation.corners_inside);
     track.complete = complete;
     const double extent = std::max(0.1, std::min(m->width, m->height));
     const MeasurementSigmas sig = measurement_sigmas(m->range, m->inliers, extent, params_.noise);
@@ -224,15 +234,21 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
   if (!filter_.initialised()) return out;  // no target yet: nothing to report
   if (updated.empty()) ++frames_since_update_;
 
-  const bool door_updated = has(updated, Block::Centre) || has(updated, Block::Normal) || has(updated, Block::Size);
+  const bool door_updated =
+      has(updated, Block::Centre) || has(updated, Block::Normal) || has(updated, Block::Size);
   if (door_updated) track.updated_blocks.push_back("door");
   if (has(updated, Block::Handle)) track.updated_blocks.push_back("handle");
   for (Block b : gated) track.gated_blocks.push_back(name_of(b));
-  if (!was_initialised) track.status = "init";
-  else if (!updated.empty()) track.status = "updated";
-  else if (m) track.status = "suspended";
-  else if (frames_since_update_ > params_.lost_after || !validation.box) track.status = "lost";
-  else track.status = "predicted";
+  if (!was_initialised)
+    track.status = "init";
+  else if (!updated.empty())
+    track.status = "updated";
+  else if (m)
+    track.status = "suspended";
+  else if (frames_since_update_ > params_.lost_after || !validation.box)
+    track.status = "lost";
+  else
+    track.status = "predicted";
   track.measurements = measurements_;
   track.hinge = hinge();
   track.handle_known = filter_.handle_known();

@@ -24,11 +24,11 @@ struct TrackerParams {
   KalmanParams kalman;
   NoiseModelParams noise;
   MeasurementParams measurement;
-  double near_m = 0.05;            // near plane of the re-projection
-  double margin_px = 2.0;          // corners this close to the border count as leaving the image
-  int lost_after = 30;             // frames without an update after which the target is "lost"
+  double near_m = 0.05;    // near plane of the re-projection
+  double margin_px = 2.0;  // corners this close to the border count as leaving the image
+  int lost_after = 30;     // frames without an update after which the target is "lost"
   bool handle_needs_complete_door = true;  // thesis 3.5.1
-  double hinge_min_offset = 0.1;   // m of handle offset from the centre line to call the hinge side
+  double hinge_min_offset = 0.1;  // m of handle offset from the centre line to call the hinge side
   std::string door_class = "door", handle_class = "handle";
 };
 
@@ -50,7 +50,8 @@ class DoorTracker {
   int measurements() const { return measurements_; }
 
  private:
-  std::array<Eigen::Vector3d, 4> corners_world() const;  // gt order: hinge-bottom, latch-bottom, ...
+  std::array<Eigen::Vector3d, 4> corners_world()
+      const;  // gt order: hinge-bottom, latch-bottom, ...
   std::string hinge() const;
   Door door_in_base(const Eigen::Isometry3d& T_base_world) const;
 

@@ -9,20 +9,28 @@ namespace lintel::fusion {
 
 BlockRange range_of(Block block) {
   switch (block) {
-    case Block::Centre: return {0, 3};
-    case Block::Normal: return {3, 3};
-    case Block::Size: return {6, 2};
-    case Block::Handle: return {8, 3};
+    case Block::Centre:
+      return {0, 3};
+    case Block::Normal:
+      return {3, 3};
+    case Block::Size:
+      return {6, 2};
+    case Block::Handle:
+      return {8, 3};
   }
   return {0, 0};
 }
 
 const char* name_of(Block block) {
   switch (block) {
-    case Block::Centre: return "centre";
-    case Block::Normal: return "normal";
-    case Block::Size: return "size";
-    case Block::Handle: return "handle";
+    case Block::Centre:
+      return "centre";
+    case Block::Normal:
+      return "normal";
+    case Block::Size:
+      return "size";
+    case Block::Handle:
+      return "handle";
   }
   return "?";
 }
@@ -149,7 +157,7 @@ UpdateResult DoorKalman::update(const StateMeasurement& z_in) {
       continue;
     }
     const Eigen::MatrixXd K = S_ldlt.solve(H * P_).transpose();  // eq. 2.17: P H^T S^-1
-    x_ += K * innovation;                                          // eq. 2.18
+    x_ += K * innovation;                                        // eq. 2.18
     // eq. 2.19 in Joseph form, which stays symmetric positive semi-definite in floating point.
     const Eigen::MatrixXd I_KH = DoorCovariance::Identity() - K * H;
     P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
@@ -202,7 +210,9 @@ Eigen::Matrix3d door_rotation(const Eigen::Vector3d& normal_in) {
   return R;
 }
 
-double axial_sigma(double z_m) { return 0.0012 + 0.0019 * (z_m - 0.4) * (z_m - 0.4); }
+double axial_sigma(double z_m) {
+  return 0.0012 + 0.0019 * (z_m - 0.4) * (z_m - 0.4);
+}
 
 MeasurementSigmas measurement_sigmas(double range_m, int points, double extent_m,
                                      const NoiseModelParams& params) {

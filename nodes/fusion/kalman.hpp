@@ -47,19 +47,20 @@ struct StateMeasurement {
 };
 
 struct KalmanParams {
-  double initial_sigma = 0.1;       // P0 = sigma^2 I for the blocks of z0 (eq. 2.12)
-  double unset_sigma = 10.0;        // P0 of a block z0 lacks (e.g. no handle yet)
-  double q_centre = 1e-3;           // m per frame (process noise sigma, per block)
-  double q_normal = 1e-3;           // per frame
-  double q_size = 1e-3;             // m per frame
-  double q_handle = 1e-3;           // m per frame
-  double gate_chi2 = 0;             // per-block Mahalanobis^2 threshold; 0 = no gating
+  double initial_sigma = 0.1;  // P0 = sigma^2 I for the blocks of z0 (eq. 2.12)
+  double unset_sigma = 10.0;   // P0 of a block z0 lacks (e.g. no handle yet)
+  double q_centre = 1e-3;      // m per frame (process noise sigma, per block)
+  double q_normal = 1e-3;      // per frame
+  double q_size = 1e-3;        // m per frame
+  double q_handle = 1e-3;      // m per frame
+  double gate_chi2 = 0;        // per-block Mahalanobis^2 threshold; 0 = no gating
 };
 
 struct UpdateResult {
   std::vector<Block> updated;  // blocks that went into the update
   std::vector<Block> gated;    // blocks refused by the innovation gate
-  std::vector<double> mahalanobis2;  // per measured block, in the order centre, normal, size, handle
+  std::vector<double>
+      mahalanobis2;  // per measured block, in the order centre, normal, size, handle
 };
 
 class DoorKalman {
@@ -79,8 +80,8 @@ class DoorKalman {
   // A general linear update z = H x + v, v ~ N(0, R), gated as one group (the tracker's door
   // rows: the centre along chosen door-frame axes, the normal, width and height separately).
   // `blocks` are the state blocks the rows touch (reported in the result).
-  UpdateResult update_rows(const Eigen::MatrixXd& H, const Eigen::VectorXd& z, const Eigen::MatrixXd& R,
-                           const std::vector<Block>& blocks);
+  UpdateResult update_rows(const Eigen::MatrixXd& H, const Eigen::VectorXd& z,
+                           const Eigen::MatrixXd& R, const std::vector<Block>& blocks);
   // Adds to P (e.g. unset_sigma^2 along a dimension the first measurement could not see).
   void inflate(const DoorCovariance& extra) { P_ += extra; }
   double unset_sigma() const { return params_.unset_sigma; }

@@ -48,7 +48,8 @@ MeasurementParams read_measurement_params(const graph::Params& p) {
   m.refine_edges = p.get_bool("refine_edges");
   m.edge_step = p.get_double("edge_step_m");
   m.edge_search = p.get_double("edge_search");
-  if (m.max_depth <= m.min_depth) throw graph::NodeError("max_depth_m must be larger than min_depth_m");
+  if (m.max_depth <= m.min_depth)
+    throw graph::NodeError("max_depth_m must be larger than min_depth_m");
   if (m.handle_max_offset <= m.handle_min_offset)
     throw graph::NodeError("handle_max_offset_m must be larger than handle_min_offset_m");
   return m;

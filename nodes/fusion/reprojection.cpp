@@ -30,12 +30,13 @@ Reprojection reproject(const std::array<Eigen::Vector3d, 4>& corners_world,
   for (const auto& c : corners_world) in_camera.push_back(T_camera_world * c);
 
   const double w = camera.width, h = camera.height;
-  result.corners_inside = std::all_of(in_camera.begin(), in_camera.end(), [&](const Eigen::Vector3d& p) {
-    if (p.z() < near_m) return false;
-    const auto px = project(camera, p);
-    return px && px->x() >= margin_px && px->y() >= margin_px && px->x() <= w - 1 - margin_px &&
-           px->y() <= h - 1 - margin_px;
-  });
+  result.corners_inside =
+      std::all_of(in_camera.begin(), in_camera.end(), [&](const Eigen::Vector3d& p) {
+        if (p.z() < near_m) return false;
+        const auto px = project(camera, p);
+        return px && px->x() >= margin_px && px->y() >= margin_px && px->x() <= w - 1 - margin_px &&
+               px->y() <= h - 1 - margin_px;
+      });
 
   const std::vector<Eigen::Vector3d> clipped = clip_near(in_camera, near_m);
   if (clipped.size() < 3) return result;  // wholly behind the camera: no box, not a mirrored one

@@ -21,7 +21,8 @@
 namespace lintel::image {
 
 cv::Mat bilateral(const cv::Mat& image, const BilateralParams& params) {
-  if (image.empty()) throw graph::NodeError("input 'image' is empty (0 x 0 pixels): nothing to filter");
+  if (image.empty())
+    throw graph::NodeError("input 'image' is empty (0 x 0 pixels): nothing to filter");
   if (image.type() != CV_8UC1 && image.type() != CV_8UC3) {
     throw graph::NodeError("input 'image' must be CV_8UC1 (grey) or CV_8UC3 (BGR), but it has " +
                            std::to_string(image.channels()) + " channel(s) of depth code " +

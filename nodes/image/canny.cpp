@@ -32,9 +32,12 @@ namespace {
 // taps times the sum of the smoothing kernel ([1 2 1], [1 4 6 4 1], [1 6 15 20 15 6 1]).
 double sobel_step_gain(int aperture) {
   switch (aperture) {
-    case 5: return 3.0 * 16.0;
-    case 7: return 10.0 * 64.0;
-    default: return 4.0;
+    case 5:
+      return 3.0 * 16.0;
+    case 7:
+      return 10.0 * 64.0;
+    default:
+      return 4.0;
   }
 }
 
@@ -52,8 +55,8 @@ double median_gradient_levels(const cv::Mat& grey, const CannyParams& params) {
     const float* gx = dx.ptr<float>(r);
     const float* gy = dy.ptr<float>(r);
     for (int c = 0; c < grey.cols; ++c) {
-      const double m = params.l2_gradient ? std::hypot(gx[c], gy[c])
-                                          : std::abs(gx[c]) + std::abs(gy[c]);
+      const double m =
+          params.l2_gradient ? std::hypot(gx[c], gy[c]) : std::abs(gx[c]) + std::abs(gy[c]);
       ++histogram[std::min(kBins - 1, static_cast<int>(m * to_bins))];
     }
   }
@@ -70,8 +73,8 @@ double median_gradient_levels(const cv::Mat& grey, const CannyParams& params) {
 
 CannyThresholds canny_thresholds(const cv::Mat& grey, const CannyParams& params) {
   if (!params.automatic) return {.low = params.low_threshold, .high = params.high_threshold};
-  const double levels =
-      std::max(params.auto_min_contrast, params.auto_high_factor * median_gradient_levels(grey, params));
+  const double levels = std::max(params.auto_min_contrast,
+                                 params.auto_high_factor * median_gradient_levels(grey, params));
   const double high = levels * sobel_step_gain(params.aperture);
   return {.low = params.auto_low_ratio * high, .high = high};
 }

@@ -35,7 +35,9 @@
 namespace lintel::image {
 namespace {
 
-double x_mid(const Segment2D& s) { return 0.5 * (s.a.x() + s.b.x()); }
+double x_mid(const Segment2D& s) {
+  return 0.5 * (s.a.x() + s.b.x());
+}
 
 // y of a near-horizontal segment's line at x.
 double y_at(const Segment2D& s, double x) {
@@ -118,8 +120,9 @@ DoorPairResult door_pairs(const Segments2D& vertical, const Segments2D& horizont
       const double log_aspect = std::log(((x1 - x0) / box_h) / params.door_aspect) / 0.5;
       const double aspect_score = std::exp(-0.5 * log_aspect * log_aspect);
       const double size = std::min(1.0, box_h / (0.5 * height));
-      const double score = 0.3 * coverage + 0.15 * balance + 0.2 * (top ? std::min(1.0, top_coverage) : 0.0) +
-                           0.15 * aspect_score + 0.2 * size;
+      const double score = 0.3 * coverage + 0.15 * balance +
+                           0.2 * (top ? std::min(1.0, top_coverage) : 0.0) + 0.15 * aspect_score +
+                           0.2 * size;
       if (score < params.min_score) continue;
       Box box{.class_name = "door",
               .x0 = std::clamp(x0, 0.0, static_cast<double>(width)),
@@ -147,14 +150,16 @@ DoorPairResult door_pairs(const Segments2D& vertical, const Segments2D& horizont
 
 namespace {
 
-constexpr graph::Input<Segments2D> kVertical{"vertical",
-                                             "near-vertical edges, a = upper end (image.hough_lines)"};
-constexpr graph::Input<Segments2D> kHorizontal{"horizontal",
-                                               "near-horizontal edges, for the top edge (optional)"};
-constexpr graph::Input<Image> kImage{"image", "the image the edges come from, for its size (optional)"};
-constexpr graph::Output<DoorCandidates2D> kCandidates{"candidates",
-                                                      "door candidates, best first, left/right ordered"};
-constexpr graph::Output<Boxes> kBoxes{"boxes", "one box per candidate: class door, pixels, score 0..1"};
+constexpr graph::Input<Segments2D> kVertical{
+    "vertical", "near-vertical edges, a = upper end (image.hough_lines)"};
+constexpr graph::Input<Segments2D> kHorizontal{
+    "horizontal", "near-horizontal edges, for the top edge (optional)"};
+constexpr graph::Input<Image> kImage{"image",
+                                     "the image the edges come from, for its size (optional)"};
+constexpr graph::Output<DoorCandidates2D> kCandidates{
+    "candidates", "door candidates, best first, left/right ordered"};
+constexpr graph::Output<Boxes> kBoxes{"boxes",
+                                      "one box per candidate: class door, pixels, score 0..1"};
 
 constexpr const char* kExample = R"(- id: pairs
   type: image.door_pairs
@@ -198,7 +203,8 @@ class DoorPairs final : public graph::Node {
         }
       }
     }
-    DoorPairResult r = door_pairs(*vertical, horizontal ? *horizontal : none, width, height, params_);
+    DoorPairResult r =
+        door_pairs(*vertical, horizontal ? *horizontal : none, width, height, params_);
     ctx.emplace(kCandidates, std::move(r.candidates));
     ctx.emplace(kBoxes, std::move(r.boxes));
   }
@@ -210,14 +216,16 @@ class DoorPairs final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec door_pairs_spec() {
-  return graph::SpecBuilder("image.door_pairs",
-                            "Door candidates and boxes from pairs of vertical edges and a top edge.")
+  return graph::SpecBuilder(
+             "image.door_pairs",
+             "Door candidates and boxes from pairs of vertical edges and a top edge.")
       .input(kVertical)
       .input(kHorizontal, /*optional=*/true)
       .input(kImage, /*optional=*/true)
       .output(kCandidates)
       .output(kBoxes)
-      .param_double("min_gap_px", 20, "px", 0, 100000, "least horizontal distance between the edges")
+      .param_double("min_gap_px", 20, "px", 0, 100000,
+                    "least horizontal distance between the edges")
       .param_double("min_gap_frac", 0.08, "", 0, 1,
                     "least distance as a fraction of the image width (the larger applies)")
       .param_double("min_overlap_frac", 0.5, "", 0, 1,
@@ -230,7 +238,8 @@ graph::NodeSpec door_pairs_spec() {
                     "top edge within this fraction of the door height of both upper ends")
       .param_double("min_top_coverage", 0.5, "", 0, 1,
                     "horizontal segments must span this fraction of the gap to count as the top")
-      .param_double("nms_iou", 0.4, "", 0, 1, "a candidate overlapping a better one more is dropped")
+      .param_double("nms_iou", 0.4, "", 0, 1,
+                    "a candidate overlapping a better one more is dropped")
       .param_double("min_score", 0.5, "", 0, 1, "candidates scoring less are dropped")
       .param_int("max_candidates", 3, "", 0, 1000, "most candidates kept per image")
       .example(kExample)

@@ -5,12 +5,10 @@
 // gain, so a wall that fills most of the histogram has its fine texture stretched over the
 // whole grey range and Canny then traces the texture (seen on the synthetic door scenes of
 // tests/image/: hundreds of texture segments instead of the door's four). CLAHE's clip limit
-// bounds that gain to about clip_limit. `none` only converts to grey. Colour input is converted to grey first: every later 2D step works
-// on intensity edges.
-// Inputs:  image   Image   BGR8, BGRA8 or grey8
-// Outputs: image   Image   grey8 (CV_8UC1), same size
-// Params:  method global|clahe|none (clahe), clip_limit 2.0, tile_grid 8
-// Example:
+// bounds that gain to about clip_limit. `none` only converts to grey. Colour input is converted to
+// grey first: every later 2D step works on intensity edges. Inputs:  image   Image   BGR8, BGRA8 or
+// grey8 Outputs: image   Image   grey8 (CV_8UC1), same size Params:  method global|clahe|none
+// (clahe), clip_limit 2.0, tile_grid 8 Example:
 //   - id: equalize
 //     type: image.equalize
 //     params: {method: clahe}
@@ -25,15 +23,22 @@ namespace lintel::image {
 cv::Mat to_grey(const cv::Mat& image, const std::string& what) {
   if (image.empty()) throw graph::NodeError(what + " is empty (0 x 0 pixels): nothing to process");
   if (image.depth() != CV_8U) {
-    throw graph::NodeError(what + " must be 8-bit (CV_8UC1 grey or CV_8UC3 BGR), but its depth is " +
+    throw graph::NodeError(what +
+                           " must be 8-bit (CV_8UC1 grey or CV_8UC3 BGR), but its depth is " +
                            std::to_string(image.depth()) + " (OpenCV depth code)");
   }
   cv::Mat grey;
   switch (image.channels()) {
-    case 1: return image;
-    case 3: cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY); return grey;
-    case 4: cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY); return grey;
-    default: break;
+    case 1:
+      return image;
+    case 3:
+      cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+      return grey;
+    case 4:
+      cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+      return grey;
+    default:
+      break;
   }
   throw graph::NodeError(what + " has " + std::to_string(image.channels()) +
                          " channels; expected 1 (grey), 3 (BGR) or 4 (BGRA)");
@@ -43,14 +48,18 @@ cv::Mat equalize(const cv::Mat& image, const EqualizeParams& params) {
   const cv::Mat grey = to_grey(image, "input 'image'");
   cv::Mat out;
   switch (params.method) {
-    case EqualizeMethod::Global: cv::equalizeHist(grey, out); break;
+    case EqualizeMethod::Global:
+      cv::equalizeHist(grey, out);
+      break;
     case EqualizeMethod::Clahe: {
       // One CLAHE object per call: the node is stateless and may run on several frames at once.
       auto clahe = cv::createCLAHE(params.clip_limit, cv::Size(params.tile_grid, params.tile_grid));
       clahe->apply(grey, out);
       break;
     }
-    case EqualizeMethod::None: out = grey.data == image.data ? grey.clone() : grey; break;
+    case EqualizeMethod::None:
+      out = grey.data == image.data ? grey.clone() : grey;
+      break;
   }
   return out;
 }

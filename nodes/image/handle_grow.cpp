@@ -82,9 +82,8 @@ class HandleGrow final : public graph::Node {
     if (!image || image->mat.empty()) throw graph::NodeError("the image is empty");
     const auto doors_in = ctx.get(kDoorsIn);
     if (doors_in && doors_in->size() != candidates->size())
-      throw graph::NodeError("doors (" + std::to_string(doors_in->size()) +
-                             ") and candidates (" + std::to_string(candidates->size()) +
-                             ") are not index-aligned");
+      throw graph::NodeError("doors (" + std::to_string(doors_in->size()) + ") and candidates (" +
+                             std::to_string(candidates->size()) + ") are not index-aligned");
     std::optional<Camera> camera;
     if (const auto c = ctx.get(kCamera); c && c->known) camera = *c;
     if (const auto s = ctx.get(kStereo)) camera = s->left;
@@ -96,7 +95,8 @@ class HandleGrow final : public graph::Node {
     Handles handles;
     Boxes boxes;
     for (std::size_t i = 0; i < candidates->size(); ++i) {
-      const std::optional<HandleBlob> blob = find_handle_blob(image->mat, (*candidates)[i], options_);
+      const std::optional<HandleBlob> blob =
+          find_handle_blob(image->mat, (*candidates)[i], options_);
       if (!blob) continue;
       boxes.push_back(Box{"handle", static_cast<double>(blob->box.x),
                           static_cast<double>(blob->box.y),

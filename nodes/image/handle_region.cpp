@@ -78,7 +78,7 @@ std::optional<HandleBlob> find_handle_blob(const cv::Mat& image, const DoorCandi
 
   // Not door, within the latch-side search band.
   const DoorFrame2D frame{door};
-  const bool search_left = options.hinge_side != "left";   // latch on the image's left
+  const bool search_left = options.hinge_side != "left";  // latch on the image's left
   const bool search_right = options.hinge_side != "right";
   cv::Mat search = cv::Mat::zeros(roi.size(), CV_8UC1);
   const double m = options.edge_margin_frac, inner = options.latch_inner_frac;
@@ -109,19 +109,20 @@ std::optional<HandleBlob> find_handle_blob(const cv::Mat& image, const DoorCandi
     frame.uv(box.x + roi.x + box.width / 2.0, box.y + roi.y, u, v_top);
     frame.uv(box.x + roi.x + box.width / 2.0, box.y + roi.y + box.height, u, v_bottom);
     const double band_step = 2.0 / std::max(1, roi.height);
-    if (v_top >= options.band_top_frac - band_step || v_bottom <= options.band_bottom_frac + band_step)
+    if (v_top >= options.band_top_frac - band_step ||
+        v_bottom <= options.band_bottom_frac + band_step)
       continue;
     Candidate candidate;
     candidate.blob.box = box + roi.tl();
-    candidate.blob.centroid = cv::Point2d(centroids.at<double>(l, 0) + roi.x,
-                                          centroids.at<double>(l, 1) + roi.y);
+    candidate.blob.centroid =
+        cv::Point2d(centroids.at<double>(l, 0) + roi.x, centroids.at<double>(l, 1) + roi.y);
     candidate.blob.area = area;
     candidate.blob.mask = (labels(box) == l);
     const cv::Scalar blob_mean = cv::mean(pixels(box), candidate.blob.mask);
     double contrast = 0;
     for (int c = 0; c < pixels.channels(); ++c)
-      contrast = std::max(contrast,
-                          std::abs(blob_mean[c] - mean[c]) / std::max(stddev[c], options.min_sigma));
+      contrast = std::max(
+          contrast, std::abs(blob_mean[c] - mean[c]) / std::max(stddev[c], options.min_sigma));
     candidate.blob.score = std::min(1.0, contrast / 3.0);
     double centre_u = 0, centre_v = 0;
     frame.uv(candidate.blob.centroid.x, candidate.blob.centroid.y, centre_u, centre_v);
@@ -152,9 +153,11 @@ std::optional<Eigen::Vector3d> handle_position(const HandleBlob& blob, const cv:
   // The image places the handle (the box centre: a lever's middle lies between its rose and
   // its tip); stereo gives its depth. A handle stands proud of its leaf, so with the door known
   // only points 1-12 cm in front of the leaf count (the rest is leaf seen through the blob).
-  const Eigen::Vector3d ray = back_project(
-      camera, Eigen::Vector2d(blob.box.x + blob.box.width / 2.0 - 0.5, blob.box.y + blob.box.height / 2.0 - 0.5),
-      1.0);
+  const Eigen::Vector3d ray =
+      back_project(camera,
+                   Eigen::Vector2d(blob.box.x + blob.box.width / 2.0 - 0.5,
+                                   blob.box.y + blob.box.height / 2.0 - 0.5),
+                   1.0);
   if (!points.empty() && points.type() == CV_32FC3) {
     std::vector<float> depths;
     for (int y = 0; y < blob.box.height; ++y) {
@@ -171,8 +174,10 @@ std::optional<Eigen::Vector3d> handle_position(const HandleBlob& blob, const cv:
     }
     if (depths.size() >= 5) {
       std::nth_element(depths.begin(),
-                       depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
-      return camera.T_base_camera * Eigen::Vector3d(ray * static_cast<double>(depths[depths.size() / 2]));
+                       depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2),
+                       depths.end());
+      return camera.T_base_camera *
+             Eigen::Vector3d(ray * static_cast<double>(depths[depths.size() / 2]));
     }
   }
   // No stereo depth on the handle (a thin lever is often unmatched): the ray meets the leaf.

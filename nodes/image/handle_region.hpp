@@ -24,8 +24,8 @@ struct HandleBlob {
   cv::Rect box;
   cv::Point2d centroid;
   int area = 0;
-  double score = 0;    // colour contrast to the door, |blob mean - μ| / (3 σ), capped at 1
-  cv::Mat mask;        // CV_8UC1 of box's size: the blob's pixels
+  double score = 0;       // colour contrast to the door, |blob mean - μ| / (3 σ), capped at 1
+  cv::Mat mask;           // CV_8UC1 of box's size: the blob's pixels
   bool on_right = false;  // latch on the image's right side
 };
 

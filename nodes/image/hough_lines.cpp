@@ -70,15 +70,18 @@ Segment2D extend_on_edges(const cv::Mat& edges, Segment2D s, bool vertical, int 
     for (int dx = -1; dx <= 1; ++dx) {
       const int c = x + dx;
       if (c < 0 || c >= width) continue;
-      if ((vertical ? edges.at<std::uint8_t>(t, c) : edges.at<std::uint8_t>(c, t)) != 0) return true;
+      if ((vertical ? edges.at<std::uint8_t>(t, c) : edges.at<std::uint8_t>(c, t)) != 0)
+        return true;
     }
     return false;
   };
   const auto walk = [&](int from, int step) {
     int last = from, gap = 0;
     for (int t = from + step; t >= 0 && t < limit && gap <= max_gap; t += step) {
-      if (hit(t)) last = t, gap = 0;
-      else ++gap;
+      if (hit(t))
+        last = t, gap = 0;
+      else
+        ++gap;
     }
     return last;
   };
@@ -104,7 +107,8 @@ Segments2D merge_collinear(const Segments2D& segments, bool vertical, double dis
               [](const Segment2D& l, const Segment2D& r) { return l.length() > r.length(); });
     std::vector<EdgeGroup> groups;
     for (const Segment2D& seg : current) {
-      const double s0 = std::min(along(seg.a), along(seg.b)), s1 = std::max(along(seg.a), along(seg.b));
+      const double s0 = std::min(along(seg.a), along(seg.b)),
+                   s1 = std::max(along(seg.a), along(seg.b));
       EdgeGroup* home = nullptr;
       for (EdgeGroup& g : groups) {
         const double gap = std::max(s0, g.s0) - std::min(s1, g.s1);  // < 0: they overlap
@@ -142,7 +146,8 @@ Segments2D merge_collinear(const Segments2D& segments, bool vertical, double dis
 }
 
 HoughResult hough_lines(const cv::Mat& edges, const HoughParams& params) {
-  if (edges.empty()) throw graph::NodeError("input 'edges' is empty (0 x 0 pixels): no edge map to search");
+  if (edges.empty())
+    throw graph::NodeError("input 'edges' is empty (0 x 0 pixels): no edge map to search");
   if (edges.type() != CV_8UC1) {
     throw graph::NodeError("input 'edges' must be a CV_8UC1 edge map (image.canny), but it has " +
                            std::to_string(edges.channels()) + " channel(s) of depth code " +
@@ -238,8 +243,9 @@ class HoughLines final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec hough_lines_spec() {
-  return graph::SpecBuilder("image.hough_lines",
-                            "Probabilistic Hough segments, split into near-vertical and near-horizontal.")
+  return graph::SpecBuilder(
+             "image.hough_lines",
+             "Probabilistic Hough segments, split into near-vertical and near-horizontal.")
       .input(kIn)
       .output(kSegments)
       .output(kVertical)
@@ -255,15 +261,17 @@ graph::NodeSpec hough_lines_spec() {
                     "largest angle from the image vertical of a `vertical` segment")
       .param_double("min_vertical_length_px", 20, "px", 0, 100000,
                     "shortest `vertical` segment (after merging)")
-      .param_double("min_vertical_length_frac", 0.2, "", 0, 1,
-                    "shortest `vertical` segment as a fraction of the image height (the larger applies)")
+      .param_double(
+          "min_vertical_length_frac", 0.2, "", 0, 1,
+          "shortest `vertical` segment as a fraction of the image height (the larger applies)")
       .param_double("horizontal_tolerance_deg", 20, "deg", 0, 45,
                     "largest angle from the image horizontal of a `horizontal` segment")
       .param_bool("merge", true, "merge collinear fragments of one edge")
       .param_double("merge_distance_px", 3, "px", 0, 100,
                     "fragments whose end points lie this close to one line are one edge")
-      .param_double("merge_gap_frac", 0.1, "", 0, 1,
-                    "largest gap along the edge between merged fragments, fraction of the image height")
+      .param_double(
+          "merge_gap_frac", 0.1, "", 0, 1,
+          "largest gap along the edge between merged fragments, fraction of the image height")
       .param_bool("extend", true,
                   "move segment ends outwards along their line while the edge map has edge "
                   "pixels within 1 px (gaps up to 2 px)")

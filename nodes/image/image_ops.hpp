@@ -28,18 +28,19 @@ cv::Mat equalize(const cv::Mat& image, const EqualizeParams& params);
 // --- image.bilateral ----------------------------------------------------------------------
 struct BilateralParams {
   int diameter_px = 5;
-  double sigma_color = 40;     // grey levels
-  double sigma_space_px = 3;   // px
+  double sigma_color = 40;    // grey levels
+  double sigma_space_px = 3;  // px
 };
 cv::Mat bilateral(const cv::Mat& image, const BilateralParams& params);
 
 // --- image.canny --------------------------------------------------------------------------
 struct CannyParams {
-  bool automatic = true;        // thresholds from the median gradient magnitude
-  double low_threshold = 50;    // fixed mode, OpenCV Canny units (Sobel response)
+  bool automatic = true;      // thresholds from the median gradient magnitude
+  double low_threshold = 50;  // fixed mode, OpenCV Canny units (Sobel response)
   double high_threshold = 150;
   double auto_high_factor = 4;  // automatic: high = factor * median |gradient| ...
-  double auto_min_contrast = 12;  // ... but at least the response to a step of this many grey levels
+  double auto_min_contrast =
+      12;                       // ... but at least the response to a step of this many grey levels
   double auto_low_ratio = 0.4;  // automatic: low = ratio * high
   int aperture = 3;             // Sobel aperture: 3, 5 or 7
   bool l2_gradient = false;
@@ -63,10 +64,10 @@ struct HoughParams {
   double min_vertical_length_px = 20;
   double min_vertical_length_frac = 0.2;  // of the image height; the larger applies
   double horizontal_tolerance_deg = 20;
-  bool merge = true;                // merge collinear fragments of one edge
-  double merge_distance_px = 3;     // lateral distance between fragments of one edge
-  double merge_gap_frac = 0.1;      // gap along the edge, fraction of the image height
-  bool extend = true;               // extend segment ends along their line on the edge map
+  bool merge = true;             // merge collinear fragments of one edge
+  double merge_distance_px = 3;  // lateral distance between fragments of one edge
+  double merge_gap_frac = 0.1;   // gap along the edge, fraction of the image height
+  bool extend = true;            // extend segment ends along their line on the edge map
 };
 struct HoughResult {
   Segments2D segments;    // every Hough segment as found (a, b as OpenCV returns them)
@@ -88,7 +89,7 @@ struct DoorPairParams {
   double min_overlap_frac = 0.5;  // y overlap of the edges / the shorter edge
   double min_aspect = 0.15;       // box width / height
   double max_aspect = 1.2;
-  double door_aspect = 0.45;      // a 0.9 x 2.0 m door seen straight on
+  double door_aspect = 0.45;         // a 0.9 x 2.0 m door seen straight on
   double top_tolerance_frac = 0.06;  // top edge within this fraction of the door height
   double min_top_coverage = 0.5;     // horizontal edges must span this much of the gap
   double nms_iou = 0.4;

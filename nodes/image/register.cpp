@@ -3,11 +3,11 @@
 
 namespace lintel {
 namespace image {
-graph::NodeSpec equalize_spec();    // equalize.cpp
-graph::NodeSpec bilateral_spec();   // bilateral.cpp
-graph::NodeSpec canny_spec();       // canny.cpp
+graph::NodeSpec equalize_spec();     // equalize.cpp
+graph::NodeSpec bilateral_spec();    // bilateral.cpp
+graph::NodeSpec canny_spec();        // canny.cpp
 graph::NodeSpec hough_lines_spec();  // hough_lines.cpp
-graph::NodeSpec door_pairs_spec();  // door_pairs.cpp
+graph::NodeSpec door_pairs_spec();   // door_pairs.cpp
 graph::NodeSpec handle_grow_spec();  // handle_grow.cpp
 graph::NodeSpec merge_boxes_spec();  // merge_boxes.cpp
 }  // namespace image

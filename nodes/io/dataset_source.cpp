@@ -46,8 +46,7 @@ class DatasetSource final : public graph::Source {
         identity_(std::make_shared<const Pose>()),
         repeat_(params.get_int("repeat")),
         point_type_(parse_point_type(params.get_string("point_type"))) {
-    for (const CloudFrame& frame : reader_.input().frames)
-      span_ = std::max(span_, frame.frame + 1);
+    for (const CloudFrame& frame : reader_.input().frames) span_ = std::max(span_, frame.frame + 1);
   }
 
   std::optional<std::size_t> size() const override {

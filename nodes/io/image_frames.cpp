@@ -160,12 +160,14 @@ std::shared_ptr<const Pose> ImageFrameReader::odometry(const ImageFrame& frame) 
 
 cv::Mat read_image_file(const fs::path& file, const Camera& expected, const ImageKind& kind) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw graph::NodeError(file.string() + ": file does not exist");
+  if (!fs::is_regular_file(file, ec))
+    throw graph::NodeError(file.string() + ": file does not exist");
   cv::Mat raw;
   try {
     raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    throw graph::NodeError(file.string() + ": cannot decode the " + kind.noun + " (" + e.what() + ")");
+    throw graph::NodeError(file.string() + ": cannot decode the " + kind.noun + " (" + e.what() +
+                           ")");
   }
   if (raw.empty())
     throw graph::NodeError(file.string() + ": cannot decode the " + kind.noun +
@@ -190,9 +192,15 @@ cv::Mat read_bgr_image(const fs::path& file, const Camera& expected) {
   }
   cv::Mat bgr;
   switch (eight_bit.channels()) {
-    case 1: cv::cvtColor(eight_bit, bgr, cv::COLOR_GRAY2BGR); break;
-    case 3: bgr = eight_bit; break;
-    case 4: cv::cvtColor(eight_bit, bgr, cv::COLOR_BGRA2BGR); break;
+    case 1:
+      cv::cvtColor(eight_bit, bgr, cv::COLOR_GRAY2BGR);
+      break;
+    case 3:
+      bgr = eight_bit;
+      break;
+    case 4:
+      cv::cvtColor(eight_bit, bgr, cv::COLOR_BGRA2BGR);
+      break;
     default:
       throw graph::NodeError(file.string() + ": unsupported channel count " +
                              std::to_string(eight_bit.channels()));

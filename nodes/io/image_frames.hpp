@@ -27,7 +27,7 @@ struct ImageFrame {
 
 struct ImageInput {
   std::vector<ImageFrame> frames;
-  std::vector<Camera> cameras;  // one per requested sensor (known = false for bare photos)
+  std::vector<Camera> cameras;      // one per requested sensor (known = false for bare photos)
   std::vector<SensorInfo> sensors;  // datasets: sensor.yaml's entry per requested sensor
   std::filesystem::path root;       // datasets: the dataset folder
   bool is_dataset = false;

@@ -56,8 +56,8 @@ ordered_json track_json(const DoorTrack& track, const std::string& field) {
   out["complete"] = track.complete;
   out["updated_blocks"] = track.updated_blocks;
   out["gated_blocks"] = track.gated_blocks;
-  out["handle_in_door"] = track.handle_known ? vec3(track.handle_in_door, field + ".handle_in_door")
-                                             : ordered_json();
+  out["handle_in_door"] =
+      track.handle_known ? vec3(track.handle_in_door, field + ".handle_in_door") : ordered_json();
   return out;
 }
 

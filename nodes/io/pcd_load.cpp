@@ -11,8 +11,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -122,10 +122,9 @@ bool whole_number(const std::string& word) {
 
 // A field name as PCL writes them: letters, digits and '_' (PCL's padding fields are "_").
 bool field_name(const std::string& word) {
-  return !word.empty() && word.size() <= 64 &&
-         std::all_of(word.begin(), word.end(), [](char c) {
-           return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
-         });
+  return !word.empty() && word.size() <= 64 && std::all_of(word.begin(), word.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+  });
 }
 
 // PCL 1.13's PCDReader does not stop at the DATA line: it goes on reading lines as header
@@ -136,16 +135,17 @@ bool field_name(const std::string& word) {
 // Reads from `in` at the start of the data and leaves it there.
 void check_data_is_not_header(const std::filesystem::path& file, std::istream& in) {
   const std::streampos data_start = in.tellg();
-  static const std::vector<std::string> kPclKeywords = {
-      "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
-      "VIEWPOINT", "POINTS", "DATA"};
+  static const std::vector<std::string> kPclKeywords = {"VERSION",   "FIELDS", "COLUMNS", "SIZE",
+                                                        "TYPE",      "COUNT",  "WIDTH",   "HEIGHT",
+                                                        "VIEWPOINT", "POINTS", "DATA"};
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const auto first = std::find_if(line.begin(), line.end(), [](char c) {
       return std::isspace(static_cast<unsigned char>(c)) == 0;
     });
-    const std::string_view rest = std::string_view(line).substr(static_cast<std::size_t>(first - line.begin()));
+    const std::string_view rest =
+        std::string_view(line).substr(static_cast<std::size_t>(first - line.begin()));
     // PCL skips a comment and reads on, harmlessly for the data (it starts after DATA); binary
     // data often begins with a '#' byte.
     if (!rest.empty() && rest[0] == '#') continue;
@@ -247,7 +247,8 @@ void check_pcd_header(const std::filesystem::path& file) {
       const std::string encoding = values.size() == 1 ? values[0] : "";
       if (encoding != "ascii" && encoding != "binary" && encoding != "binary_compressed")
         throw graph::NodeError(file.string() + ":" + std::to_string(line_number) +
-                               ": unknown PCD DATA encoding '" + (values.empty() ? "" : values[0]).substr(0, 40) + "'");
+                               ": unknown PCD DATA encoding '" +
+                               (values.empty() ? "" : values[0]).substr(0, 40) + "'");
       for (const char* required : {"FIELDS", "SIZE", "TYPE", "WIDTH", "POINTS"}) {
         if (seen.count(required) == 0)
           throw graph::NodeError(file.string() + ": PCD header has no " + required + " line");
@@ -269,11 +270,10 @@ void check_pcd_header(const std::filesystem::path& file) {
       std::error_code ec;
       const auto file_size = std::filesystem::file_size(file, ec);
       const auto position = in.tellg();
-      const auto available = ec || position < 0
-                                 ? 0
-                                 : file_size - static_cast<std::uintmax_t>(position);
+      const auto available =
+          ec || position < 0 ? 0 : file_size - static_cast<std::uintmax_t>(position);
       const auto needed = static_cast<std::uintmax_t>(points) *
-                          static_cast<std::uintmax_t>(encoding == "ascii" ? point_values
+                          static_cast<std::uintmax_t>(encoding == "ascii"    ? point_values
                                                       : encoding == "binary" ? point_bytes
                                                                              : 0);
       if (needed > available)
@@ -295,9 +295,9 @@ void check_pcd_header(const std::filesystem::path& file) {
 // PCD with 8-byte (double) x, y, z would load as zeros. Double fields are narrowed to floats
 // here, in place of the blob, before the conversion.
 void narrow_doubles(pcl::PCLPointCloud2& blob) {
-  const bool any = std::any_of(blob.fields.begin(), blob.fields.end(), [](const pcl::PCLPointField& f) {
-    return f.datatype == pcl::PCLPointField::FLOAT64;
-  });
+  const bool any = std::any_of(
+      blob.fields.begin(), blob.fields.end(),
+      [](const pcl::PCLPointField& f) { return f.datatype == pcl::PCLPointField::FLOAT64; });
   if (!any) return;
   std::vector<pcl::PCLPointField> fields = blob.fields;
   std::uint32_t offset = 0;
@@ -322,7 +322,8 @@ void narrow_doubles(pcl::PCLPointCloud2& blob) {
           std::memcpy(out + fields[k].offset + 4 * c, &narrowed, 4);
         }
       } else {
-        std::memcpy(out + fields[k].offset, in + from.offset, pcl::getFieldSize(from.datatype) * count);
+        std::memcpy(out + fields[k].offset, in + from.offset,
+                    pcl::getFieldSize(from.datatype) * count);
       }
     }
   }
@@ -391,7 +392,8 @@ graph::Packet load_pcd(const std::filesystem::path& file, PointType type) {
                              "' field (fields: " + field_names(blob) + ")");
   }
   if (blob.data.size() < static_cast<std::size_t>(blob.width) * blob.height * blob.point_step)
-    throw graph::NodeError(file.string() + ": corrupt PCD file (less data than WIDTH x HEIGHT points)");
+    throw graph::NodeError(file.string() +
+                           ": corrupt PCD file (less data than WIDTH x HEIGHT points)");
   narrow_doubles(blob);
   switch (type) {
     case PointType::XYZ:

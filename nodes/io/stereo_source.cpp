@@ -70,8 +70,8 @@ class StereoSource final : public graph::Source {
     const std::string where = (input_.root / "sensor.yaml").string();
     StereoCamera rig;
     rig.left = input_.cameras[0];
-    rig.baseline = check_rectified(input_.cameras[0], input_.cameras[1], where,
-                                   input_.sensors[0].baseline_m);
+    rig.baseline =
+        check_rectified(input_.cameras[0], input_.cameras[1], where, input_.sensors[0].baseline_m);
     const std::vector<double> sensor_pose = params.get_list("sensor_pose");
     if (!sensor_pose.empty()) rig.left.T_base_camera = pose_from_xyz_rpy_deg(sensor_pose);
     stereo_ = std::make_shared<const StereoCamera>(std::move(rig));

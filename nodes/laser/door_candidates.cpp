@@ -31,8 +31,8 @@ bool similar(const GridCell& cell, double offset, double reflectivity, bool use_
 
 }  // namespace
 
-PlaneGrid build_plane_grid(const Scan& scan, const VerticalPlane& plane, double u_lo,
-                           double u_hi, double z_hi, const DoorParams& params) {
+PlaneGrid build_plane_grid(const Scan& scan, const VerticalPlane& plane, double u_lo, double u_hi,
+                           double z_hi, const DoorParams& params) {
   PlaneGrid grid;
   grid.cell_m = params.cell_m;
   grid.u0 = u_lo;
@@ -202,9 +202,14 @@ std::vector<DoorCandidate> plane_door_candidates(const PlaneGrid& grid,
     // Fitness F: how rectangular the region is and how much of its height the edges cover.
     const double edges = std::min(candidate.left_edge_height, candidate.right_edge_height) / height;
     door.score = std::clamp(0.5 * std::min(1.0, fill) + 0.5 * std::min(1.0, edges), 0.0, 1.0);
-    door.attributes = DoorAttributes{candidate.u_min, candidate.u_max, candidate.z_min,
-                                     candidate.z_max, candidate.area, candidate.inliers,
-                                     candidate.left_edge_height, candidate.right_edge_height,
+    door.attributes = DoorAttributes{candidate.u_min,
+                                     candidate.u_max,
+                                     candidate.z_min,
+                                     candidate.z_max,
+                                     candidate.area,
+                                     candidate.inliers,
+                                     candidate.left_edge_height,
+                                     candidate.right_edge_height,
                                      false};
     out.push_back(std::move(candidate));
   }
@@ -224,7 +229,8 @@ void classify_state(DoorCandidate& candidate, const std::vector<VerticalPlane>& 
   for (std::size_t k = 0; k < planes.size(); ++k) {
     if (static_cast<int>(k) == candidate.plane) continue;
     if (std::abs(planes[k].offset(door.center)) > params.wall_search_m) continue;
-    if (wall < 0 || planes[k].inliers.size() > planes[static_cast<std::size_t>(wall)].inliers.size())
+    if (wall < 0 ||
+        planes[k].inliers.size() > planes[static_cast<std::size_t>(wall)].inliers.size())
       wall = static_cast<int>(k);
   }
   if (wall < 0) return;  // no wall seen: the angle cannot be measured
@@ -232,9 +238,12 @@ void classify_state(DoorCandidate& candidate, const std::vector<VerticalPlane>& 
   const double cosine =
       std::min(1.0, std::abs(planes[static_cast<std::size_t>(wall)].normal.dot(door.normal)));
   door.angle_deg = std::acos(cosine) * 180.0 / kPi;
-  if (door.angle_deg < params.closed_max_deg) door.state = "closed";
-  else if (door.angle_deg <= params.open_min_deg) door.state = "ajar";
-  else door.state = "open";
+  if (door.angle_deg < params.closed_max_deg)
+    door.state = "closed";
+  else if (door.angle_deg <= params.open_min_deg)
+    door.state = "ajar";
+  else
+    door.state = "open";
 }
 
 }  // namespace
@@ -286,8 +295,8 @@ std::vector<DoorCandidate> doors_from_clusters(const Scan& scan, const SurfacePo
     const PlaneGrid grid = build_plane_grid(scan, plane, u_lo - margin, u_hi + margin,
                                             z_hi + params.surface.leaf_m, local);
     const auto regions = segment_plane_grid(grid, use_reflectivity, local);
-    per_plane[k] = plane_door_candidates(grid, regions, plane, static_cast<int>(k),
-                                         use_reflectivity, local);
+    per_plane[k] =
+        plane_door_candidates(grid, regions, plane, static_cast<int>(k), use_reflectivity, local);
   });
   std::vector<DoorCandidate> all;
   for (auto& list : per_plane)

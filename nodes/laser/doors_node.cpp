@@ -93,13 +93,15 @@ class LaserDoors final : public graph::Node {
 
 graph::NodeSpec doors_spec() {
   const DoorParams d;
-  return graph::SpecBuilder("laser.doors", "Door candidates in a laser scan (Rusu et al. 2009, IV).")
+  return graph::SpecBuilder("laser.doors",
+                            "Door candidates in a laser scan (Rusu et al. 2009, IV).")
       .input(kCloud)
       .input(kViewpoint, /*optional=*/true)
       .output(kDoors)
       .param_list("viewpoint", std::vector<double>{0, 0, 0}, 3, "m",
                   "viewpoint v of eq. (1) in the base frame when no viewpoint input is connected")
-      .param_double("leaf_m", d.surface.leaf_m, "m", 0.005, 0.5, "voxel edge of the downsampled P_d")
+      .param_double("leaf_m", d.surface.leaf_m, "m", 0.005, 0.5,
+                    "voxel edge of the downsampled P_d")
       .param_double("vertical_tolerance_deg", d.surface.vertical_tolerance_deg, "deg", 1, 60,
                     "normals within this of horizontal are kept (n . Z ~ 0)")
       .param_double("cluster_tolerance_m", d.cluster_tolerance_m, "m", 0.01, 1,

@@ -36,8 +36,7 @@ double trimean(std::vector<double> values) {
   return (quantile(values, 0.25) + 2 * quantile(values, 0.5) + quantile(values, 0.75)) / 4;
 }
 
-ChebyshevCut chebyshev_cut(const std::vector<double>& values, double alpha_max,
-                           double alpha_step) {
+ChebyshevCut chebyshev_cut(const std::vector<double>& values, double alpha_max, double alpha_step) {
   ChebyshevCut cut;
   cut.outside.assign(values.size(), 0);
   if (values.empty()) return cut;
@@ -169,8 +168,8 @@ std::optional<HandleResult> detect_handle_with(const Scan& scan, const Door& doo
   const ChebyshevCut cut_h = chebyshev_cut(second, params.alpha_max, params.alpha_step);
   // Curvature statistics from an even subsample of P_s (at most max_curvature_samples
   // points), curvature itself only where P_h already holds: P_c n P_h needs no more.
-  const std::size_t stride =
-      std::max<std::size_t>(1, search.size() / static_cast<std::size_t>(params.max_curvature_samples));
+  const std::size_t stride = std::max<std::size_t>(
+      1, search.size() / static_cast<std::size_t>(params.max_curvature_samples));
   std::vector<int> queries;
   for (std::size_t k = 0; k < search.size(); k += stride) queries.push_back(static_cast<int>(k));
   const std::size_t samples = queries.size();
@@ -178,14 +177,16 @@ std::optional<HandleResult> detect_handle_with(const Scan& scan, const Door& doo
     if (cut_h.outside[k] && k % stride != 0) queries.push_back(static_cast<int>(k));
   const std::vector<double> curvature =
       surface_curvatures(scan.points, search, queries, params.curvature_radius_m);
-  const ChebyshevCut cut_c = chebyshev_cut(
-      std::vector<double>(curvature.begin(), curvature.begin() + static_cast<std::ptrdiff_t>(samples)),
-      params.alpha_max, params.alpha_step);
+  const ChebyshevCut cut_c =
+      chebyshev_cut(std::vector<double>(curvature.begin(),
+                                        curvature.begin() + static_cast<std::ptrdiff_t>(samples)),
+                    params.alpha_max, params.alpha_step);
   std::vector<Eigen::Vector3f> candidates;  // P_f = P_c n P_h (eq. 3)
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const auto k = static_cast<std::size_t>(queries[q]);
     if (!cut_h.outside[k]) continue;
-    if (cut_c.sigma <= 0 || std::abs(curvature[q] - cut_c.mean) <= cut_c.alpha * cut_c.sigma) continue;
+    if (cut_c.sigma <= 0 || std::abs(curvature[q] - cut_c.mean) <= cut_c.alpha * cut_c.sigma)
+      continue;
     candidates.push_back(scan.points[static_cast<std::size_t>(search[k])]);
   }
 
@@ -199,7 +200,8 @@ std::optional<HandleResult> detect_handle_with(const Scan& scan, const Door& doo
       const double z = candidates[static_cast<std::size_t>(proposer)].z();
       int votes = 0;
       for (const int j : cluster)
-        votes += std::abs(candidates[static_cast<std::size_t>(j)].z() - z) <= params.line_tolerance_m;
+        votes +=
+            std::abs(candidates[static_cast<std::size_t>(j)].z() - z) <= params.line_tolerance_m;
       if (votes > inliers) {
         inliers = votes;
         line_z = z;

@@ -37,13 +37,12 @@ struct HandleParams {
 // Result of the Chebyshev sweep over one distribution.
 struct ChebyshevCut {
   double mean = 0, sigma = 0;
-  double trimean = 0;               // of the outside-counts N_i
-  double alpha = 0;                 // the alpha_i with N_i nearest the trimean
-  std::vector<int> counts;          // N_i for alpha_i = i * alpha_step
-  std::vector<char> outside;        // per value: outside mean +- alpha * sigma
+  double trimean = 0;         // of the outside-counts N_i
+  double alpha = 0;           // the alpha_i with N_i nearest the trimean
+  std::vector<int> counts;    // N_i for alpha_i = i * alpha_step
+  std::vector<char> outside;  // per value: outside mean +- alpha * sigma
 };
-ChebyshevCut chebyshev_cut(const std::vector<double>& values, double alpha_max,
-                           double alpha_step);
+ChebyshevCut chebyshev_cut(const std::vector<double>& values, double alpha_max, double alpha_step);
 
 // Tukey's trimean (Q1 + 2 Q2 + Q3) / 4 (quartiles by linear interpolation); 0 when empty.
 double trimean(std::vector<double> values);

@@ -39,12 +39,13 @@ class MergeScans final : public graph::Node {
     history_.push_back(*packet);
     while (history_.size() > scans_) history_.pop_front();
     ctx.set_packet(kOut.name, cloud::visit_cloud(*packet, [this](const auto& latest) {
-      using Cloud = std::decay_t<decltype(latest)>;
-      auto out = cloud::empty_like(latest);
-      for (const graph::Packet& old : history_) *out += *std::static_pointer_cast<const Cloud>(old.data);
-      out->is_dense = false;
-      return cloud::cloud_packet(out);
-    }));
+                     using Cloud = std::decay_t<decltype(latest)>;
+                     auto out = cloud::empty_like(latest);
+                     for (const graph::Packet& old : history_)
+                       *out += *std::static_pointer_cast<const Cloud>(old.data);
+                     out->is_dense = false;
+                     return cloud::cloud_packet(out);
+                   }));
   }
 
  private:

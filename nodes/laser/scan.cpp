@@ -18,7 +18,8 @@ Scan scan_from_packet(const graph::Packet& packet, const Eigen::Vector3f& viewpo
     for (const PointT& p : cloud) {
       if (!cloud::is_finite_point(p)) continue;
       scan.points.emplace_back(p.x, p.y, p.z);
-      if constexpr (kIntensity) scan.intensity.push_back(std::isfinite(p.intensity) ? p.intensity : 0.f);
+      if constexpr (kIntensity)
+        scan.intensity.push_back(std::isfinite(p.intensity) ? p.intensity : 0.f);
     }
   });
   // A laser without an intensity channel writes zeros: treat a constant channel as missing.

@@ -82,27 +82,29 @@ SurfacePoints vertical_surface_points(const Scan& scan, const SurfaceParams& par
   std::vector<Eigen::Vector3f> normals(voxels.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, voxels.size(), 512),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i < range.end(); ++i) {
-      Moments neighbourhood;
-      const Eigen::Vector3i& c = cells[i];
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = index.find(voxel_key(c.x() + dx, c.y() + dy, c.z() + dz));
-            if (it != index.end()) neighbourhood.add(voxels[static_cast<std::size_t>(it->second)]);
-          }
-      if (neighbourhood.count < params.min_neighbourhood_points) continue;
-      const Eigen::Vector3d mean = neighbourhood.sum / neighbourhood.count;
-      const Eigen::Matrix3d covariance =
-          neighbourhood.outer / neighbourhood.count - mean * mean.transpose();
-      Eigen::Vector3d n = plane_moments(covariance).normal;
-      const Eigen::Vector3d centroid = voxels[i].sum / voxels[i].count;
-      if (n.dot(viewpoint - centroid) < 0) n = -n;  // eq. (1)
-      if (std::abs(n.z()) > max_abs_nz) continue;
-      normals[i] = n.cast<float>();
-      keep[i] = 1;
-    }
-  });
+                      for (std::size_t i = range.begin(); i < range.end(); ++i) {
+                        Moments neighbourhood;
+                        const Eigen::Vector3i& c = cells[i];
+                        for (int dx = -1; dx <= 1; ++dx)
+                          for (int dy = -1; dy <= 1; ++dy)
+                            for (int dz = -1; dz <= 1; ++dz) {
+                              const auto it =
+                                  index.find(voxel_key(c.x() + dx, c.y() + dy, c.z() + dz));
+                              if (it != index.end())
+                                neighbourhood.add(voxels[static_cast<std::size_t>(it->second)]);
+                            }
+                        if (neighbourhood.count < params.min_neighbourhood_points) continue;
+                        const Eigen::Vector3d mean = neighbourhood.sum / neighbourhood.count;
+                        const Eigen::Matrix3d covariance =
+                            neighbourhood.outer / neighbourhood.count - mean * mean.transpose();
+                        Eigen::Vector3d n = plane_moments(covariance).normal;
+                        const Eigen::Vector3d centroid = voxels[i].sum / voxels[i].count;
+                        if (n.dot(viewpoint - centroid) < 0) n = -n;  // eq. (1)
+                        if (std::abs(n.z()) > max_abs_nz) continue;
+                        normals[i] = n.cast<float>();
+                        keep[i] = 1;
+                      }
+                    });
   for (std::size_t i = 0; i < voxels.size(); ++i) {
     if (!keep[i]) continue;
     out.points.push_back((voxels[i].sum / voxels[i].count).cast<float>());

@@ -13,9 +13,9 @@
 namespace lintel::laser {
 
 struct SurfaceParams {
-  double leaf_m = 0.03;                 // voxel edge of P_d
-  double vertical_tolerance_deg = 20;   // |angle(n, horizontal)| allowed for P_Z
-  int min_neighbourhood_points = 6;     // fewer full-resolution neighbours: no normal
+  double leaf_m = 0.03;                // voxel edge of P_d
+  double vertical_tolerance_deg = 20;  // |angle(n, horizontal)| allowed for P_Z
+  int min_neighbourhood_points = 6;    // fewer full-resolution neighbours: no normal
 };
 
 // P_Z: voxel centroids whose normal (from the full-resolution points of the 3x3x3 voxel

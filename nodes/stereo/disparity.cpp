@@ -137,8 +137,10 @@ class DisparityNode final : public graph::Node {
       throw graph::NodeError(std::string("empty ") + (left.empty() ? "left" : "right") + " image");
     if (left.size() != right.size() || left.type() != right.type())
       throw graph::NodeError("left image " + size_text(left) + " and right image " +
-                             size_text(right) + " differ in size or type; a rectified pair is needed");
-    if (left.depth() != CV_8U || (left.channels() != 1 && left.channels() != 3 && left.channels() != 4))
+                             size_text(right) +
+                             " differ in size or type; a rectified pair is needed");
+    if (left.depth() != CV_8U ||
+        (left.channels() != 1 && left.channels() != 3 && left.channels() != 4))
       throw graph::NodeError("images must be 8-bit grey, BGR or BGRA");
     check_rig(rig, left.cols, left.rows);
     if (left.cols / downscale_ <= num_disparities_ + block_size_)
@@ -156,8 +158,9 @@ class DisparityNode final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec disparity_spec() {
-  return graph::SpecBuilder("stereo.disparity",
-                            "Rectified stereo pair -> SGBM disparity and 3D points (Q reprojection).")
+  return graph::SpecBuilder(
+             "stereo.disparity",
+             "Rectified stereo pair -> SGBM disparity and 3D points (Q reprojection).")
       .input(kLeft)
       .input(kRight)
       .input(kStereo)

@@ -45,9 +45,11 @@ namespace {
 
 constexpr graph::Input<Segments2D> kVertical{"vertical", "near-vertical image edges"};
 constexpr graph::Input<Segments2D> kHorizontal{"horizontal", "near-horizontal edges (door tops)"};
-constexpr graph::Input<Image> kImage{"image", "the left image (optional: edge contrast in the score)"};
+constexpr graph::Input<Image> kImage{"image",
+                                     "the left image (optional: edge contrast in the score)"};
 constexpr graph::Input<Disparity> kDisparity{"disparity", "disparity with 3D points"};
-constexpr graph::Input<StereoCamera> kStereo{"stereo", "rectified rig (left camera pose and intrinsics)"};
+constexpr graph::Input<StereoCamera> kStereo{"stereo",
+                                             "rectified rig (left camera pose and intrinsics)"};
 constexpr graph::Output<Doors> kDoors{"doors", "doors in the base frame"};
 constexpr graph::Output<DoorCandidates2D> kCandidates{
     "candidates", "2D edges of each door, index-aligned with doors"};
@@ -110,7 +112,8 @@ class DoorLines final : public graph::Node {
         contrast_ref_(p.get_double("contrast_ref")) {
     if (min_width_m_ > max_width_m_)
       throw graph::NodeError("min_width_m (" + std::to_string(min_width_m_) +
-                             ") must not exceed max_width_m (" + std::to_string(max_width_m_) + ")");
+                             ") must not exceed max_width_m (" + std::to_string(max_width_m_) +
+                             ")");
   }
 
   void process(graph::ProcessContext& ctx) override {
@@ -210,7 +213,8 @@ class DoorLines final : public graph::Node {
       return std::nullopt;
 
     const std::array<Eigen::Vector3d, 4> seen{left.line.at_height(low), right.line.at_height(low),
-                                              right.line.at_height(high), left.line.at_height(high)};
+                                              right.line.at_height(high),
+                                              left.line.at_height(high)};
     const DiagonalCheck diagonals =
         check_diagonals(seen, points, camera, diagonal_tolerance_m_, diagonal_samples_);
     if (diagonals.in_view * 2 < diagonals.samples || diagonals.fraction() < min_diagonal_fraction_)
@@ -224,7 +228,8 @@ class DoorLines final : public graph::Node {
       if (auto top = find_top(left.segment, right.segment, *horizontal)) {
         const Eigen::Vector3d origin = camera.T_base_camera.translation();
         auto z_at = [&](const Line3D& line, const Eigen::Vector2d& pixel) {
-          const Eigen::Vector3d ray = camera.T_base_camera.linear() * back_project(camera, pixel, 1.0);
+          const Eigen::Vector3d ray =
+              camera.T_base_camera.linear() * back_project(camera, pixel, 1.0);
           return closest_point_to_ray(line, origin, ray).z();
         };
         const double top_z = 0.5 * (z_at(left.line, top->a) + z_at(right.line, top->b));
@@ -242,11 +247,12 @@ class DoorLines final : public graph::Node {
     const Eigen::Vector3d across = right.line.at_height(mid) - left.line.at_height(mid);
     const Eigen::Vector3d up = (left.line.direction + right.line.direction).normalized();
     door.normal = across.cross(up).normalized();
-    if (door.normal.dot(camera.T_base_camera.translation() - door.center) < 0) door.normal = -door.normal;
+    if (door.normal.dot(camera.T_base_camera.translation() - door.center) < 0)
+      door.normal = -door.normal;
     door.width = width;
     door.height = height;
-    door.score = diagonals.fraction() *
-                 0.5 * (coverage(left, height, camera) + coverage(right, height, camera));
+    door.score = diagonals.fraction() * 0.5 *
+                 (coverage(left, height, camera) + coverage(right, height, camera));
     if (!grey.empty())
       door.score *= 0.5 * (boundary(left.segment, grey, +1) + boundary(right.segment, grey, -1));
     c.box.score = door.score;
@@ -264,7 +270,8 @@ class DoorLines final : public graph::Node {
     const auto top = project(camera, T_camera_base * edge.line.at_height(height));
     if (!bottom || !top) return 1.0;
     const double last_row = camera.height - 1.0;
-    const double expected = std::abs(std::clamp(bottom->y(), 0.0, last_row) - std::clamp(top->y(), 0.0, last_row));
+    const double expected =
+        std::abs(std::clamp(bottom->y(), 0.0, last_row) - std::clamp(top->y(), 0.0, last_row));
     return expected < 1 ? 1.0 : std::min(1.0, edge.observed_px / expected);
   }
 
@@ -277,7 +284,8 @@ class DoorLines final : public graph::Node {
     int count = 0;
     const int steps = std::max(1, static_cast<int>(segment.length() / 2));
     for (int k = 0; k <= steps; ++k) {
-      const Eigen::Vector2d p = segment.a + (segment.b - segment.a) * (static_cast<double>(k) / steps);
+      const Eigen::Vector2d p =
+          segment.a + (segment.b - segment.a) * (static_cast<double>(k) / steps);
       const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
       if (v < 0 || v >= grey.rows) continue;
       const int near = 3, far = 3 + contrast_strip_px_;
@@ -302,7 +310,8 @@ class DoorLines final : public graph::Node {
     double best_gap = 2 * top_max_gap_px_;
     for (Segment2D s : horizontal) {
       if (s.a.x() > s.b.x()) std::swap(s.a, s.b);
-      if (s.a.x() > left.a.x() + top_max_gap_px_ || s.b.x() < right.a.x() - top_max_gap_px_) continue;
+      if (s.a.x() > left.a.x() + top_max_gap_px_ || s.b.x() < right.a.x() - top_max_gap_px_)
+        continue;
       const double dx = s.b.x() - s.a.x();
       if (dx < 1) continue;
       auto y_at = [&](double x) { return s.a.y() + (s.b.y() - s.a.y()) * (x - s.a.x()) / dx; };
@@ -320,9 +329,8 @@ class DoorLines final : public graph::Node {
   // Pairs overlapping by more than half in the image are the same door (leaf, opening and
   // casing edges): keep the best score, the narrower on a near tie (within 0.05).
   static std::vector<Candidate> suppress_overlaps(std::vector<Candidate> candidates) {
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-      return a.door.score > b.door.score;
-    });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.door.score > b.door.score; });
     std::vector<Candidate> kept;
     for (Candidate& c : candidates) {
       bool absorbed = false;
@@ -336,7 +344,8 @@ class DoorLines final : public graph::Node {
       }
       if (!absorbed) kept.push_back(std::move(c));
     }
-    std::sort(kept.begin(), kept.end(), [](const Candidate& a, const Candidate& b) { return a.u_min < b.u_min; });
+    std::sort(kept.begin(), kept.end(),
+              [](const Candidate& a, const Candidate& b) { return a.u_min < b.u_min; });
     return kept;
   }
 
@@ -355,8 +364,9 @@ class DoorLines final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec door_lines_spec() {
-  return graph::SpecBuilder("stereo.door_lines",
-                            "Vertical image edges + stereo points -> 3D door edge pairs (DRC poster B, C).")
+  return graph::SpecBuilder(
+             "stereo.door_lines",
+             "Vertical image edges + stereo points -> 3D door edge pairs (DRC poster B, C).")
       .input(kVertical)
       .input(kHorizontal, /*optional=*/true)
       .input(kImage, /*optional=*/true)
@@ -374,15 +384,20 @@ graph::NodeSpec door_lines_spec() {
                     "RANSAC point-to-line inlier distance at 1 m, scaled by depth² beyond 1 m "
                     "(stereo depth error grows with z²)")
       .param_int("min_inliers", 10, "", 2, 100000, "inliers a 3D edge line needs")
-      .param_double("min_inlier_ratio", 0.5, "", 0, 1, "share of an edge's samples that must be inliers")
-      .param_double("max_tilt_deg", 15, "deg", 0, 90, "largest angle between a 3D edge and the vertical")
-      .param_double("min_edge_length_m", 0.3, "m", 0, 10, "shortest 3D edge (extent of its inliers)")
-      .param_double("merge_angle_deg", 5, "deg", 0, 90, "collinear merge: largest angle between lines")
+      .param_double("min_inlier_ratio", 0.5, "", 0, 1,
+                    "share of an edge's samples that must be inliers")
+      .param_double("max_tilt_deg", 15, "deg", 0, 90,
+                    "largest angle between a 3D edge and the vertical")
+      .param_double("min_edge_length_m", 0.3, "m", 0, 10,
+                    "shortest 3D edge (extent of its inliers)")
+      .param_double("merge_angle_deg", 5, "deg", 0, 90,
+                    "collinear merge: largest angle between lines")
       .param_double("merge_distance_m", 0.03, "m", 0, 1,
                     "collinear merge: largest horizontal distance between the lines")
       .param_double("min_width_m", 0.8, "m", 0.1, 5, "narrowest door (before the tolerance)")
       .param_double("max_width_m", 1.0, "m", 0.1, 5, "widest door (before the tolerance)")
-      .param_double("width_tolerance_m", 0.05, "m", 0, 1, "relaxation of the width range (poster: 5 cm)")
+      .param_double("width_tolerance_m", 0.05, "m", 0, 1,
+                    "relaxation of the width range (poster: 5 cm)")
       .param_double("min_overlap_m", 0.3, "m", 0, 5, "height over which both edges must be seen")
       .param_int("diagonal_samples", 20, "", 1, 1000, "samples along each door diagonal")
       .param_double("diagonal_tolerance_m", 0.03, "m", 1e-3, 1,
@@ -392,8 +407,9 @@ graph::NodeSpec door_lines_spec() {
                     "share of in-view diagonal samples that must be on the door plane")
       .param_double("nominal_height_m", 2.05, "m", 0, 5,
                     "door height used when its top edge is not seen (lower bound: the edges' top)")
-      .param_double("top_max_gap_px", 20, "px", 0, 500,
-                    "a horizontal segment is the door top when it passes this close to both edge tops")
+      .param_double(
+          "top_max_gap_px", 20, "px", 0, 500,
+          "a horizontal segment is the door top when it passes this close to both edge tops")
       .param_int("contrast_strip_px", 8, "px", 1, 100,
                  "width of the grey strips compared inside and outside an edge (with `image`)")
       .param_double("contrast_ref", 20, "grey levels", 1, 255,

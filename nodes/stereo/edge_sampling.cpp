@@ -34,7 +34,8 @@ EdgeSamples sample_edge(const Segment2D& segment, const cv::Mat& points, const C
   rows.reserve(steps + 1);
   std::vector<double> left, right, both;
   for (int k = 0; k <= steps; ++k) {
-    const Eigen::Vector2d pixel = segment.a + (segment.b - segment.a) * (static_cast<double>(k) / steps);
+    const Eigen::Vector2d pixel =
+        segment.a + (segment.b - segment.a) * (static_cast<double>(k) / steps);
     const int u = static_cast<int>(std::lround(pixel.x()));
     const int v = static_cast<int>(std::lround(pixel.y()));
     if (v < 0 || v >= points.rows) continue;
@@ -81,7 +82,9 @@ EdgeSamples sample_edge(const Segment2D& segment, const cv::Mat& points, const C
 
   std::vector<double> used;
   for (const auto& r : rows) {
-    const double z = out.side == EdgeSide::Both ? r.both : out.side == EdgeSide::Left ? r.left : r.right;
+    const double z = out.side == EdgeSide::Both   ? r.both
+                     : out.side == EdgeSide::Left ? r.left
+                                                  : r.right;
     if (!std::isfinite(z) || z <= 0) continue;
     out.points_camera.push_back(back_project(camera, r.pixel, z));
     used.push_back(z);

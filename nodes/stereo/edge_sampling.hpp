@@ -16,9 +16,9 @@
 namespace lintel::stereo {
 
 struct EdgeSamplingOptions {
-  int band_px = 4;            // band width on each side of the edge
-  int gap_px = 1;             // pixels skipped next to the edge before the band starts
-  double step_px = 2.0;       // distance between sampled points along the edge
+  int band_px = 4;             // band width on each side of the edge
+  int gap_px = 1;              // pixels skipped next to the edge before the band starts
+  double step_px = 2.0;        // distance between sampled points along the edge
   double depth_step_m = 0.05;  // side depths differing by more: nearer side only
 };
 

@@ -151,13 +151,13 @@ std::vector<Line3D> merge_collinear(const std::vector<Line3D>& lines, double max
   // keeps a chain of near neighbours (leaf edge, gap, casing edge) from collapsing into one.
   std::vector<int> order(lines.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return lines[a].support.size() > lines[b].support.size();
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return lines[a].support.size() > lines[b].support.size(); });
   auto agree = [&](const Line3D& a, const Line3D& b) {
     const double cos_angle = std::abs(a.direction.dot(b.direction));
     if (std::acos(std::clamp(cos_angle, 0.0, 1.0)) > max_angle_rad) return false;
-    const double z = 0.5 * (0.5 * (a.bottom().z() + a.top().z()) + 0.5 * (b.bottom().z() + b.top().z()));
+    const double z =
+        0.5 * (0.5 * (a.bottom().z() + a.top().z()) + 0.5 * (b.bottom().z() + b.top().z()));
     return horizontal_distance(a, b, z) <= max_distance_m;
   };
   std::vector<Line3D> merged;
@@ -191,9 +191,8 @@ Eigen::Vector3d closest_point_to_ray(const Line3D& line, const Eigen::Vector3d& 
   return line.at(t);
 }
 
-DiagonalCheck check_diagonals(const std::array<Eigen::Vector3d, 4>& quad,
-                              const cv::Mat& points, const Camera& camera, double tolerance_m,
-                              int samples_per_diagonal) {
+DiagonalCheck check_diagonals(const std::array<Eigen::Vector3d, 4>& quad, const cv::Mat& points,
+                              const Camera& camera, double tolerance_m, int samples_per_diagonal) {
   DiagonalCheck check;
   const Eigen::Isometry3d T_camera_base = camera.T_base_camera.inverse();
   const std::array<std::pair<int, int>, 2> diagonals{{{0, 2}, {1, 3}}};

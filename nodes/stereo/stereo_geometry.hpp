@@ -44,7 +44,7 @@ struct Line3D {
 
 struct LineFitOptions {
   int iterations = 100;
-  double inlier_m = 0.02;        // point-to-line distance of an inlier
+  double inlier_m = 0.02;  // point-to-line distance of an inlier
   int min_inliers = 10;
   double min_inlier_ratio = 0.5;  // of the points given
   std::uint32_t seed = 1;         // RANSAC samples are deterministic for a seed

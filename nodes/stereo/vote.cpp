@@ -37,10 +37,12 @@ namespace lintel::stereo {
 namespace {
 
 constexpr graph::Input<Doors> kDoorsIn{"doors", "this frame's doors, base frame"};
-constexpr graph::Input<DoorCandidates2D> kCandidatesIn{"candidates", "their 2D edges, index-aligned"};
+constexpr graph::Input<DoorCandidates2D> kCandidatesIn{"candidates",
+                                                       "their 2D edges, index-aligned"};
 constexpr graph::Input<Pose> kPose{"T_world_base", "odometry: base pose in the world"};
 constexpr graph::Output<Doors> kDoorsOut{"doors", "significant doors, averaged, base frame"};
-constexpr graph::Output<DoorCandidates2D> kCandidatesOut{"candidates", "their 2D edges, index-aligned"};
+constexpr graph::Output<DoorCandidates2D> kCandidatesOut{"candidates",
+                                                         "their 2D edges, index-aligned"};
 constexpr graph::Output<Boxes> kBoxes{"boxes", "a door box per output door"};
 
 constexpr const char* kExample = R"(- id: vote
@@ -90,7 +92,8 @@ class Vote final : public graph::Node {
         min_votes_(static_cast<int>(p.get_int("min_votes"))),
         match_distance_m_(p.get_double("match_distance_m")),
         match_width_m_(p.get_double("match_width_m")),
-        min_normal_cos_(std::cos(p.get_double("match_normal_deg") * 3.14159265358979323846 / 180.0)) {
+        min_normal_cos_(
+            std::cos(p.get_double("match_normal_deg") * 3.14159265358979323846 / 180.0)) {
     if (min_votes_ > static_cast<int>(window_))
       throw graph::NodeError("min_votes (" + std::to_string(min_votes_) +
                              ") cannot exceed the window (" + std::to_string(window_) + " frames)");
@@ -160,9 +163,8 @@ class Vote final : public graph::Node {
     out.center.setZero();
     out.normal.setZero();
     out.width = out.height = 0;
-    const bool corners = std::all_of(matches.begin(), matches.end(), [](const Door* d) {
-      return d->corners.size() == 4;
-    });
+    const bool corners = std::all_of(matches.begin(), matches.end(),
+                                     [](const Door* d) { return d->corners.size() == 4; });
     if (corners) out.corners.assign(4, Eigen::Vector3d::Zero());
     const double w = 1.0 / static_cast<double>(matches.size());
     for (const Door* d : matches) {
@@ -186,8 +188,9 @@ class Vote final : public graph::Node {
 }  // namespace
 
 graph::NodeSpec vote_spec() {
-  return graph::SpecBuilder("stereo.vote",
-                            "Keeps door pairs seen in enough frames of a sliding window (world frame).")
+  return graph::SpecBuilder(
+             "stereo.vote",
+             "Keeps door pairs seen in enough frames of a sliding window (world frame).")
       .input(kDoorsIn)
       .input(kCandidatesIn)
       .input(kPose, /*optional=*/true)

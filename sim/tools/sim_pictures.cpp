@@ -15,14 +15,16 @@
 int main(int argc, char** argv) {
   using namespace lintel::sim;
   if (argc < 5) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml FRAME OUT_RGB.png OUT_DEPTH.png [SEED]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml FRAME OUT_RGB.png OUT_DEPTH.png [SEED]\n",
+                 argv[0]);
     return 2;
   }
   try {
     const Scenario s = load_scenario(argv[1]);
     const int frame = std::atoi(argv[2]);
     const std::uint64_t seed = argc > 5 ? std::strtoull(argv[5], nullptr, 10) : 1;
-    if (!s.depth || !s.color) throw SimError(std::string(argv[1]) + ": needs a depth and a color sensor");
+    if (!s.depth || !s.color)
+      throw SimError(std::string(argv[1]) + ": needs a depth and a color sensor");
     Scene scene;
     build_scene(s.scene, scene);
     const World world(scene, frame / s.rate_hz);
@@ -31,8 +33,9 @@ int main(int argc, char** argv) {
     clean.noise = false;
     write_color_png(argv[3], render_color(world, clean, {base * s.color->mount.T_base_sensor()},
                                           seed, frame, 3));
-    write_depth_preview_png(argv[4], render_depth(world, *s.depth, base * s.depth->mount.T_base_sensor(),
-                                                  seed, frame), s.depth->max_range);
+    write_depth_preview_png(
+        argv[4], render_depth(world, *s.depth, base * s.depth->mount.T_base_sensor(), seed, frame),
+        s.depth->max_range);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

@@ -52,7 +52,8 @@ int wait_child(pid_t pid) {
 }
 
 Result lintel(const std::vector<std::string>& args) {
-  const fs::path err_file = fs::temp_directory_path() / ("lintel-batch-test-err-" + std::to_string(::getpid()));
+  const fs::path err_file =
+      fs::temp_directory_path() / ("lintel-batch-test-err-" + std::to_string(::getpid()));
   Result result;
   result.exit_code = wait_child(spawn_lintel(args, err_file));
   result.err = read_text(err_file);
@@ -60,7 +61,9 @@ Result lintel(const std::vector<std::string>& args) {
   return result;
 }
 
-std::string pipeline() { return std::string(LINTEL_SOURCE_DIR) + "/pipelines/wheelchair_kinect.yaml"; }
+std::string pipeline() {
+  return std::string(LINTEL_SOURCE_DIR) + "/pipelines/wheelchair_kinect.yaml";
+}
 
 fs::path datasets(int count, bool corrupt) {
   const fs::path root = fs::path(LINTEL_BATCH_TEST_DATA);
@@ -69,15 +72,17 @@ fs::path datasets(int count, bool corrupt) {
   fs::create_directories(root);
   // One process simulates; the others wait on the lock and then reuse.
   const int lock = ::open((root / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
-  if (lock < 0 || ::flock(lock, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + root.string());
+  if (lock < 0 || ::flock(lock, LOCK_EX) != 0)
+    throw std::runtime_error("cannot lock " + root.string());
   for (int i = 0; i < count; ++i) {
     const fs::path dataset = pool / ("seq_" + std::to_string(i));
     if (fs::exists(dataset / "frames.csv")) continue;
     fs::remove_all(dataset);
     // Different seeds and scenarios, so the items' results differ.
-    const std::string scenario = i % 2 == 0 ? "sim/scenarios/default.yaml" : "sim/scenarios/wheelchair_ajar_door.yaml";
-    const Result r = lintel({"sim", scenario, "--out", dataset.string(), "--frames", std::to_string(kFrames),
-                             "--seed", std::to_string(i + 1), "-q"});
+    const std::string scenario =
+        i % 2 == 0 ? "sim/scenarios/default.yaml" : "sim/scenarios/wheelchair_ajar_door.yaml";
+    const Result r = lintel({"sim", scenario, "--out", dataset.string(), "--frames",
+                             std::to_string(kFrames), "--seed", std::to_string(i + 1), "-q"});
     if (r.exit_code != 0) throw std::runtime_error("lintel sim failed: " + r.err);
   }
   if (!fs::exists(set / ".complete")) {
@@ -99,7 +104,9 @@ fs::path datasets(int count, bool corrupt) {
   return set;
 }
 
-nlohmann::json read_json(const fs::path& file) { return nlohmann::json::parse(read_text(file)); }
+nlohmann::json read_json(const fs::path& file) {
+  return nlohmann::json::parse(read_text(file));
+}
 
 std::map<std::string, std::string> statuses(const fs::path& manifest) {
   std::map<std::string, std::string> out;
@@ -115,7 +122,8 @@ std::map<std::string, std::string> results(const fs::path& out) {
     const std::string name = item.path().filename().string();
     if (!item.is_directory() || name[0] == '.') continue;
     for (const auto& entry : fs::recursive_directory_iterator(item.path()))
-      if (entry.is_regular_file()) files[fs::relative(entry.path(), out).generic_string()] = read_text(entry.path());
+      if (entry.is_regular_file())
+        files[fs::relative(entry.path(), out).generic_string()] = read_text(entry.path());
   }
   return files;
 }

@@ -21,13 +21,14 @@ namespace {
 namespace fs = std::filesystem;
 
 std::vector<std::string> batch_args(const fs::path& inputs, const fs::path& out, int jobs) {
-  return {"batch", pipeline(), "--inputs", inputs.string(), "--out", out.string(), "--jobs",
-          std::to_string(jobs), "--quiet"};
+  return {"batch",      pipeline(), "--inputs",           inputs.string(), "--out",
+          out.string(), "--jobs",   std::to_string(jobs), "--quiet"};
 }
 
 // Output files must never be left looking complete outside OUT/.tmp.
 void expect_no_partial_outside_tmp(const fs::path& out) {
-  for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator(); ++it) {
+  for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator();
+       ++it) {
     if (it->path().filename() == ".tmp") {
       it.disable_recursion_pending();
       continue;
@@ -50,7 +51,8 @@ TEST(Batch, CorruptItemFailsAloneAndOthersFinish) {
     if (item["name"] == "seq_bad") {
       EXPECT_EQ(item["status"], "failed");
       // The error names the broken file.
-      EXPECT_NE(item["error"].get<std::string>().find("sensor.yaml"), std::string::npos) << item["error"];
+      EXPECT_NE(item["error"].get<std::string>().find("sensor.yaml"), std::string::npos)
+          << item["error"];
       EXPECT_FALSE(fs::exists(out / "seq_bad")) << "a failed item must not leave an output folder";
     } else {
       EXPECT_EQ(item["status"], "ok") << item.dump();
@@ -59,7 +61,8 @@ TEST(Batch, CorruptItemFailsAloneAndOthersFinish) {
       EXPECT_EQ(item["outputs"][0]["path"], item["name"].get<std::string>() + "/results.jsonl");
       EXPECT_EQ(read_lines(out / item["outputs"][0]["path"].get<std::string>()).size(),
                 static_cast<std::size_t>(kFrames));
-      EXPECT_EQ(item["outputs"][0]["bytes"], fs::file_size(out / item["outputs"][0]["path"].get<std::string>()));
+      EXPECT_EQ(item["outputs"][0]["bytes"],
+                fs::file_size(out / item["outputs"][0]["path"].get<std::string>()));
     }
   }
   expect_no_partial_outside_tmp(out);
@@ -76,7 +79,8 @@ TEST(Batch, ResumeSkipsCompleteItemsAndRedoesDamagedOnes) {
   Result again = lintel(batch_args(inputs, out, 2));
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("0 ok, 3 already done"), std::string::npos) << again.err;
-  for (const auto& [name, status] : statuses(out / "manifest.json")) EXPECT_EQ(status, "skipped") << name;
+  for (const auto& [name, status] : statuses(out / "manifest.json"))
+    EXPECT_EQ(status, "skipped") << name;
   EXPECT_EQ(results(out), first);
 
   // A damaged file (one byte appended) and a deleted one: only those two items are redone.
@@ -167,7 +171,8 @@ TEST(Batch, InterruptStopsCleanlyAndTellsHowToResume) {
   EXPECT_GE(pending, 1u);
   const Result rerun = lintel(batch_args(inputs, out, 2));
   EXPECT_EQ(rerun.exit_code, 0) << rerun.err;
-  for (const auto& [name, s] : statuses(out / "manifest.json")) EXPECT_TRUE(s == "ok" || s == "skipped") << name;
+  for (const auto& [name, s] : statuses(out / "manifest.json"))
+    EXPECT_TRUE(s == "ok" || s == "skipped") << name;
 }
 
 TEST(Batch, JobsOneAndTwoGiveIdenticalFiles) {
@@ -180,15 +185,16 @@ TEST(Batch, JobsOneAndTwoGiveIdenticalFiles) {
   EXPECT_EQ(one, results(dir.path() / "j2"));
   // An item's results are exactly those of `lintel run` on the same dataset.
   const fs::path single = dir.path() / "single.jsonl";
-  const Result run = lintel({"run", pipeline(), "--input", (inputs / "seq_2").string(), "--output", single.string(), "-q"});
+  const Result run = lintel({"run", pipeline(), "--input", (inputs / "seq_2").string(), "--output",
+                             single.string(), "-q"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(read_text(single), one.at("seq_2/results.jsonl"));
   // No wall-clock field in the results: every line has exactly the schema's keys.
   for (const auto& line : read_lines(dir.path() / "j1" / "seq_0" / "results.jsonl")) {
     const auto record = nlohmann::json::parse(line);
     for (const auto& [key, value] : record.items())
-      EXPECT_TRUE(key == "frame" || key == "t" || key == "source" || key == "doors" || key == "doorways" ||
-                  key == "handles" || key == "boxes" || key == "cloud")
+      EXPECT_TRUE(key == "frame" || key == "t" || key == "source" || key == "doors" ||
+                  key == "doorways" || key == "handles" || key == "boxes" || key == "cloud")
           << key;
   }
 }
@@ -210,18 +216,20 @@ TEST(Batch, ShardsMergedEqualTheUnshardedRun) {
   EXPECT_TRUE(statuses(dir.path() / "shard1" / "manifest.shard-1-of-2.json").count("seq_3"));
 
   // Merging only one shard is refused, naming the missing one.
-  Result partial = lintel({"batch-merge", (dir.path() / "shard0").string(), "--out", (dir.path() / "m").string()});
+  Result partial = lintel(
+      {"batch-merge", (dir.path() / "shard0").string(), "--out", (dir.path() / "m").string()});
   EXPECT_EQ(partial.exit_code, 2);
   EXPECT_NE(partial.err.find("shard(s) 1/2"), std::string::npos) << partial.err;
 
   const fs::path merged = dir.path() / "merged";
-  const Result m = lintel({"batch-merge", (dir.path() / "shard0").string(), (dir.path() / "shard1").string(),
-                           "--out", merged.string()});
+  const Result m = lintel({"batch-merge", (dir.path() / "shard0").string(),
+                           (dir.path() / "shard1").string(), "--out", merged.string()});
   EXPECT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(results(merged), results(dir.path() / "all"));
   const auto manifest = read_json(merged / "manifest.json");
   EXPECT_EQ(manifest["items"].size(), 5u);
-  EXPECT_EQ(manifest["fingerprint"], read_json(dir.path() / "all" / "manifest.json")["fingerprint"]);
+  EXPECT_EQ(manifest["fingerprint"],
+            read_json(dir.path() / "all" / "manifest.json")["fingerprint"]);
   // The merged folder is a complete run: resuming it does nothing.
   const Result resume = lintel(batch_args(inputs, merged, 2));
   EXPECT_EQ(resume.exit_code, 0) << resume.err;
@@ -241,12 +249,14 @@ TEST(Batch, ChangedParametersAreRefusedUnlessForced) {
   EXPECT_NE(refused.err.find("different pipeline, parameters"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("min_width_m=0.7"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("--force"), std::string::npos) << refused.err;
-  for (const auto& [name, s] : statuses(out / "manifest.json")) EXPECT_EQ(s, "ok") << "left untouched";
+  for (const auto& [name, s] : statuses(out / "manifest.json"))
+    EXPECT_EQ(s, "ok") << "left untouched";
 
   changed.push_back("--force");
   const Result forced = lintel(changed);
   EXPECT_EQ(forced.exit_code, 0) << forced.err;
-  for (const auto& [name, s] : statuses(out / "manifest.json")) EXPECT_EQ(s, "ok") << "redone, not skipped";
+  for (const auto& [name, s] : statuses(out / "manifest.json"))
+    EXPECT_EQ(s, "ok") << "redone, not skipped";
 }
 
 // Included pipeline files are part of the fingerprint: editing one is a different pipeline,
@@ -254,13 +264,14 @@ TEST(Batch, ChangedParametersAreRefusedUnlessForced) {
 TEST(Batch, ChangedIncludedFileIsRefused) {
   TempDir dir;
   const fs::path inputs = datasets(3, /*corrupt=*/false);
-  const fs::path main = dir.write("main.yaml",
-                                  "version: 1\nsource:\n  id: input\n  type: io.pcd_source\n"
-                                  "  params: {point_type: xyz}\nnodes:\n"
-                                  "  - id: to_base\n    type: cloud.transform\n"
-                                  "    inputs: {cloud: input.cloud, transform: input.T_base_sensor}\n"
-                                  "  - include: detect.yaml\n"
-                                  "outputs:\n  doorways: detect.doorways\n");
+  const fs::path main =
+      dir.write("main.yaml",
+                "version: 1\nsource:\n  id: input\n  type: io.pcd_source\n"
+                "  params: {point_type: xyz}\nnodes:\n"
+                "  - id: to_base\n    type: cloud.transform\n"
+                "    inputs: {cloud: input.cloud, transform: input.T_base_sensor}\n"
+                "  - include: detect.yaml\n"
+                "outputs:\n  doorways: detect.doorways\n");
   const std::string detect =
       "version: 1\nnodes:\n  - id: detect\n    type: doorway.detect\n"
       "    params: {min_width_m: 0.82}\n"
@@ -268,7 +279,7 @@ TEST(Batch, ChangedIncludedFileIsRefused) {
   dir.write("detect.yaml", detect);
   const fs::path out = dir.path() / "out";
   const std::vector<std::string> args = {"batch", main.string(), "--inputs", inputs.string(),
-                                         "--out", out.string(), "--quiet"};
+                                         "--out", out.string(),  "--quiet"};
   const Result first = lintel(args);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const Result again = lintel(args);
@@ -309,12 +320,13 @@ TEST(Batch, BadArgumentsGiveClearErrors) {
   EXPECT_NE(r.err.find("no items"), std::string::npos) << r.err;
 
   // A list file: relative paths resolve against its folder; two items with one name clash.
-  const fs::path list = dir.write("list.txt", "# two datasets\n" + (inputs / "seq_0").string() + "\n" +
-                                                  (inputs / "seq_1").string() + "\n\n");
+  const fs::path list = dir.write("list.txt", "# two datasets\n" + (inputs / "seq_0").string() +
+                                                  "\n" + (inputs / "seq_1").string() + "\n\n");
   r = lintel(batch_args(list, dir.path() / "from_list", 2));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(statuses(dir.path() / "from_list" / "manifest.json").size(), 2u);
-  const fs::path twice = dir.write("twice.txt", (inputs / "seq_0").string() + "\n" + (inputs / "seq_0").string() + "\n");
+  const fs::path twice = dir.write(
+      "twice.txt", (inputs / "seq_0").string() + "\n" + (inputs / "seq_0").string() + "\n");
   r = lintel(batch_args(twice, dir.path() / "twice", 1));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("two items are named 'seq_0'"), std::string::npos) << r.err;

@@ -32,7 +32,8 @@ TEST(CalibrationDegenerate, FewerThanThreePoses) {
 TEST(CalibrationDegenerate, MismatchedCounts) {
   lc::SyntheticData d = data();
   d.input.T_base_ee.pop_back();
-  EXPECT_NE(error_of(d.input).find("mismatched counts: 19 robot poses but 20 views"), std::string::npos);
+  EXPECT_NE(error_of(d.input).find("mismatched counts: 19 robot poses but 20 views"),
+            std::string::npos);
 }
 
 TEST(CalibrationDegenerate, ViewsWithoutDetections) {
@@ -57,9 +58,11 @@ TEST(CalibrationDegenerate, RotationAxesNearlyParallel) {
   const Eigen::Isometry3d first = d.input.T_base_ee[0];
   for (std::size_t i = 0; i < d.input.T_base_ee.size(); ++i) {
     Eigen::Isometry3d pose = first;
-    pose.linear() = Eigen::AngleAxisd(0.1 * static_cast<double>(i), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+    pose.linear() = Eigen::AngleAxisd(0.1 * static_cast<double>(i), Eigen::Vector3d::UnitZ())
+                        .toRotationMatrix() *
                     first.linear();
-    pose.translation() += Eigen::Vector3d(0.01 * static_cast<double>(i), 0.02 * std::sin(static_cast<double>(i)), 0);
+    pose.translation() +=
+        Eigen::Vector3d(0.01 * static_cast<double>(i), 0.02 * std::sin(static_cast<double>(i)), 0);
     d.input.T_base_ee[i] = pose;
   }
   const auto spread = lc::rotation_axis_spread_deg(d.input.T_base_ee, 2.0);

@@ -27,8 +27,8 @@ std::string error_of(F&& f) {
 }  // namespace
 
 TEST(CalibrationFiles, BoardCornersFollowTheSimulatorLayout) {
-  const lc::BoardLayout board =
-      lc::parse_board_yaml("{family: tag36h11, rows: 5, cols: 7, tag_size: 0.04, spacing: 0.012, first_id: 0}", "t");
+  const lc::BoardLayout board = lc::parse_board_yaml(
+      "{family: tag36h11, rows: 5, cols: 7, tag_size: 0.04, spacing: 0.012, first_id: 0}", "t");
   // Tag 8 is row 1, column 1; corners bottom-left, bottom-right, top-right, top-left.
   const auto corners = *board.tag_corners(8);
   EXPECT_TRUE(corners[0].isApprox(Eigen::Vector3d(0.052, 0.052, 0)));
@@ -38,13 +38,17 @@ TEST(CalibrationFiles, BoardCornersFollowTheSimulatorLayout) {
 }
 
 TEST(CalibrationFiles, BoardErrors) {
-  EXPECT_NE(error_of([] { lc::parse_board_yaml("{rows: 5, cols: 7, tag_size: 40}", "b.yaml"); })
-                .find("looks like millimetres"),
+  EXPECT_NE(error_of([] {
+              lc::parse_board_yaml("{rows: 5, cols: 7, tag_size: 40}", "b.yaml");
+            }).find("looks like millimetres"),
             std::string::npos);
-  EXPECT_NE(error_of([] { lc::parse_board_yaml("{rows: 5, cols: 7, tag_size: 0.04, tagsize: 1}", "b.yaml"); })
-                .find("unknown key 'tagsize'"),
+  EXPECT_NE(error_of([] {
+              lc::parse_board_yaml("{rows: 5, cols: 7, tag_size: 0.04, tagsize: 1}", "b.yaml");
+            }).find("unknown key 'tagsize'"),
             std::string::npos);
-  EXPECT_NE(error_of([] { lc::parse_board_yaml("{rows: 5, tag_size: 0.04}", "b.yaml"); }).find("missing key 'cols'"),
+  EXPECT_NE(error_of([] {
+              lc::parse_board_yaml("{rows: 5, tag_size: 0.04}", "b.yaml");
+            }).find("missing key 'cols'"),
             std::string::npos);
 }
 
@@ -66,20 +70,27 @@ TEST(CalibrationFiles, RobotPosesCsvAndYamlAgree) {
 TEST(CalibrationFiles, RobotPosesInMillimetresAreRefused) {
   TempDir dir;
   const auto csv = dir.write("poses.csv", "frame,x,y,z,qx,qy,qz,qw\n0,500,200,1000,0,0,0,1\n");
-  EXPECT_NE(error_of([&] { lc::load_robot_poses(csv.string()); }).find("look like millimetres"), std::string::npos);
+  EXPECT_NE(error_of([&] { lc::load_robot_poses(csv.string()); }).find("look like millimetres"),
+            std::string::npos);
   const auto bad = dir.write("bad.csv", "frame,x,y,z,qx,qy,qz,qw\n0,0.5,0.2,1.0,0,0,0.5,0.5\n");
   EXPECT_NE(error_of([&] { lc::load_robot_poses(bad.string()); }).find("not 1"), std::string::npos);
 }
 
 TEST(CalibrationFiles, ConfigErrors) {
   TempDir dir;
-  const auto unknown = dir.write("a.yaml", "board: {rows: 5, cols: 7, tag_size: 0.04}\noutput: r.yaml\nimagez: x\n");
-  EXPECT_NE(error_of([&] { lc::load_config(unknown.string()); }).find("unknown key 'imagez'"), std::string::npos);
-  const auto no_source = dir.write("b.yaml", "board: {rows: 5, cols: 7, tag_size: 0.04}\noutput: r.yaml\n");
-  EXPECT_NE(error_of([&] { lc::load_config(no_source.string()); }).find("give one of"), std::string::npos);
-  const auto no_k = dir.write("c.yaml", "board: {rows: 5, cols: 7, tag_size: 0.04}\noutput: r.yaml\n"
-                                        "corners: c.yaml\nrobot_poses: p.csv\n");
-  EXPECT_NE(error_of([&] { lc::load_config(no_k.string()); }).find("intrinsics"), std::string::npos);
+  const auto unknown =
+      dir.write("a.yaml", "board: {rows: 5, cols: 7, tag_size: 0.04}\noutput: r.yaml\nimagez: x\n");
+  EXPECT_NE(error_of([&] { lc::load_config(unknown.string()); }).find("unknown key 'imagez'"),
+            std::string::npos);
+  const auto no_source =
+      dir.write("b.yaml", "board: {rows: 5, cols: 7, tag_size: 0.04}\noutput: r.yaml\n");
+  EXPECT_NE(error_of([&] { lc::load_config(no_source.string()); }).find("give one of"),
+            std::string::npos);
+  const auto no_k = dir.write("c.yaml",
+                              "board: {rows: 5, cols: 7, tag_size: 0.04}\noutput: r.yaml\n"
+                              "corners: c.yaml\nrobot_poses: p.csv\n");
+  EXPECT_NE(error_of([&] { lc::load_config(no_k.string()); }).find("intrinsics"),
+            std::string::npos);
 }
 
 TEST(CalibrationFiles, PrecomputedCornersThroughTheConfigAndResultYaml) {
@@ -93,11 +104,13 @@ TEST(CalibrationFiles, PrecomputedCornersThroughTheConfigAndResultYaml) {
     corners += "  - name: v" + std::to_string(i) + "\n    corners:\n";
     for (std::size_t k = 0; k < view.pixels.size(); k += 4) {
       const Eigen::Vector3d p = view.board_points[k];
-      const int id = static_cast<int>(std::lround(p.y() / 0.052)) * 7 + static_cast<int>(std::lround(p.x() / 0.052));
+      const int id = static_cast<int>(std::lround(p.y() / 0.052)) * 7 +
+                     static_cast<int>(std::lround(p.x() / 0.052));
       corners += "      - {id: " + std::to_string(id) + ", pixels: [";
       for (int c = 0; c < 4; ++c) {
         char text[64];
-        std::snprintf(text, sizeof text, "%s[%.9f, %.9f]", c ? ", " : "", view.pixels[k + c].x(), view.pixels[k + c].y());
+        std::snprintf(text, sizeof text, "%s[%.9f, %.9f]", c ? ", " : "", view.pixels[k + c].x(),
+                      view.pixels[k + c].y());
         corners += text;
       }
       corners += "]}\n";
@@ -105,15 +118,17 @@ TEST(CalibrationFiles, PrecomputedCornersThroughTheConfigAndResultYaml) {
     const Eigen::Isometry3d& T = data.input.T_base_ee[i];
     const Eigen::Quaterniond q(T.linear());
     char line[256];
-    std::snprintf(line, sizeof line, "%zu,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f\n", i, T.translation().x(),
-                  T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w());
+    std::snprintf(line, sizeof line, "%zu,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f\n", i,
+                  T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(),
+                  q.z(), q.w());
     poses += line;
   }
   dir.write("corners.yaml", corners);
   dir.write("poses.csv", poses);
   const auto config_path = dir.write(
       "calib.yaml",
-      "board: {rows: 5, cols: 7, tag_size: 0.04, spacing: 0.012}\ncorners: corners.yaml\nrobot_poses: poses.csv\n"
+      "board: {rows: 5, cols: 7, tag_size: 0.04, spacing: 0.012}\ncorners: "
+      "corners.yaml\nrobot_poses: poses.csv\n"
       "intrinsics: {fx: 600, fy: 600, cx: 399.5, cy: 299.5, width: 800, height: 600,\n"
       "             distortion: [-0.05, 0.01, 0.0005, -0.0003, 0]}\n"
       "mode: eye_in_hand\noutput: out/result.yaml\nsolver: {initial_method: tsai, loss: cauchy}\n");

@@ -49,10 +49,11 @@ nlohmann::json groundtruth() {
 
 lc::CalibrationConfig config() {
   lintel::testing::TempDir dir;
-  const auto path = dir.write("calib.yaml", "board: {family: tag36h11, rows: 5, cols: 7, tag_size: 0.04, "
-                                            "spacing: 0.012, first_id: 0}\ndataset: " +
-                                                dataset().string() + "\noutput: " + (dataset() / "r.yaml").string() +
-                                                "\n");
+  const auto path =
+      dir.write("calib.yaml",
+                "board: {family: tag36h11, rows: 5, cols: 7, tag_size: 0.04, "
+                "spacing: 0.012, first_id: 0}\ndataset: " +
+                    dataset().string() + "\noutput: " + (dataset() / "r.yaml").string() + "\n");
   return lc::load_config(path.string());
 }
 
@@ -75,7 +76,8 @@ TEST(CalibrationRendered, DetectedCornersMatchProjectedTruth) {
   for (std::size_t i = 0; i < input.views.size(); ++i) {
     const Eigen::Isometry3d T_camera_board = (input.T_base_ee[i] * X).inverse() * T_base_board;
     for (std::size_t k = 0; k < input.views[i].pixels.size(); ++k) {
-      const Eigen::Vector2d truth = lc::project(input.intrinsics, T_camera_board * input.views[i].board_points[k]);
+      const Eigen::Vector2d truth =
+          lc::project(input.intrinsics, T_camera_board * input.views[i].board_points[k]);
       const double e = (truth - input.views[i].pixels[k]).norm();
       squared += e * e;
       worst = std::max(worst, e);
@@ -101,10 +103,11 @@ TEST(CalibrationRendered, CalibrationRecoversTheTrueHandEye) {
   const double trans = lc::translation_error_mm(result.transform, truth);
   RecordProperty("rotation_error_deg", std::to_string(rot));
   RecordProperty("translation_error_mm", std::to_string(trans));
-  std::cout << "rendered: rotation error " << rot << " deg, translation error " << trans << " mm, RMS "
-            << result.rms_px << " px, 1-sigma " << result.sigma_rotation_deg << " deg / "
-            << result.sigma_translation_mm << " mm, initial (" << lc::to_string(result.initial_method)
-            << ") " << lc::rotation_error_deg(result.initial, truth) << " deg / "
+  std::cout << "rendered: rotation error " << rot << " deg, translation error " << trans
+            << " mm, RMS " << result.rms_px << " px, 1-sigma " << result.sigma_rotation_deg
+            << " deg / " << result.sigma_translation_mm << " mm, initial ("
+            << lc::to_string(result.initial_method) << ") "
+            << lc::rotation_error_deg(result.initial, truth) << " deg / "
             << lc::translation_error_mm(result.initial, truth) << " mm\n";
   EXPECT_LT(rot, 0.1);
   EXPECT_LT(trans, 1.0);

@@ -41,7 +41,8 @@ TEST(CalibrationSolver, ExactDataEveryInitialMethodConverges) {
     options.initial_method = method;
     const lc::CalibrationResult result = lc::calibrate(data.input, options);
     EXPECT_EQ(result.initial_method, method);
-    EXPECT_LT(lc::translation_error_mm(result.transform, setup.hand_eye), 1e-4) << lc::to_string(method);
+    EXPECT_LT(lc::translation_error_mm(result.transform, setup.hand_eye), 1e-4)
+        << lc::to_string(method);
   }
 }
 
@@ -102,7 +103,8 @@ TEST(CalibrationSolver, CovarianceIsSaneAndShrinksWithMoreViews) {
     setup.pixel_sigma = 0.5;
     setup.robot_rotation_sigma_deg = 0.05;
     setup.robot_translation_sigma_mm = 0.5;
-    const lc::CalibrationResult result = lc::calibrate(lc::make_synthetic(setup).input, exact_options());
+    const lc::CalibrationResult result =
+        lc::calibrate(lc::make_synthetic(setup).input, exact_options());
     ASSERT_TRUE(result.covariance_ok);
     EXPECT_LT((result.covariance - result.covariance.transpose()).norm(), 1e-12);
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(result.covariance);
@@ -121,7 +123,8 @@ TEST(CalibrationSolver, FlagsAndDropsAnOutlierView) {
   // A robot pose recorded for the wrong image: 3 cm and 2 deg off.
   Eigen::Isometry3d& bad = data.input.T_base_ee[7];
   bad.translation() += Eigen::Vector3d(0.03, 0, 0);
-  bad.linear() = bad.linear() * Eigen::AngleAxisd(0.035, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  bad.linear() =
+      bad.linear() * Eigen::AngleAxisd(0.035, Eigen::Vector3d::UnitX()).toRotationMatrix();
   lc::SolverOptions options = exact_options();
   const lc::CalibrationResult flagged = lc::calibrate(data.input, options);
   ASSERT_EQ(flagged.outlier_views.size(), 1u);

@@ -27,9 +27,9 @@ std::string make_model(const std::string& kind, const std::filesystem::path& out
 }  // namespace lintel::detect::testing
 
 // Skips the test when python3-onnx is missing (scripts/test.sh installs it).
-#define LINTEL_REQUIRE_ONNX_WRITER()                                                       \
-  do {                                                                                     \
-    if (!::lintel::detect::testing::onnx_writer_available())                               \
-      GTEST_SKIP() << "python3-onnx is not installed (apt-get install python3-onnx; "      \
-                      "scripts/test.sh does): cannot build the test ONNX models";          \
+#define LINTEL_REQUIRE_ONNX_WRITER()                                                  \
+  do {                                                                                \
+    if (!::lintel::detect::testing::onnx_writer_available())                          \
+      GTEST_SKIP() << "python3-onnx is not installed (apt-get install python3-onnx; " \
+                      "scripts/test.sh does): cannot build the test ONNX models";     \
   } while (false)

@@ -59,9 +59,11 @@ TEST(BoxFileParse, MalformedYoloLinesNameFileAndLine) {
   EXPECT_NE(error_of("0 0.5 nan 0.2 0.2\n", "yolo").find("f.txt:1: cy is nan"), std::string::npos);
   EXPECT_NE(error_of("\n\n0 0.5 0.5 0.2 abc\n", "yolo").find("f.txt:3: h 'abc' is not a number"),
             std::string::npos);
-  EXPECT_NE(error_of("7 0.5 0.5 0.2 0.2\n", "yolo").find("f.txt:1: class id 7 is not a known class"),
+  EXPECT_NE(
+      error_of("7 0.5 0.5 0.2 0.2\n", "yolo").find("f.txt:1: class id 7 is not a known class"),
+      std::string::npos);
+  EXPECT_NE(error_of("door 0.5 0.5 0.2 0.2\n", "yolo").find("is not a class id"),
             std::string::npos);
-  EXPECT_NE(error_of("door 0.5 0.5 0.2 0.2\n", "yolo").find("is not a class id"), std::string::npos);
   // Pixel coordinates in a YOLO file.
   EXPECT_NE(error_of("0 320 240 20 20\n", "yolo").find("outside 0..1"), std::string::npos);
   EXPECT_NE(error_of("0 0.5 0.5 0 0.2\n", "yolo").find("zero width"), std::string::npos);
@@ -94,9 +96,11 @@ TEST(BoxFileParse, JsonObjectArrayAndResultsLine) {
 }
 
 TEST(BoxFileParse, JsonErrorsNameTheLineOfTheBox) {
-  const std::string text = "{\"boxes\": [\n  {\"class\": \"door\", \"xyxy\": [1, 2, 30, 40]},\n"
-                           "  {\"class\": \"door\",\n   \"xyxy\": [50, 2, 30, 40]}\n]}\n";
-  EXPECT_NE(error_of(text, "json").find("f.txt:3: boxes[1]: empty or inverted box"), std::string::npos)
+  const std::string text =
+      "{\"boxes\": [\n  {\"class\": \"door\", \"xyxy\": [1, 2, 30, 40]},\n"
+      "  {\"class\": \"door\",\n   \"xyxy\": [50, 2, 30, 40]}\n]}\n";
+  EXPECT_NE(error_of(text, "json").find("f.txt:3: boxes[1]: empty or inverted box"),
+            std::string::npos)
       << error_of(text, "json");
   EXPECT_NE(error_of("{\"boxes\": [\n{\"class\": \"window\", \"xyxy\": [1, 2, 3, 4]}]}", "json")
                 .find("f.txt:2: boxes[0]: class \"window\" is not a known class name"),
@@ -133,7 +137,8 @@ graph::FrameInfo frame(std::int64_t number, const std::string& source) {
 }
 
 std::string params_for(const std::filesystem::path& folder, const std::string& more = "") {
-  return testing::cat("{path: ", lintel::testing::quoted(folder), more.empty() ? "" : ", ", more, "}");
+  return testing::cat("{path: ", lintel::testing::quoted(folder), more.empty() ? "" : ", ", more,
+                      "}");
 }
 
 Boxes run_node(graph::NodeHarness& node, const graph::FrameInfo& info, int width = 640,
@@ -179,8 +184,9 @@ TEST(BoxFileNode, FrameNumberMatchFilterAndMinScore) {
             R"({"boxes": [{"class": "door", "xyxy": [10, 10, 100, 200], "score": 0.9},)"
             R"( {"class": "door", "xyxy": [300, 10, 400, 200], "score": 0.2},)"
             R"( {"class": "handle", "xyxy": [80, 100, 90, 110], "score": 0.8}]})");
-  graph::NodeHarness node(lintel::testing::node_registry(), "detect.box_file",
-                          params_for(dir.path() / "det", "match: frame, class_filter: door, min_score: 0.5"));
+  graph::NodeHarness node(
+      lintel::testing::node_registry(), "detect.box_file",
+      params_for(dir.path() / "det", "match: frame, class_filter: door, min_score: 0.5"));
   const Boxes boxes = run_node(node, frame(7, "whatever/left_7.png"));
   ASSERT_EQ(boxes.size(), 1u);
   EXPECT_DOUBLE_EQ(boxes[0].score, 0.9);
@@ -203,7 +209,8 @@ TEST(BoxFileNode, MissingFilePolicyError) {
 TEST(BoxFileNode, CorruptLineFailsTheFrameNamingFileAndLine) {
   lintel::testing::TempDir dir;
   const auto bad = dir.write("det/000000.txt", "0 0.5 0.5 0.1 0.1\n1 0.5 0.5 0.1\n");
-  graph::NodeHarness node(lintel::testing::node_registry(), "detect.box_file", params_for(dir.path() / "det"));
+  graph::NodeHarness node(lintel::testing::node_registry(), "detect.box_file",
+                          params_for(dir.path() / "det"));
   try {
     run_node(node, frame(0, "color/000000.png"));
     FAIL() << "a corrupt line must fail the frame";
@@ -216,9 +223,11 @@ TEST(BoxFileNode, EmptyOrMissingFolderFailsAtConstruction) {
   lintel::testing::TempDir dir;
   std::filesystem::create_directories(dir.path() / "empty");
   dir.write("only_classes/classes.txt", "door\n");
-  for (const auto& folder : {dir.path() / "empty", dir.path() / "only_classes", dir.path() / "absent"}) {
+  for (const auto& folder :
+       {dir.path() / "empty", dir.path() / "only_classes", dir.path() / "absent"}) {
     try {
-      graph::NodeHarness node(lintel::testing::node_registry(), "detect.box_file", params_for(folder));
+      graph::NodeHarness node(lintel::testing::node_registry(), "detect.box_file",
+                              params_for(folder));
       FAIL() << folder << " must be refused";
     } catch (const graph::NodeError& e) {
       EXPECT_NE(std::string(e.what()).find(folder.string()), std::string::npos) << e.what();

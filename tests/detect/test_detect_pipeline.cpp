@@ -20,8 +20,10 @@ TEST(DetectPipeline, BoxFilesAndOnnxModelThroughLintelRun) {
   lintel::testing::TempDir dir;
   const auto photos = dir.path() / "photos";
   std::filesystem::create_directories(photos);
-  ASSERT_TRUE(cv::imwrite((photos / "a.png").string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(60))));
-  ASSERT_TRUE(cv::imwrite((photos / "b.png").string(), cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(60))));
+  ASSERT_TRUE(
+      cv::imwrite((photos / "a.png").string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(60))));
+  ASSERT_TRUE(
+      cv::imwrite((photos / "b.png").string(), cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(60))));
   dir.write("labels/a.txt", "0 0.5 0.5 0.25 0.5 0.8\n");
   dir.write("labels/b.txt", "1 0.5 0.5 0.1 0.1\n");
   // One v8 door at net (160, 160) size 64 x 64 in a 320 x 320 input, 30 empty anchors.
@@ -35,7 +37,8 @@ TEST(DetectPipeline, BoxFilesAndOnnxModelThroughLintelRun) {
   ASSERT_EQ(testing::make_model("constant", model, 320, 320,
                                 nlohmann::json{{"shape", {1, 6, 30}}, {"data", data}}.dump()),
             "");
-  const auto pipeline = dir.write("detect.yaml", testing::cat(R"(version: 1
+  const auto pipeline = dir.write(
+      "detect.yaml", testing::cat(R"(version: 1
 name: detect_test
 source:
   id: input
@@ -43,11 +46,13 @@ source:
 nodes:
   - id: recorded
     type: detect.box_file
-    params: {path: )", lintel::testing::quoted(dir.path() / "labels"), R"(}
+    params: {path: )",
+                                  lintel::testing::quoted(dir.path() / "labels"), R"(}
     inputs: {image: input.image}
   - id: yolo
     type: detect.onnx
-    params: {model: )", lintel::testing::quoted(model), R"(, input_size: [320, 320]}
+    params: {model: )",
+                                  lintel::testing::quoted(model), R"(, input_size: [320, 320]}
     inputs: {image: input.image}
   - id: boxes
     type: image.merge_boxes
@@ -73,8 +78,10 @@ outputs:
   bool model_box = false, handle_box = false;
   for (const auto& box : b["boxes"]) {
     // 320 x 240 -> scale 1, 40 rows of padding: the model's door at [128, 88, 192, 152].
-    if (box["class"] == "door" && std::abs(box["xyxy"][1].get<double>() - 88) < 1e-3) model_box = true;
-    if (box["class"] == "handle" && std::abs(box["xyxy"][0].get<double>() - 144) < 1e-3) handle_box = true;
+    if (box["class"] == "door" && std::abs(box["xyxy"][1].get<double>() - 88) < 1e-3)
+      model_box = true;
+    if (box["class"] == "handle" && std::abs(box["xyxy"][0].get<double>() - 144) < 1e-3)
+      handle_box = true;
   }
   EXPECT_TRUE(model_box) << lines[1];
   EXPECT_TRUE(handle_box) << lines[1];

@@ -21,7 +21,7 @@ namespace {
 using nlohmann::json;
 
 constexpr int kImageW = 448, kImageH = 336;  // stretched to the 224 x 224 input
-constexpr int kMap = 112;                     // heat map 112 x 112: 2 input pixels per cell
+constexpr int kMap = 112;                    // heat map 112 x 112: 2 input pixels per cell
 
 Camera camera() {
   Camera c;
@@ -68,11 +68,12 @@ struct Outputs {
   Boxes boxes;
 };
 
-Outputs run(const std::filesystem::path& model, const std::string& more, std::shared_ptr<const Depth> depth,
-        const Camera& cam = camera()) {
-  graph::NodeHarness node(lintel::testing::node_registry(), "detect.handle_heatmap",
-                          testing::cat("{model: ", lintel::testing::quoted(model), ", input_size: [224, 224]",
-                                       more.empty() ? "" : ", ", more, "}"));
+Outputs run(const std::filesystem::path& model, const std::string& more,
+            std::shared_ptr<const Depth> depth, const Camera& cam = camera()) {
+  graph::NodeHarness node(
+      lintel::testing::node_registry(), "detect.handle_heatmap",
+      testing::cat("{model: ", lintel::testing::quoted(model), ", input_size: [224, 224]",
+                   more.empty() ? "" : ", ", more, "}"));
   node.feed("image", std::make_shared<const Image>(
                          Image{cv::Mat(kImageH, kImageW, CV_8UC3, cv::Scalar::all(128))}));
   node.feed("depth", std::move(depth));
@@ -87,8 +88,12 @@ TEST(HandleHeatmap, PeakDepthAndIntrinsicsGiveThePositionOfEq1) {
   const auto model = dir.path() / "heat.onnx";
   // 30 degrees about the camera's y axis, as x y z w.
   const Eigen::Quaterniond q_camera(Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitY()));
-  const json peaks = json::array({{{"x", 40.3}, {"y", 60.7}, {"sigma", 2.0}, {"amplitude", 0.9},
-                                   {"quaternion", {q_camera.x(), q_camera.y(), q_camera.z(), q_camera.w()}}}});
+  const json peaks =
+      json::array({{{"x", 40.3},
+                    {"y", 60.7},
+                    {"sigma", 2.0},
+                    {"amplitude", 0.9},
+                    {"quaternion", {q_camera.x(), q_camera.y(), q_camera.z(), q_camera.w()}}}});
   ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nchw", peaks)), "");
   const Eigen::Vector2d pixel = image_pixel(40.3, 60.7);
   const Outputs out = run(model, "", depth_image(pixel));
@@ -126,19 +131,27 @@ TEST(HandleHeatmap, NhwcLayoutTwoHandlesAndWxyzOrder) {
   const auto model = dir.path() / "heat.onnx";
   const Eigen::Quaterniond qa(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
   const Eigen::Quaterniond qb(Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitX()));
-  const json peaks = json::array(
-      {{{"x", 20.0}, {"y", 30.0}, {"sigma", 1.5}, {"amplitude", 0.8}, {"quaternion", {qa.w(), qa.x(), qa.y(), qa.z()}}},
-       {{"x", 80.0}, {"y", 70.0}, {"sigma", 1.5}, {"amplitude", 0.95}, {"quaternion", {qb.w(), qb.x(), qb.y(), qb.z()}}}});
+  const json peaks = json::array({{{"x", 20.0},
+                                   {"y", 30.0},
+                                   {"sigma", 1.5},
+                                   {"amplitude", 0.8},
+                                   {"quaternion", {qa.w(), qa.x(), qa.y(), qa.z()}}},
+                                  {{"x", 80.0},
+                                   {"y", 70.0},
+                                   {"sigma", 1.5},
+                                   {"amplitude", 0.95},
+                                   {"quaternion", {qb.w(), qb.x(), qb.y(), qb.z()}}}});
   ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nhwc", peaks)), "");
-  const Outputs out = run(model, "max_handles: 3, quaternion_order: wxyz", depth_image(image_pixel(80, 70), 2.0));
+  const Outputs out =
+      run(model, "max_handles: 3, quaternion_order: wxyz", depth_image(image_pixel(80, 70), 2.0));
   ASSERT_EQ(out.handles.size(), 2u);  // a third peak would be below min_score
   const Camera cam = camera();
   const Eigen::Vector2d pb = image_pixel(80, 70), pa = image_pixel(20, 30);
   // Best first.
-  const Eigen::Vector3d expected_b =
-      cam.T_base_camera * back_project(cam, pb, 2.0);
+  const Eigen::Vector3d expected_b = cam.T_base_camera * back_project(cam, pb, 2.0);
   EXPECT_LT((out.handles[0].position - expected_b).norm(), 1e-3);
-  EXPECT_LT((out.handles[1].position - cam.T_base_camera * back_project(cam, pa, 2.0)).norm(), 1e-3);
+  EXPECT_LT((out.handles[1].position - cam.T_base_camera * back_project(cam, pa, 2.0)).norm(),
+            1e-3);
   const Eigen::Quaterniond base_b(cam.T_base_camera.rotation() * qb.toRotationMatrix());
   EXPECT_LT(out.handles[0].orientation->angularDistance(base_b), 1e-5);
   EXPECT_EQ(out.boxes.size(), 2u);
@@ -148,8 +161,11 @@ TEST(HandleHeatmap, NoDepthAtThePeakGivesABoxButNoHandle) {
   LINTEL_REQUIRE_ONNX_WRITER();
   lintel::testing::TempDir dir;
   const auto model = dir.path() / "heat.onnx";
-  const json peaks = json::array(
-      {{{"x", 50.0}, {"y", 50.0}, {"sigma", 2.0}, {"amplitude", 0.9}, {"quaternion", {0, 0, 0, 1}}}});
+  const json peaks = json::array({{{"x", 50.0},
+                                   {"y", 50.0},
+                                   {"sigma", 2.0},
+                                   {"amplitude", 0.9},
+                                   {"quaternion", {0, 0, 0, 1}}}});
   ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nchw", peaks)), "");
   cv::Mat holes(kImageH, kImageW, CV_32FC1, cv::Scalar(0));
   const Outputs out = run(model, "", std::make_shared<const Depth>(Depth{holes}));
@@ -164,22 +180,28 @@ TEST(HandleHeatmap, BadInputsAreClearErrors) {
   LINTEL_REQUIRE_ONNX_WRITER();
   lintel::testing::TempDir dir;
   const auto model = dir.path() / "heat.onnx";
-  const json peaks = json::array({{{"x", 50.0}, {"y", 50.0}, {"sigma", 2.0}, {"quaternion", {0, 0, 0, 1}}}});
+  const json peaks =
+      json::array({{{"x", 50.0}, {"y", 50.0}, {"sigma", 2.0}, {"quaternion", {0, 0, 0, 1}}}});
   ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nchw", peaks)), "");
   Camera photo = camera();
   photo.known = false;
   EXPECT_THROW(run(model, "", depth_image(image_pixel(50, 50)), photo), graph::NodeError);
-  const auto small = std::make_shared<const Depth>(Depth{cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.0))});
+  const auto small =
+      std::make_shared<const Depth>(Depth{cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.0))});
   EXPECT_THROW(run(model, "", small), graph::NodeError);
   // A model with a 3-channel output is refused when the graph is built.
   const auto wrong = dir.path() / "wrong.onnx";
-  ASSERT_EQ(testing::make_model("constant", wrong, 224, 224, R"({"shape": [1, 3, 8, 8], "fill": 0.5})"), "");
+  ASSERT_EQ(
+      testing::make_model("constant", wrong, 224, 224, R"({"shape": [1, 3, 8, 8], "fill": 0.5})"),
+      "");
   try {
-    graph::NodeHarness node(lintel::testing::node_registry(), "detect.handle_heatmap",
-                            testing::cat("{model: ", lintel::testing::quoted(wrong), ", input_size: [224, 224]}"));
+    graph::NodeHarness node(
+        lintel::testing::node_registry(), "detect.handle_heatmap",
+        testing::cat("{model: ", lintel::testing::quoted(wrong), ", input_size: [224, 224]}"));
     FAIL() << "a 3-channel output must be refused";
   } catch (const graph::NodeError& e) {
-    EXPECT_NE(std::string(e.what()).find("[1, 3, 8, 8] is not a 5-channel map"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[1, 3, 8, 8] is not a 5-channel map"), std::string::npos)
+        << e.what();
   }
   const auto missing = dir.path() / "nope.onnx";
   EXPECT_THROW(graph::NodeHarness(lintel::testing::node_registry(), "detect.handle_heatmap",
@@ -189,7 +211,9 @@ TEST(HandleHeatmap, BadInputsAreClearErrors) {
 
 TEST(HeatmapDecode, LogParabolaIsExactForAGaussian) {
   const double sigma = 1.7, offset = 0.31;
-  const auto g = [&](double x) { return std::exp(-(x - offset) * (x - offset) / (2 * sigma * sigma)); };
+  const auto g = [&](double x) {
+    return std::exp(-(x - offset) * (x - offset) / (2 * sigma * sigma));
+  };
   EXPECT_NEAR(subpixel_offset(g(-1), g(0), g(1)), offset, 1e-12);
   EXPECT_EQ(subpixel_offset(1, 1, 1), 0);
 }
@@ -216,8 +240,9 @@ TEST(ResultsLine, HandleOrientationIsWrittenAsXyzw) {
   EXPECT_NEAR(q[2].get<double>(), std::sin(0.25), 1e-12);
   EXPECT_NEAR(q[3].get<double>(), std::cos(0.25), 1e-12);
   Handles plain = {Handle{}};
-  EXPECT_FALSE(json::parse(io::result_line({}, nullptr, nullptr, &plain, nullptr, nullptr))["handles"][0]
-                   .contains("orientation"));
+  EXPECT_FALSE(
+      json::parse(io::result_line({}, nullptr, nullptr, &plain, nullptr, nullptr))["handles"][0]
+          .contains("orientation"));
 }
 
 }  // namespace

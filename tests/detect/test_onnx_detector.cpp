@@ -29,11 +29,26 @@ const std::vector<Anchor> kAnchors = {
     {100, 20, 40, 20, 0.9, 0.9, 0.0},    // wholly in the letterbox border (rows 0-40): dropped
     // Empty anchors, so that N (26) exceeds 5 + C and the layout is not ambiguous: with 7
     // anchors, [1, 7, 7] would fit both layouts (real models have thousands of anchors).
-    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
-    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
-    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
-    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
-    {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0},
     {0, 0, 0, 0, 0, 0, 0},
 };
 
@@ -146,7 +161,8 @@ TEST(OnnxDetector, LoadErrorsNameTheFile) {
       << construction_error(params(garbage));
   // Output [1, 10] fits no layout; [1, 6, 9] is v8 with 2 classes, but 3 names are given.
   const auto flat = dir.path() / "flat.onnx";
-  ASSERT_EQ(testing::make_model("constant", flat, 320, 320, R"({"shape": [1, 2, 3, 4], "fill": 0})"), "");
+  ASSERT_EQ(
+      testing::make_model("constant", flat, 320, 320, R"({"shape": [1, 2, 3, 4], "fill": 0})"), "");
   EXPECT_NE(construction_error(params(flat)).find("output shape [1, 2, 3, 4] fits neither"),
             std::string::npos)
       << construction_error(params(flat));
@@ -159,7 +175,8 @@ TEST(OnnxDetector, LoadErrorsNameTheFile) {
             std::string::npos)
       << construction_error(params(v8, "layout: v5, classes: 'a,b,c,d,e,f,g,h,i,j,k'"));
   // The model was exported for 320 x 320: another input size does not run (or mismatches).
-  EXPECT_NE(construction_error(testing::cat("{model: ", lintel::testing::quoted(v8), ", input_size: [320, 300]}"))
+  EXPECT_NE(construction_error(
+                testing::cat("{model: ", lintel::testing::quoted(v8), ", input_size: [320, 300]}"))
                 .find("multiples of stride"),
             std::string::npos);
 }
@@ -177,8 +194,10 @@ TEST(YoloDecode, LayoutFromShapeAndClassCount) {
 }
 
 TEST(YoloDecode, NmsKeepsTheBestOfEachClass) {
-  std::vector<RawBox> boxes = {{0, 0, 10, 10, 0.5f, 0}, {1, 1, 11, 11, 0.9f, 0},
-                               {0, 0, 10, 10, 0.4f, 1}, {50, 50, 60, 60, 0.3f, 0}};
+  std::vector<RawBox> boxes = {{0, 0, 10, 10, 0.5f, 0},
+                               {1, 1, 11, 11, 0.9f, 0},
+                               {0, 0, 10, 10, 0.4f, 1},
+                               {50, 50, 60, 60, 0.3f, 0}};
   const std::vector<RawBox> kept = non_max_suppression(boxes, 0.5, 10, false);
   ASSERT_EQ(kept.size(), 3u);
   EXPECT_FLOAT_EQ(kept[0].score, 0.9f);

@@ -23,7 +23,8 @@ const Box kValidation = box("validation", 100, 50, 300, 450, 1.0);
 // The target (IoU ~0.83 with the validation box), a more confident door elsewhere, a handle
 // box covering the validation box (must never be selected as a door), a handle inside the target.
 const Boxes kCandidates{box("door", 400, 60, 600, 450, 0.95), box("handle", 100, 50, 300, 450, 0.5),
-                        box("door", 110, 60, 300, 440, 0.80), box("handle", 260, 240, 290, 260, 0.7),
+                        box("door", 110, 60, 300, 440, 0.80),
+                        box("handle", 260, 240, 290, 260, 0.7),
                         box("handle", 450, 240, 480, 260, 0.9)};
 
 TEST(BoxSelector, ConservativeTakesTheDetectionMatchingTheValidationBox) {
@@ -58,7 +59,8 @@ TEST(BoxSelector, BoldTakesTheValidationBoxWhenThereAreDetectionsButNoMatch) {
   EXPECT_FALSE(s.iou);
   // No detections at all: bold skips; only handles: still no door detection, skip.
   EXPECT_FALSE(select_box({}, kValidation, Strategy::Bold).door);
-  EXPECT_FALSE(select_box({box("handle", 260, 240, 290, 260, 0.7)}, kValidation, Strategy::Bold).door);
+  EXPECT_FALSE(
+      select_box({box("handle", 260, 240, 290, 260, 0.7)}, kValidation, Strategy::Bold).door);
   // A match is still preferred to the validation box.
   EXPECT_FALSE(select_box(kCandidates, kValidation, Strategy::Bold).from_validation);
 }
@@ -100,12 +102,14 @@ TEST(InitialTarget, RegionOfInterestPicksTheDoorHoldingIt) {
   ASSERT_TRUE(best);
   EXPECT_DOUBLE_EQ(best->x0, 400);
   // Equal scores: the larger box.
-  const auto larger = select_initial({box("door", 0, 0, 10, 10, 1), box("door", 0, 0, 50, 50, 1)}, std::nullopt);
+  const auto larger =
+      select_initial({box("door", 0, 0, 10, 10, 1), box("door", 0, 0, 50, 50, 1)}, std::nullopt);
   ASSERT_TRUE(larger);
   EXPECT_DOUBLE_EQ(larger->x1, 50);
   // Equal scores and an image centre: the box nearest it (the robot faces its target).
-  const auto centred = select_initial({box("door", 0, 0, 100, 300, 1), box("door", 280, 100, 360, 380, 1)},
-                                      std::nullopt, "door", std::make_pair(319.5, 239.5));
+  const auto centred =
+      select_initial({box("door", 0, 0, 100, 300, 1), box("door", 280, 100, 360, 380, 1)},
+                     std::nullopt, "door", std::make_pair(319.5, 239.5));
   ASSERT_TRUE(centred);
   EXPECT_DOUBLE_EQ(centred->x0, 280);
 }

@@ -101,7 +101,8 @@ TEST(DoorTracker, ConvergesOnTheFixtureDoorWhileApproaching) {
     scene.distance = 3.2 - 0.12 * k;  // 3.2 m -> 1.9 m: the whole leaf stays in view
     scene.seed = static_cast<std::uint32_t>(k + 1);
     Frame f = render(scene);
-    const TrackerFrame out = tracker.step(f.boxes, f.depth, f.camera, Eigen::Isometry3d::Identity());
+    const TrackerFrame out =
+        tracker.step(f.boxes, f.depth, f.camera, Eigen::Isometry3d::Identity());
     ASSERT_TRUE(out.door) << "frame " << k << ": " << out.note;
     ASSERT_TRUE(out.door->track);
     if (out.door->track->status == "updated") ++updated;
@@ -117,7 +118,8 @@ TEST(DoorTracker, ConvergesOnTheFixtureDoorWhileApproaching) {
   EXPECT_NEAR(last.width, f.truth.width, 0.05);
   EXPECT_NEAR(last.height, f.truth.height, 0.05);
   EXPECT_LT((last.center - centre).norm(), 0.05);
-  EXPECT_GT(last.normal.dot(f.camera.T_base_camera.linear() * f.truth.normal), std::cos(3.0 * M_PI / 180));
+  EXPECT_GT(last.normal.dot(f.camera.T_base_camera.linear() * f.truth.normal),
+            std::cos(3.0 * M_PI / 180));
   EXPECT_EQ(last.state, "closed");
   ASSERT_TRUE(last.handle);
   EXPECT_LT((last.handle->position - f.camera.T_base_camera * f.truth.handle).norm(), 0.04);
@@ -139,7 +141,8 @@ TEST(DoorTracker, ConvergesOnTheFixtureDoorWhileApproaching) {
   // Turned half round on the spot: about the vertical through the camera.
   const Eigen::Vector3d at = f.camera.T_base_camera.translation();
   const Eigen::Isometry3d turned = Eigen::Translation3d(at) *
-                                   Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-at);
+                                   Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::Translation3d(-at);
   const TrackerFrame away = tracker.step({}, f.depth, f.camera, turned);
   ASSERT_TRUE(away.door);
   EXPECT_EQ(away.door->track->status, "lost");
@@ -159,12 +162,15 @@ int run(const std::string& arguments) {
   return std::system(command.c_str());
 }
 
-Eigen::Vector3d vec3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+Eigen::Vector3d vec3(const nlohmann::json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
 
 Eigen::Isometry3d pose(const nlohmann::json& j) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   const auto& q = j["quat_xyzw"];
-  T.linear() = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>())
+  T.linear() = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                                  q[2].get<double>())
                    .normalized()
                    .toRotationMatrix();
   T.translation() = vec3(j["xyz"]);
@@ -174,7 +180,7 @@ Eigen::Isometry3d pose(const nlohmann::json& j) {
 struct Final {
   int frames = 0, frames_with_target = 0, measurements = 0;
   double width_error = 1e9, height_error = 1e9, centre_error = 1e9, normal_error_deg = 1e9;
-  double horizontal_centre_error = 1e9;  // the centre without its height
+  double horizontal_centre_error = 1e9;                           // the centre without its height
   Eigen::Vector3d handle_error = Eigen::Vector3d::Constant(1e9);  // door frame: normal, lateral, up
   bool handle = false;
   double worst_centre_jump = 0;  // largest distance of the output target from the true target
@@ -191,8 +197,9 @@ Final track(const std::string& scenario, const std::string& extra = "") {
     return out;
   }
   const auto results = dir.path() / "results.jsonl";
-  if (run("run pipelines/anymal_rgbd_kalman.yaml --input " + data.string() + " --output " + results.string() +
-          " --var labels=" + (data / "labels").string() + " --quiet " + extra) != 0) {
+  if (run("run pipelines/anymal_rgbd_kalman.yaml --input " + data.string() + " --output " +
+          results.string() + " --var labels=" + (data / "labels").string() + " --quiet " + extra) !=
+      0) {
     ADD_FAILURE() << "lintel run on " << scenario << " failed";
     return out;
   }
@@ -207,7 +214,8 @@ Final track(const std::string& scenario, const std::string& extra = "") {
   const Eigen::Vector3d centre = vec3((*target)["center"]), normal = vec3((*target)["normal"]);
   const Eigen::Matrix3d D = door_rotation(normal);
   std::map<std::int64_t, Eigen::Isometry3d> poses;
-  for (const auto& f : gt["frames"]) poses[f["frame"].get<std::int64_t>()] = pose(f["T_world_base"]);
+  for (const auto& f : gt["frames"])
+    poses[f["frame"].get<std::int64_t>()] = pose(f["T_world_base"]);
   for (const std::string& line : lintel::testing::read_lines(results)) {
     if (line.empty()) continue;
     const auto j = nlohmann::json::parse(line);
@@ -227,13 +235,15 @@ Final track(const std::string& scenario, const std::string& extra = "") {
     out.measurements = door["track"]["measurements"].get<int>();
     out.handle = !door["handle"].is_null() && !(*target)["handle"].is_null();
     if (out.handle)
-      out.handle_error = D.transpose() * (T * vec3(door["handle"]["position"]) - vec3((*target)["handle"]["position"]));
+      out.handle_error = D.transpose() * (T * vec3(door["handle"]["position"]) -
+                                          vec3((*target)["handle"]["position"]));
   }
-  std::cout << scenario << " " << extra << ": frames " << out.frames << ", with target " << out.frames_with_target
-            << ", measurements " << out.measurements << ", width error " << out.width_error << ", height error "
-            << out.height_error << ", centre error " << out.centre_error << ", normal error " << out.normal_error_deg
-            << " deg, handle error (normal, lateral, up) " << out.handle_error.transpose() << ", worst distance "
-            << out.worst_centre_jump << "\n";
+  std::cout << scenario << " " << extra << ": frames " << out.frames << ", with target "
+            << out.frames_with_target << ", measurements " << out.measurements << ", width error "
+            << out.width_error << ", height error " << out.height_error << ", centre error "
+            << out.centre_error << ", normal error " << out.normal_error_deg
+            << " deg, handle error (normal, lateral, up) " << out.handle_error.transpose()
+            << ", worst distance " << out.worst_centre_jump << "\n";
   return out;
 }
 
@@ -255,15 +265,26 @@ void expect_targets(const Final& f, bool top_seen = true, double handle_toleranc
   EXPECT_LE(f.horizontal_centre_error, 0.05);
   EXPECT_LE(f.normal_error_deg, 3.0);
   ASSERT_TRUE(f.handle);
-  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(f.handle_error(i)), handle_tolerance) << "door-frame axis " << i;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LE(std::abs(f.handle_error(i)), handle_tolerance) << "door-frame axis " << i;
   EXPECT_LT(f.worst_centre_jump, top_seen ? 0.3 : 0.35);
 }
 
-TEST(DoorTrackerScenario, ApproachWithIncompleteDoor) { expect_targets(track("thesis_approach_incomplete_door")); }
-TEST(DoorTrackerScenario, PasserBy) { expect_targets(track("thesis_passer_by"), /*top_seen=*/false); }
-TEST(DoorTrackerScenario, DiagonalView) { expect_targets(track("thesis_diagonal_view"), true, 0.03); }
-TEST(DoorTrackerScenario, TurnAwayAndBack) { expect_targets(track("thesis_turn_away_and_back"), /*top_seen=*/false); }
-TEST(DoorTrackerScenario, InterferingDoorsNeverTakeOver) { expect_targets(track("thesis_interfering_doors")); }
+TEST(DoorTrackerScenario, ApproachWithIncompleteDoor) {
+  expect_targets(track("thesis_approach_incomplete_door"));
+}
+TEST(DoorTrackerScenario, PasserBy) {
+  expect_targets(track("thesis_passer_by"), /*top_seen=*/false);
+}
+TEST(DoorTrackerScenario, DiagonalView) {
+  expect_targets(track("thesis_diagonal_view"), true, 0.03);
+}
+TEST(DoorTrackerScenario, TurnAwayAndBack) {
+  expect_targets(track("thesis_turn_away_and_back"), /*top_seen=*/false);
+}
+TEST(DoorTrackerScenario, InterferingDoorsNeverTakeOver) {
+  expect_targets(track("thesis_interfering_doors"));
+}
 
 }  // namespace
 }  // namespace lintel::fusion

@@ -20,7 +20,8 @@ struct Truth {
 
 // A measurement of `truth` with Gaussian noise of standard deviation `sigma` (all components),
 // and R = sigma^2 I: the filter's noise model is exactly right.
-StateMeasurement noisy(const Truth& truth, double sigma, std::mt19937& rng, bool with_handle = true) {
+StateMeasurement noisy(const Truth& truth, double sigma, std::mt19937& rng,
+                       bool with_handle = true) {
   std::normal_distribution<double> noise(0.0, sigma);
   auto jitter = [&](Eigen::Vector3d v) {
     for (int i = 0; i < 3; ++i) v(i) += noise(rng);

@@ -66,11 +66,13 @@ TEST(Reprojection, DoorBehindTheCameraGivesNoBox) {
 TEST(Reprojection, HalfTurnAwayFromTheDoorGivesNoBox) {
   const Camera camera = test_camera();
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
-  T_world_base.linear() = Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_world_base.linear() =
+      Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T_world_base.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
   EXPECT_FALSE(reproject(door_ahead(), T_world_base * camera.T_base_camera, camera).box);
   // Turned 90 deg the door is beside the robot: outside the 65 deg field of view, no box either.
-  T_world_base.linear() = Eigen::AngleAxisd(3.14159265358979323846 / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_world_base.linear() =
+      Eigen::AngleAxisd(3.14159265358979323846 / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   EXPECT_FALSE(reproject(door_ahead(), T_world_base * camera.T_base_camera, camera).box);
 }
 
@@ -87,7 +89,8 @@ TEST(Reprojection, DoorPartlyBehindTheCameraGivesItsVisiblePart) {
   EXPECT_NEAR(r.box->x0, 319.5 + 500 * 0.6 / 2, 1e-6);
   EXPECT_DOUBLE_EQ(r.box->x1, 640.0);
   // Every clipped vertex is in front of the near plane.
-  const auto clipped = clip_near({Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 2)}, 0.05);
+  const auto clipped = clip_near(
+      {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 2)}, 0.05);
   for (const auto& p : clipped) EXPECT_GE(p.z(), 0.05 - 1e-12);
   EXPECT_EQ(clipped.size(), 4u);
 }

@@ -8,12 +8,15 @@ namespace fs = std::filesystem;
 
 Eigen::Isometry3d pose(const Eigen::Vector3d& xyz, double yaw_deg) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.linear() =
+      Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T.translation() = xyz;
   return T;
 }
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 nlohmann::json pose_json(const Eigen::Vector3d& xyz, double yaw_deg) {
   const Eigen::Quaterniond q(pose(xyz, yaw_deg).linear());
@@ -23,15 +26,22 @@ nlohmann::json pose_json(const Eigen::Vector3d& xyz, double yaw_deg) {
 void GtScene::add_door(const std::string& id, const Eigen::Vector3d& center,
                        const Eigen::Vector3d& normal, double width, double height,
                        const std::string& state, const nlohmann::json& handle_json) {
-  doors.push_back({{"id", id}, {"center", vec(center)}, {"normal", vec(normal)},
-                   {"width", width}, {"height", height}, {"state", state},
+  doors.push_back({{"id", id},
+                   {"center", vec(center)},
+                   {"normal", vec(normal)},
+                   {"width", width},
+                   {"height", height},
+                   {"state", state},
                    {"opening_angle_deg", state == "closed" ? 0.0 : (state == "ajar" ? 20.0 : 90.0)},
                    {"handle", handle_json}});
 }
 
 void GtScene::add_doorway(const std::string& id, const Eigen::Vector3d& center,
                           const Eigen::Vector3d& normal, double width, const std::string& door_id) {
-  nlohmann::json d{{"id", id}, {"center", vec(center)}, {"normal", vec(normal)}, {"width", width},
+  nlohmann::json d{{"id", id},
+                   {"center", vec(center)},
+                   {"normal", vec(normal)},
+                   {"width", width},
                    {"height", 2.0}};
   if (!door_id.empty()) d["door"] = door_id;
   doorways.push_back(d);
@@ -52,20 +62,23 @@ void GtScene::add_frame(std::int64_t frame, const Eigen::Vector3d& base_xyz, dou
 }
 
 nlohmann::json GtScene::json() const {
-  return {{"format", "lintel-groundtruth"}, {"version", 1}, {"scenario", scenario},
-          {"doors", doors}, {"doorways", doorways}, {"frames", frames}};
+  return {{"format", "lintel-groundtruth"}, {"version", 1},
+          {"scenario", scenario},           {"doors", doors},
+          {"doorways", doorways},           {"frames", frames}};
 }
 
 fs::path GtScene::write(const fs::path& folder) const {
   fs::create_directories(folder / "cloud");
-  std::ofstream(folder / "sensor.yaml") << "format: lintel-dataset\nversion: 1\nsensors:\n"
-                                           "  cloud:\n    frame: laser\n"
-                                           "    T_base_sensor: {xyz: [0, 0, 1.0], rpy_deg: [0, 0, 0]}\n";
+  std::ofstream(folder / "sensor.yaml")
+      << "format: lintel-dataset\nversion: 1\nsensors:\n"
+         "  cloud:\n    frame: laser\n"
+         "    T_base_sensor: {xyz: [0, 0, 1.0], rpy_deg: [0, 0, 0]}\n";
   std::ofstream csv(folder / "frames.csv");
   csv << "frame,t,cloud,depth,color,left,right\n";
   for (const auto& f : frames) {
     char name[32];
-    std::snprintf(name, sizeof name, "cloud/%06lld.pcd", static_cast<long long>(f["frame"].get<std::int64_t>()));
+    std::snprintf(name, sizeof name, "cloud/%06lld.pcd",
+                  static_cast<long long>(f["frame"].get<std::int64_t>()));
     std::ofstream(folder / name) << "";
     csv << f["frame"].get<std::int64_t>() << "," << f["t"].get<double>() << "," << name << ",,,,\n";
   }
@@ -74,9 +87,13 @@ fs::path GtScene::write(const fs::path& folder) const {
 }
 
 nlohmann::json result_line(std::int64_t frame, const std::string& source) {
-  return {{"frame", frame}, {"t", 0.1 * static_cast<double>(frame)}, {"source", source},
-          {"doors", nlohmann::json::array()}, {"doorways", nlohmann::json::array()},
-          {"handles", nlohmann::json::array()}, {"boxes", nlohmann::json::array()}};
+  return {{"frame", frame},
+          {"t", 0.1 * static_cast<double>(frame)},
+          {"source", source},
+          {"doors", nlohmann::json::array()},
+          {"doorways", nlohmann::json::array()},
+          {"handles", nlohmann::json::array()},
+          {"boxes", nlohmann::json::array()}};
 }
 
 nlohmann::json doorway(const Eigen::Vector3d& center, const Eigen::Vector3d& normal, double width,
@@ -86,9 +103,15 @@ nlohmann::json doorway(const Eigen::Vector3d& center, const Eigen::Vector3d& nor
 
 nlohmann::json door(const Eigen::Vector3d& center, const Eigen::Vector3d& normal, double width,
                     double height, const nlohmann::json& handle_json) {
-  return {{"center", vec(center)}, {"normal", vec(normal)}, {"width", width}, {"height", height},
-          {"corners", nlohmann::json::array()}, {"state", "closed"}, {"angle_deg", 0.0},
-          {"score", 1.0}, {"handle", handle_json}};
+  return {{"center", vec(center)},
+          {"normal", vec(normal)},
+          {"width", width},
+          {"height", height},
+          {"corners", nlohmann::json::array()},
+          {"state", "closed"},
+          {"angle_deg", 0.0},
+          {"score", 1.0},
+          {"handle", handle_json}};
 }
 
 nlohmann::json handle(const Eigen::Vector3d& position) {
@@ -104,6 +127,8 @@ fs::path write_results(const fs::path& folder, const std::vector<nlohmann::json>
   return file;
 }
 
-fs::path shared_data() { return fs::path(LINTEL_SOURCE_DIR) / ".." / "shared" / "data"; }
+fs::path shared_data() {
+  return fs::path(LINTEL_SOURCE_DIR) / ".." / "shared" / "data";
+}
 
 }  // namespace lintel::testing

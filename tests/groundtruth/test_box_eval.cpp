@@ -16,7 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 using groundtruth::evaluate;
 
-nlohmann::json box(const std::string& cls, double x0, double y0, double x1, double y1, double score = 0.9) {
+nlohmann::json box(const std::string& cls, double x0, double y0, double x1, double y1,
+                   double score = 0.9) {
   return {{"class", cls}, {"xyxy", {x0, y0, x1, y1}}, {"score", score}};
 }
 
@@ -47,7 +48,8 @@ TEST(BoxEval, IouOfExactlyOneHalfMatchesJustBelowDoesNot) {
 
   auto below = result_line(0, "a.png");
   below["boxes"].push_back(box("door", 0, 0, 100, 49.9));
-  result = evaluate(images.string(), write_results(dir.path(), {below}, "below.jsonl").string(), {});
+  result =
+      evaluate(images.string(), write_results(dir.path(), {below}, "below.jsonl").string(), {});
   EXPECT_EQ(result.json["boxes"]["all"]["true_positives"], 0);
   EXPECT_EQ(result.json["boxes"]["all"]["false_positives"], 1);
   EXPECT_EQ(result.json["boxes"]["all"]["false_negatives"], 1);
@@ -58,9 +60,9 @@ TEST(BoxEval, GreedyByScoreAndClassesKeptApart) {
   TempDir dir;
   const auto images = one_image_folder(dir.path() / "images");
   auto line = result_line(0, "a.png");
-  line["boxes"].push_back(box("door", 0, 0, 100, 60, 0.4));    // IoU 0.6, lower score: duplicate
-  line["boxes"].push_back(box("door", 0, 0, 100, 95, 0.8));    // IoU 0.95, taken first
-  line["boxes"].push_back(box("handle", 0, 0, 100, 100, 0.9)); // right place, wrong class
+  line["boxes"].push_back(box("door", 0, 0, 100, 60, 0.4));     // IoU 0.6, lower score: duplicate
+  line["boxes"].push_back(box("door", 0, 0, 100, 95, 0.8));     // IoU 0.95, taken first
+  line["boxes"].push_back(box("handle", 0, 0, 100, 100, 0.9));  // right place, wrong class
   const auto result = evaluate(images.string(), write_results(dir.path(), {line}).string(), {});
   const auto& rows = result.json["boxes"]["classes"];
   EXPECT_EQ(rows[0]["class"], "door");
@@ -111,7 +113,8 @@ class DoorDetectDev : public ::testing::Test {
       double cx = 0, cy = 0, w = 0, h = 0;
       while (labels >> cls >> cx >> cy >> w >> h) {
         const double x0 = (cx - w / 2 + shift_in_widths * w) * mat.cols, x1 = x0 + w * mat.cols;
-        line["boxes"].push_back(box(names_[cls], x0, (cy - h / 2) * mat.rows, x1, (cy + h / 2) * mat.rows));
+        line["boxes"].push_back(
+            box(names_[cls], x0, (cy - h / 2) * mat.rows, x1, (cy + h / 2) * mat.rows));
       }
       out.push_back(line);
     }
@@ -134,7 +137,8 @@ TEST_F(DoorDetectDev, LabelsAsPredictionsScoreOneShiftedByHalfABoxScoreZero) {
   ASSERT_EQ(result.warnings.size(), 1u);  // the other 115 images are not scored
   EXPECT_NE(result.warnings[0].find("115 of 120 labelled images"), std::string::npos);
 
-  result = evaluate(root_.string(), write_results(dir.path(), lines(0.5), "shifted.jsonl").string(), {});
+  result =
+      evaluate(root_.string(), write_results(dir.path(), lines(0.5), "shifted.jsonl").string(), {});
   EXPECT_EQ(result.json["boxes"]["all"]["true_positives"], 0);
   EXPECT_DOUBLE_EQ(result.json["boxes"]["all"]["precision"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(result.json["boxes"]["all"]["recall"].get<double>(), 0.0);
@@ -143,8 +147,10 @@ TEST_F(DoorDetectDev, LabelsAsPredictionsScoreOneShiftedByHalfABoxScoreZero) {
 TEST_F(DoorDetectDev, ImagesFolderAndBareFileNamesWork) {
   TempDir dir;
   auto in_lines = lines(0);
-  for (auto& line : in_lines) line["source"] = fs::path(line["source"].get<std::string>()).filename().string();
-  const auto result = evaluate((root_ / "images").string(), write_results(dir.path(), in_lines).string(), {});
+  for (auto& line : in_lines)
+    line["source"] = fs::path(line["source"].get<std::string>()).filename().string();
+  const auto result =
+      evaluate((root_ / "images").string(), write_results(dir.path(), in_lines).string(), {});
   EXPECT_DOUBLE_EQ(result.json["boxes"]["all"]["f1"].get<double>(), 1.0);
 }
 
@@ -155,7 +161,8 @@ TEST_F(DoorDetectDev, ConvertedDatasetScoresTheSame) {
   fs::create_directories(dir.path() / "in" / "labels");
   for (const auto& stem : stems_) {
     fs::copy_file(root_ / "images" / (stem + ".jpg"), images / (stem + ".jpg"));
-    fs::copy_file(root_ / "labels" / (stem + ".txt"), dir.path() / "in" / "labels" / (stem + ".txt"));
+    fs::copy_file(root_ / "labels" / (stem + ".txt"),
+                  dir.path() / "in" / "labels" / (stem + ".txt"));
   }
   fs::copy_file(root_ / "classes.txt", dir.path() / "in" / "classes.txt");
   const fs::path out = dir.path() / "dataset";

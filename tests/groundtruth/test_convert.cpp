@@ -22,7 +22,8 @@ void write_images(const fs::path& folder, int count, bool labels) {
   fs::create_directories(folder);
   for (int i = 0; i < count; ++i) {
     const std::string stem = "shot_" + std::string(1, static_cast<char>('a' + i));
-    cv::imwrite((folder / (stem + ".png")).string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(10 * i, 20, 30)));
+    cv::imwrite((folder / (stem + ".png")).string(),
+                cv::Mat(48, 64, CV_8UC3, cv::Scalar(10 * i, 20, 30)));
     if (labels && i != 1) std::ofstream(folder / (stem + ".txt")) << "0 0.5 0.5 0.25 0.5\n";
   }
   if (labels) std::ofstream(folder / "classes.txt") << "door\nhandle\n";
@@ -32,7 +33,8 @@ TEST(ConvertImages, FolderWithLabelsReadsBackAsADataset) {
   TempDir dir;
   write_images(dir.path() / "photos", 3, true);
   const fs::path out = dir.path() / "dataset";
-  ASSERT_EQ(groundtruth::convert_image_folder((dir.path() / "photos").string(), out.string(), ""), 3);
+  ASSERT_EQ(groundtruth::convert_image_folder((dir.path() / "photos").string(), out.string(), ""),
+            3);
   EXPECT_FALSE(fs::exists(dir.path() / "dataset.partial"));
   const io::Dataset dataset = io::read_dataset(out);
   ASSERT_EQ(dataset.frames.size(), 3u);
@@ -49,18 +51,23 @@ TEST(ConvertImages, FolderWithLabelsReadsBackAsADataset) {
   EXPECT_EQ(read_text(out / "labels" / "000002.txt"), "0 0.5 0.5 0.25 0.5\n");
   EXPECT_EQ(read_text(out / "labels" / "classes.txt"), "door\nhandle\n");
   // The output exists now: a second conversion refuses to overwrite it.
-  EXPECT_THROW(groundtruth::convert_image_folder((dir.path() / "photos").string(), out.string(), ""),
-               ConvertError);
+  EXPECT_THROW(
+      groundtruth::convert_image_folder((dir.path() / "photos").string(), out.string(), ""),
+      ConvertError);
 }
 
 TEST(ConvertImages, IntrinsicsFromYaml) {
   TempDir dir;
   write_images(dir.path() / "photos", 2, false);
-  const auto yaml = dir.write("cam.yaml", "intrinsics: {fx: 50, fy: 51, cx: 31.5, cy: 23.5, width: 64, height: 48}\n"
-                                          "distortion: [0.1, -0.2, 0, 0, 0.05]\n"
-                                          "T_base_sensor: {xyz: [0.1, 0, 1.2], rpy_deg: [-90, 0, -90]}\n");
+  const auto yaml =
+      dir.write("cam.yaml",
+                "intrinsics: {fx: 50, fy: 51, cx: 31.5, cy: 23.5, width: 64, height: 48}\n"
+                "distortion: [0.1, -0.2, 0, 0, 0.05]\n"
+                "T_base_sensor: {xyz: [0.1, 0, 1.2], rpy_deg: [-90, 0, -90]}\n");
   const fs::path out = dir.path() / "dataset";
-  ASSERT_EQ(groundtruth::convert_image_folder((dir.path() / "photos").string(), out.string(), yaml.string()), 2);
+  ASSERT_EQ(groundtruth::convert_image_folder((dir.path() / "photos").string(), out.string(),
+                                              yaml.string()),
+            2);
   const io::Dataset dataset = io::read_dataset(out);
   const io::SensorInfo* color = dataset.find_sensor("color");
   EXPECT_DOUBLE_EQ(color->intrinsics->fy, 51);
@@ -70,10 +77,12 @@ TEST(ConvertImages, IntrinsicsFromYaml) {
 
   const auto bad = dir.write("bad.yaml", "fx: 50\nfy: 50\ncx: 1\ncy: 1\nfocal: 3\n");
   try {
-    groundtruth::convert_image_folder((dir.path() / "photos").string(), (dir.path() / "d2").string(), bad.string());
+    groundtruth::convert_image_folder((dir.path() / "photos").string(),
+                                      (dir.path() / "d2").string(), bad.string());
     FAIL() << "expected ConvertError";
   } catch (const ConvertError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:5: unknown key 'focal'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:5: unknown key 'focal'"), std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(fs::exists(dir.path() / "d2.partial"));
 }
@@ -89,7 +98,8 @@ TEST(ConvertDepth, PngDepthAndPosesReadBackWithRebasedOdometry) {
   // T_world_camera: optical frame looking along world x (R = base-from-optical), at x = 5 + i.
   std::string poses = "frame,t,x,y,z,qx,qy,qz,qw\n";
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX())).toRotationMatrix();
+                             Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
   const Eigen::Quaterniond q(R);
   for (int i = 0; i < 3; ++i)
     poses += std::to_string(10 + i) + "," + std::to_string(0.5 * i) + "," + std::to_string(5 + i) +
@@ -163,10 +173,12 @@ TEST(ConvertDepth, BadPosesAreNamedWithTheirLine) {
     return std::string("(no error)");
   };
   EXPECT_NE(message("frame,x,y\n").find("poses.csv:1: header must be"), std::string::npos);
-  EXPECT_NE(message("frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,0,2\n").find("poses.csv:3: quaternion"),
+  EXPECT_NE(message("frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,0,2\n")
+                .find("poses.csv:3: quaternion"),
             std::string::npos);
-  EXPECT_NE(message("frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n").find("1.png: frame 1 has no row"),
-            std::string::npos);
+  EXPECT_NE(
+      message("frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n").find("1.png: frame 1 has no row"),
+      std::string::npos);
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
   EXPECT_FALSE(fs::exists(dir.path() / "out.partial"));
 }

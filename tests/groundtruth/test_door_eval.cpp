@@ -18,8 +18,9 @@ const Vector3d kDoor(3, 0, 1), kFacing(-1, 0, 0), kHandle(3, 0.35, 1.0);
 GtScene door_scene(int frames, double visible = 0.9) {
   GtScene scene;
   scene.scenario = "laser_closed";
-  scene.add_door("door0", kDoor, kFacing, 0.9, 2.0, "closed",
-                 {{"position", vec(kHandle)}, {"axis", {0, 1, 0}}, {"type", "lever"}, {"side", "pull"}});
+  scene.add_door(
+      "door0", kDoor, kFacing, 0.9, 2.0, "closed",
+      {{"position", vec(kHandle)}, {"axis", {0, 1, 0}}, {"type", "lever"}, {"side", "pull"}});
   for (int f = 0; f < frames; ++f) scene.add_frame(f, Vector3d::Zero(), 0, {{"door0", visible}});
   return scene;
 }
@@ -55,8 +56,9 @@ TEST(DoorEval, HandleWithinCagingToleranceVerticalThreeLateralThreeAndAHalfCm) {
   EXPECT_NEAR(obs[2]["handle_depth_m"].get<double>(), 0.01, 1e-9);
   EXPECT_FALSE(obs[3]["handle_within_tolerance"].get<bool>());
   EXPECT_TRUE(obs[4]["handle_within_tolerance"].get<bool>());
-  EXPECT_NE(result.markdown.find("| laser_closed | closed | 5 | 5 | 100.0 | 5 | 5 | 100.0 | 3 | 60.0 |"),
-            std::string::npos)
+  EXPECT_NE(
+      result.markdown.find("| laser_closed | closed | 5 | 5 | 100.0 | 5 | 5 | 100.0 | 3 | 60.0 |"),
+      std::string::npos)
       << result.markdown;
 }
 
@@ -73,7 +75,8 @@ TEST(DoorEval, WellHitHandleColumnsCountOnlyScansWithEnoughReturns) {
     auto line = result_line(f);
     // Frame 0 (3 returns) misses; frame 3 is 5 cm off laterally.
     const Vector3d error = f == 3 ? Vector3d(0, 0.05, 0) : Vector3d::Zero();
-    line["doors"].push_back(door(kDoor, kFacing, 0.9, 2.0, f == 0 ? nullptr : handle(kHandle + error)));
+    line["doors"].push_back(
+        door(kDoor, kFacing, 0.9, 2.0, f == 0 ? nullptr : handle(kHandle + error)));
     lines.push_back(line);
   }
   const auto result = evaluate(gt.string(), write_results(dir.path(), lines).string(), {});
@@ -96,7 +99,8 @@ TEST(DoorEval, BaseFramePredictionsAreMovedByTheTrueBasePose) {
   scene.add_frame(1, Vector3d(1, 2, 0), 90, {{"door0", 1.0}});
   const auto gt = scene.write(dir.path() / "gt");
   auto base = result_line(0, "cloud/000000.pcd");  // frame_id absent = base
-  base["doors"].push_back(door(Vector3d(3, 0, 1), Vector3d(-1, 0, 0), 0.9, 2.0, handle(Vector3d(3, 0.35, 1))));
+  base["doors"].push_back(
+      door(Vector3d(3, 0, 1), Vector3d(-1, 0, 0), 0.9, 2.0, handle(Vector3d(3, 0.35, 1))));
   auto world = result_line(1, "cloud/000001.pcd");
   world["frame_id"] = "world";  // same numbers, claimed to be world: wrong place
   world["doors"] = base["doors"];

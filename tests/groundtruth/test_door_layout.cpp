@@ -44,25 +44,42 @@ TEST(DoorLayout, PlacesTagsFromTheNamedCorner) {
 }
 
 TEST(DoorLayout, BadInputsAreErrorsWithFileAndLine) {
-  std::string e = error_of("door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: [0.1, 0.1], colour: red}\n");
+  std::string e = error_of(
+      "door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: "
+      "[0.1, 0.1], colour: red}\n");
   EXPECT_NE(e.find("layout.yaml:3: unknown key 'colour'"), std::string::npos) << e;
-  e = error_of("door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: [0.1, 0.1]}\n"
-               "  - {id: 0, size: 0.1, from: top_left, offset: [0.1, 0.1]}\n");
-  EXPECT_NE(e.find("layout.yaml:4: tag id 0 is used twice (first on line 3)"), std::string::npos) << e;
-  e = error_of("door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 120, from: bottom_left, offset: [0.1, 0.1]}\n");
+  e = error_of(
+      "door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: "
+      "[0.1, 0.1]}\n"
+      "  - {id: 0, size: 0.1, from: top_left, offset: [0.1, 0.1]}\n");
+  EXPECT_NE(e.find("layout.yaml:4: tag id 0 is used twice (first on line 3)"), std::string::npos)
+      << e;
+  e = error_of(
+      "door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 120, from: bottom_left, offset: "
+      "[0.1, 0.1]}\n");
   EXPECT_NE(e.find("layout.yaml:3: tag size is 120"), std::string::npos) << e;
   EXPECT_NE(e.find("millimetres"), std::string::npos) << e;
-  e = error_of("door: {width: 900, height: 2000}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: [0.1, 0.1]}\n");
+  e = error_of(
+      "door: {width: 900, height: 2000}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: "
+      "[0.1, 0.1]}\n");
   EXPECT_NE(e.find("layout.yaml:1: door width is 900"), std::string::npos) << e;
-  e = error_of("door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: middle, offset: [0.1, 0.1]}\n");
+  e = error_of(
+      "door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: middle, offset: [0.1, "
+      "0.1]}\n");
   EXPECT_NE(e.find("layout.yaml:3: tag from must be"), std::string::npos) << e;
-  e = error_of("door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.2, from: bottom_left, offset: [0.05, 0.1]}\n");
+  e = error_of(
+      "door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.2, from: bottom_left, offset: "
+      "[0.05, 0.1]}\n");
   EXPECT_NE(e.find("does not fit on the"), std::string::npos) << e;
-  e = error_of("door: {width: 0.9, height: 2.0}\nfamily: tag99\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: [0.1, 0.1]}\n");
+  e = error_of(
+      "door: {width: 0.9, height: 2.0}\nfamily: tag99\ntags:\n  - {id: 0, size: 0.1, from: "
+      "bottom_left, offset: [0.1, 0.1]}\n");
   EXPECT_NE(e.find("layout.yaml:2: unknown AprilTag family 'tag99'"), std::string::npos) << e;
   e = error_of("door: {width: 0.9, height: 2.0}\ntags: []\n");
   EXPECT_NE(e.find("non-empty 'tags'"), std::string::npos) << e;
-  e = error_of("door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: [0.1, 0.1]}\nsmoothing: 3\n");
+  e = error_of(
+      "door: {width: 0.9, height: 2.0}\ntags:\n  - {id: 0, size: 0.1, from: bottom_left, offset: "
+      "[0.1, 0.1]}\nsmoothing: 3\n");
   EXPECT_NE(e.find("layout.yaml:4: unknown key 'smoothing'"), std::string::npos) << e;
 }
 

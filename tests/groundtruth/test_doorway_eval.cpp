@@ -11,8 +11,8 @@ namespace lintel::testing {
 namespace {
 
 using Eigen::Vector3d;
-using groundtruth::evaluate;
 using groundtruth::EvalOptions;
+using groundtruth::evaluate;
 
 const Vector3d kCentre(3, 0, 0), kNormal(1, 0, 0);
 
@@ -29,7 +29,8 @@ TEST(DoorwayEval, EightOfTenFoundOneFalsePositive) {
   const auto gt = single_doorway(10).write(dir.path() / "gt");
   std::vector<nlohmann::json> lines;
   for (int f = 0; f < 10; ++f) {
-    auto line = result_line(f, "cloud/" + std::string(f < 10 ? "00000" : "0000") + std::to_string(f) + ".pcd");
+    auto line = result_line(
+        f, "cloud/" + std::string(f < 10 ? "00000" : "0000") + std::to_string(f) + ".pcd");
     // Base frame = world here (robot at the origin); a small, tolerated error.
     if (f < 8) line["doorways"].push_back(doorway(kCentre + Vector3d(0.1, 0.05, 0), kNormal));
     if (f == 2) line["doorways"].push_back(doorway(Vector3d(0, 3, 0), Vector3d(0, 1, 0)));
@@ -62,7 +63,8 @@ TEST(DoorwayEval, ClosedDoorIsNotAnObservationAndFindingItIsAFalsePositive) {
   scene.add_doorway("dw_open", Vector3d(3, 0, 0), kNormal, 0.9, "open");
   scene.add_doorway("dw_shut", Vector3d(3, -2, 0), kNormal, 0.9, "shut");
   for (int f = 0; f < 5; ++f)
-    scene.add_frame(f, Vector3d::Zero(), 0, {{"dw_open", 1.0}, {"dw_shut", 1.0}, {"open", 0.8}, {"shut", 1.0}});
+    scene.add_frame(f, Vector3d::Zero(), 0,
+                    {{"dw_open", 1.0}, {"dw_shut", 1.0}, {"open", 0.8}, {"shut", 1.0}});
   const auto gt = scene.write(dir.path() / "gt");
   std::vector<nlohmann::json> lines;
   for (int f = 0; f < 5; ++f) {
@@ -101,10 +103,10 @@ TEST(DoorwayEval, CentreAndNormalTolerances) {
   std::vector<nlohmann::json> lines;
   const double a = 40 * M_PI / 180;
   const std::vector<nlohmann::json> predictions = {
-      doorway(kCentre + Vector3d(0, 0.29, 0), kNormal),                    // found
-      doorway(kCentre + Vector3d(0, 0.31, 0), kNormal),                    // too far: FP
-      doorway(kCentre, Vector3d(std::cos(a), std::sin(a), 0)),             // normal 40 deg: FP
-      doorway(kCentre + Vector3d(0, 0, 0.5), -kNormal)};                   // flipped normal, height ignored: found
+      doorway(kCentre + Vector3d(0, 0.29, 0), kNormal),         // found
+      doorway(kCentre + Vector3d(0, 0.31, 0), kNormal),         // too far: FP
+      doorway(kCentre, Vector3d(std::cos(a), std::sin(a), 0)),  // normal 40 deg: FP
+      doorway(kCentre + Vector3d(0, 0, 0.5), -kNormal)};  // flipped normal, height ignored: found
   for (int f = 0; f < 4; ++f) {
     auto line = result_line(f);
     line["doorways"].push_back(predictions[f]);
@@ -162,16 +164,20 @@ TEST(DoorwayEval, FailedFramesCountAsMissesAndMissingFramesAreWarned) {
   const auto gt = single_doorway(4).write(dir.path() / "gt");
   auto found = result_line(0);
   found["doorways"].push_back(doorway(kCentre, kNormal));
-  const nlohmann::json failed = {{"frame", 1}, {"t", 0.1}, {"source", "cloud/000001.pcd"},
+  const nlohmann::json failed = {{"frame", 1},
+                                 {"t", 0.1},
+                                 {"source", "cloud/000001.pcd"},
                                  {"error", "node 'walls' frame 1: RANSAC found no plane"}};
   auto empty = result_line(2);
-  const auto result = evaluate(gt.string(), write_results(dir.path(), {found, failed, empty}).string(), {});
+  const auto result =
+      evaluate(gt.string(), write_results(dir.path(), {found, failed, empty}).string(), {});
   EXPECT_EQ(result.json["doorways"]["total"]["observations"], 3);
   EXPECT_EQ(result.json["doorways"]["total"]["true_positives"], 1);
   ASSERT_EQ(result.warnings.size(), 2u);
   EXPECT_NE(result.warnings[0].find("results.jsonl:2: frame 1 failed"), std::string::npos);
   EXPECT_NE(result.warnings[0].find("RANSAC found no plane"), std::string::npos);
-  EXPECT_NE(result.warnings[1].find("1 of 4 ground-truth frames have no results line"), std::string::npos);
+  EXPECT_NE(result.warnings[1].find("1 of 4 ground-truth frames have no results line"),
+            std::string::npos);
   EXPECT_NE(result.markdown.find("## Warnings"), std::string::npos);
 }
 

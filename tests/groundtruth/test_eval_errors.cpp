@@ -69,14 +69,16 @@ TEST(EvalErrors, WrongGroundTruthVersionOrFormatIsRejected) {
   json["format"] = "lintel-dataset";
   std::ofstream(gt / "groundtruth.json") << json.dump();
   message = error_of(gt, pred);
-  EXPECT_NE(message.find("format: is 'lintel-dataset', expected 'lintel-groundtruth'"), std::string::npos)
+  EXPECT_NE(message.find("format: is 'lintel-dataset', expected 'lintel-groundtruth'"),
+            std::string::npos)
       << message;
 }
 
 TEST(EvalErrors, GroundTruthSyntaxErrorNamesLineAndColumn) {
   TempDir dir;
   const auto gt = small_gt(dir);
-  std::ofstream(gt / "groundtruth.json") << "{\n  \"format\": \"lintel-groundtruth\",\n  \"version\": 1,,\n}";
+  std::ofstream(gt / "groundtruth.json")
+      << "{\n  \"format\": \"lintel-groundtruth\",\n  \"version\": 1,,\n}";
   const std::string message = error_of(gt, write_results(dir.path(), {result_line(0)}));
   EXPECT_NE(message.find("groundtruth.json:3:"), std::string::npos) << message;
 }
@@ -94,7 +96,8 @@ TEST(EvalErrors, FramesAndSourcesNotInTheGroundTruth) {
   TempDir dir;
   const auto gt = small_gt(dir);
   std::string message = error_of(gt, write_results(dir.path(), {result_line(0), result_line(7)}));
-  EXPECT_NE(message.find("results.jsonl:2: frame 7 is not in the ground truth"), std::string::npos) << message;
+  EXPECT_NE(message.find("results.jsonl:2: frame 7 is not in the ground truth"), std::string::npos)
+      << message;
   EXPECT_NE(message.find("frames 0 to 2"), std::string::npos) << message;
 
   message = error_of(gt, write_results(dir.path(), {result_line(0, "cloud/000001.pcd")}));
@@ -105,7 +108,8 @@ TEST(EvalErrors, FramesAndSourcesNotInTheGroundTruth) {
   EXPECT_EQ(error_of(gt, write_results(dir.path(), {result_line(0, "000000.pcd")})), "(no error)");
 
   message = error_of(gt, write_results(dir.path(), {result_line(1), result_line(1)}));
-  EXPECT_NE(message.find("results.jsonl:2: frame 1 was already given on line 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("results.jsonl:2: frame 1 was already given on line 1"), std::string::npos)
+      << message;
 }
 
 TEST(EvalErrors, MissingFilesAreNamed) {
@@ -117,7 +121,8 @@ TEST(EvalErrors, MissingFilesAreNamed) {
   message = error_of(gt, dir.path() / "run.jsonl");
   EXPECT_NE(message.find("a .partial file exists"), std::string::npos) << message;
   message = error_of(dir.path() / "no-gt", write_results(dir.path(), {result_line(0)}));
-  EXPECT_NE(message.find("no-gt: no such ground-truth file or folder"), std::string::npos) << message;
+  EXPECT_NE(message.find("no-gt: no such ground-truth file or folder"), std::string::npos)
+      << message;
   fs::create_directories(dir.path() / "empty");
   message = error_of(dir.path() / "empty", write_results(dir.path(), {result_line(0)}));
   EXPECT_NE(message.find("holds no image files"), std::string::npos) << message;
@@ -128,7 +133,8 @@ TEST(EvalErrors, BadYoloLabelNamesFileAndLine) {
   dir.write("imgs/classes.txt", "door\n");
   dir.write("imgs/a.txt", "0 0.5 0.5 0.2 0.2\n0 0.5 1.7 0.2 0.2\n");
   dir.write("imgs/a.png", "not really a png");
-  const std::string message = error_of(dir.path() / "imgs", write_results(dir.path(), {result_line(0, "a.png")}));
+  const std::string message =
+      error_of(dir.path() / "imgs", write_results(dir.path(), {result_line(0, "a.png")}));
   EXPECT_NE(message.find("a.txt:2: '1.7' is not a number in 0..1"), std::string::npos) << message;
 }
 
@@ -137,7 +143,8 @@ TEST(EvalErrors, BadOptionsAreRejected) {
   const auto gt = small_gt(dir);
   groundtruth::EvalOptions options;
   options.iou_threshold = 0;
-  EXPECT_THROW(groundtruth::evaluate(gt.string(), write_results(dir.path(), {result_line(0)}).string(), options),
+  EXPECT_THROW(groundtruth::evaluate(gt.string(),
+                                     write_results(dir.path(), {result_line(0)}).string(), options),
                groundtruth::EvalError);
 }
 

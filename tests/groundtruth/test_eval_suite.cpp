@@ -14,7 +14,9 @@ using groundtruth::EvalRun;
 
 const Vector3d kCentre(3, 0, 0), kNormal(1, 0, 0);
 
-std::string cloud_file(int frame) { return "cloud/00000" + std::to_string(frame) + ".pcd"; }
+std::string cloud_file(int frame) {
+  return "cloud/00000" + std::to_string(frame) + ".pcd";
+}
 
 // A scene with one open doorway in view for `frames` frames, found in the first `found`.
 EvalRun doorway_run(const std::filesystem::path& dir, const std::string& scenario, int frames,

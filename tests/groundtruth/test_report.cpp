@@ -32,15 +32,17 @@ TEST(Report, WritesMarkdownJsonAndPlots) {
   }
   groundtruth::EvalOptions options;
   options.report_dir = (dir.path() / "report").string();
-  const auto result = groundtruth::evaluate(gt.string(), write_results(dir.path(), lines).string(), options);
-  for (const char* name : {"report.md", "report.json", "doorway_rates_vs_offset.svg",
-                           "doorway_rates_vs_distance.svg", "door_errors_vs_frame.svg",
-                           "door_errors_vs_distance.svg"})
+  const auto result =
+      groundtruth::evaluate(gt.string(), write_results(dir.path(), lines).string(), options);
+  for (const char* name :
+       {"report.md", "report.json", "doorway_rates_vs_offset.svg", "doorway_rates_vs_distance.svg",
+        "door_errors_vs_frame.svg", "door_errors_vs_distance.svg"})
     EXPECT_TRUE(fs::is_regular_file(dir.path() / "report" / name)) << name;
   EXPECT_EQ(nlohmann::json::parse(read_text(dir.path() / "report" / "report.json")), result.json);
   const std::string md = read_text(dir.path() / "report" / "report.md");
   EXPECT_EQ(md.rfind(result.markdown, 0), 0u);  // printed tables, then the plots
-  EXPECT_NE(md.find("![Door and handle errors per frame](door_errors_vs_frame.svg)"), std::string::npos);
+  EXPECT_NE(md.find("![Door and handle errors per frame](door_errors_vs_frame.svg)"),
+            std::string::npos);
   const std::string svg = read_text(dir.path() / "report" / "door_errors_vs_frame.svg");
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
@@ -58,7 +60,8 @@ TEST(Report, NiceTicks) {
   const auto ticks = groundtruth::nice_ticks(0, 73, 8);
   EXPECT_DOUBLE_EQ(ticks.front(), 0);
   EXPECT_DOUBLE_EQ(ticks[1], 10);
-  const std::string svg = groundtruth::render_svg({"t <&>", "x", "y", {{"s", {0, 1}, {1, 2}, false}}});
+  const std::string svg =
+      groundtruth::render_svg({"t <&>", "x", "y", {{"s", {0, 1}, {1, 2}, false}}});
   EXPECT_NE(svg.find("t &lt;&amp;&gt;"), std::string::npos);
   EXPECT_EQ(svg.find("<polyline"), std::string::npos);
 }

@@ -25,7 +25,9 @@ using Eigen::Vector3d;
 const fs::path kPhotos = fs::path(LINTEL_SOURCE_DIR) / "../shared/data/apriltag-photos";
 const fs::path kVisp = "/usr/share/visp-images-data/ViSP-images/AprilTag";
 
-GrayView view(const cv::Mat& gray) { return {gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)}; }
+GrayView view(const cv::Mat& gray) {
+  return {gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
+}
 
 struct RefTag {
   int id = 0;
@@ -40,7 +42,8 @@ std::vector<RefTag> read_photo_corners(const fs::path& file) {
   const std::regex number(R"([-+]?[0-9]*\.?[0-9]+)");
   while (std::getline(in, line)) {
     std::vector<double> v;
-    for (auto it = std::sregex_iterator(line.begin(), line.end(), number); it != std::sregex_iterator(); ++it)
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), number);
+         it != std::sregex_iterator(); ++it)
       v.push_back(std::stod(it->str()));
     if (v.size() != 9) continue;
     RefTag t;
@@ -61,7 +64,8 @@ double max_corner_error(const std::array<Vector2d, 4>& a, const std::array<Vecto
 double best_match(const std::vector<TagDetection>& found, const RefTag& ref, bool raw) {
   double best = 1e9;
   for (const auto& d : found)
-    if (d.id == ref.id) best = std::min(best, max_corner_error(raw ? d.raw_corners() : d.corners, ref.corners));
+    if (d.id == ref.id)
+      best = std::min(best, max_corner_error(raw ? d.raw_corners() : d.corners, ref.corners));
   return best;
 }
 
@@ -84,8 +88,8 @@ TEST(TagDetector, RealPhotosMatchTheAprilTagTestSuiteCornersWithin1Px) {
     double worst = 0;
     for (const auto& ref : refs) worst = std::max(worst, best_match(found, ref, true));
     EXPECT_LT(worst, 1.0) << "worst corner error " << worst << " px";
-    std::cout << "[ photo ] " << entry.path().filename().string() << ": " << refs.size() << " tags, worst corner "
-              << worst << " px\n";
+    std::cout << "[ photo ] " << entry.path().filename().string() << ": " << refs.size()
+              << " tags, worst corner " << worst << " px\n";
     ++images;
   }
   EXPECT_EQ(images, 3);
@@ -100,11 +104,14 @@ TEST(TagDetector, RejectsUnknownFamilyAndBadParams) {
   EXPECT_THROW(TagDetector{p}, TagError);
 }
 
-bool visp_present() { return fs::exists(kVisp / "AprilTag.pgm"); }
-#define REQUIRE_VISP()                                                                              \
-  if (!visp_present())                                                                              \
-  GTEST_SKIP() << "Debian package visp-images-data is not installed (scripts/test.sh installs it: " \
-                  "apt-get install visp-images-data)"
+bool visp_present() {
+  return fs::exists(kVisp / "AprilTag.pgm");
+}
+#define REQUIRE_VISP()                                                                     \
+  if (!visp_present())                                                                     \
+  GTEST_SKIP()                                                                             \
+      << "Debian package visp-images-data is not installed (scripts/test.sh installs it: " \
+         "apt-get install visp-images-data)"
 
 // "36h11_id:_8" headers followed by lines of numbers.
 std::map<int, std::vector<double>> read_visp_blocks(const fs::path& file) {
@@ -138,7 +145,8 @@ TEST(TagDetector, ViSPRealPhotoCornersAndPoses) {
     ASSERT_EQ(values.size(), 8u);
     RefTag ref;
     ref.id = id;
-    for (std::size_t k = 0; k < 4; ++k) ref.corners[k] = Vector2d(values[2 * k + 1], values[2 * k]);  // (v, u)
+    for (std::size_t k = 0; k < 4; ++k)
+      ref.corners[k] = Vector2d(values[2 * k + 1], values[2 * k]);  // (v, u)
     const double error = best_match(found, ref, true);
     EXPECT_LT(error, 1.0);
     worst_corner = std::max(worst_corner, error);
@@ -149,12 +157,15 @@ TEST(TagDetector, ViSPRealPhotoCornersAndPoses) {
       const auto pose = estimate_pose(d, 0.053, camera);
       ASSERT_TRUE(pose.has_value());
       const Vector3d t_ref(p[0], p[1], p[2]);
-      EXPECT_LT((pose->T_camera_tag.translation() - t_ref).norm(), 0.005) << pose->T_camera_tag.translation().transpose();
+      EXPECT_LT((pose->T_camera_tag.translation() - t_ref).norm(), 0.005)
+          << pose->T_camera_tag.translation().transpose();
       const Vector3d axis(p[3], p[4], p[5]);
-      const Eigen::Matrix3d R_ref = Eigen::AngleAxisd(axis.norm(), axis.normalized()).toRotationMatrix();
+      const Eigen::Matrix3d R_ref =
+          Eigen::AngleAxisd(axis.norm(), axis.normalized()).toRotationMatrix();
       // The tag's normal (z) is what a door plane uses; compare it frame-convention-free.
       const double normal_deg =
-          std::acos(std::min(1.0, std::abs(R_ref.col(2).dot(pose->T_camera_tag.linear().col(2))))) * 180 / M_PI;
+          std::acos(std::min(1.0, std::abs(R_ref.col(2).dot(pose->T_camera_tag.linear().col(2))))) *
+          180 / M_PI;
       EXPECT_LT(normal_deg, 3.0);
       worst_t = std::max(worst_t, (pose->T_camera_tag.translation() - t_ref).norm());
       worst_normal = std::max(worst_normal, normal_deg);
@@ -188,8 +199,9 @@ Eigen::Isometry3d read_cmo(const fs::path& file) {
 TEST(TagDetector, ViSPRenderedBenchmarkPerFamily) {
   REQUIRE_VISP();
   const std::vector<std::pair<std::string, std::string>> families = {
-      {"tag36_11", "tag36h11"},     {"tag41_12", "tagStandard41h12"}, {"tag25_09", "tag25h9"},
-      {"tag16_05", "tag16h5"},      {"tag21_07", "tagCircle21h7"},    {"tag52_13", "tagStandard52h13"},
+      {"tag36_11", "tag36h11"},       {"tag41_12", "tagStandard41h12"},
+      {"tag25_09", "tag25h9"},        {"tag16_05", "tag16h5"},
+      {"tag21_07", "tagCircle21h7"},  {"tag52_13", "tagStandard52h13"},
       {"tag49_12", "tagCircle49h12"}, {"tag48_12", "tagCustom48h12"}};
   const TagCamera camera{700, 700, 320, 240, {}};
   for (const std::string size_dir : {"640x480", "1920x1080"}) {
@@ -221,7 +233,8 @@ TEST(TagDetector, ViSPRenderedBenchmarkPerFamily) {
           const auto pose = estimate_pose(d, 1.0, camera);
           ASSERT_TRUE(pose.has_value());
           scales.push_back(cMo.translation().norm() / pose->T_camera_tag.translation().norm());
-          const double cos_normal = std::abs(cMo.linear().col(2).dot(pose->T_camera_tag.linear().col(2)));
+          const double cos_normal =
+              std::abs(cMo.linear().col(2).dot(pose->T_camera_tag.linear().col(2)));
           EXPECT_LT(std::acos(std::min(1.0, cos_normal)) * 180 / M_PI, 1.5) << "tag " << ref.id;
           const Vector3d direction = pose->T_camera_tag.translation().normalized();
           EXPECT_LT((direction - cMo.translation().normalized()).norm(), 0.005) << "tag " << ref.id;
@@ -231,7 +244,8 @@ TEST(TagDetector, ViSPRenderedBenchmarkPerFamily) {
       // Two sizes are rendered (ids 0-2 twice the size of ids 3-4); single-tag depth at these
       // distances agrees within 2%.
       for (std::size_t i = 0; i < scales.size(); ++i)
-        EXPECT_NEAR(scales[i] / scales.front(), i < 3 ? 1.0 : 0.5, i < 3 ? 0.02 : 0.01) << "tag " << i;
+        EXPECT_NEAR(scales[i] / scales.front(), i < 3 ? 1.0 : 0.5, i < 3 ? 0.02 : 0.01)
+            << "tag " << i;
       std::cout << "[ visp ] " << family << " 640x480: worst corner " << worst_corner << " px\n";
     }
   }

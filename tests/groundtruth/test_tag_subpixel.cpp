@@ -18,28 +18,33 @@ struct DrawnSquare {
   GrayView view() const { return {pixels.data(), width, height, width}; }
 };
 
-DrawnSquare drawn_square(double side, double angle_deg, Eigen::Vector2d centre, double dark, double light) {
+DrawnSquare drawn_square(double side, double angle_deg, Eigen::Vector2d centre, double dark,
+                         double light) {
   DrawnSquare s;
   const double a = angle_deg * M_PI / 180.0;
   const Eigen::Vector2d u(std::cos(a), std::sin(a)), v(-std::sin(a), std::cos(a));
   const double h = side / 2;
   // Bottom-left, bottom-right, top-right, top-left of the upright tag (image y down).
-  s.corners = {centre - h * u + h * v, centre + h * u + h * v, centre + h * u - h * v, centre - h * u - h * v};
+  s.corners = {centre - h * u + h * v, centre + h * u + h * v, centre + h * u - h * v,
+               centre - h * u - h * v};
   s.pixels.resize(static_cast<std::size_t>(s.width * s.height));
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
       // 32 x 32 samples in pixels an edge may cross (coverage to 1/64 px), one sample elsewhere.
       const Eigen::Vector2d q0 = Eigen::Vector2d(x, y) - centre;
-      const bool near_edge = std::abs(std::abs(q0.dot(u)) - h) < 1.0 || std::abs(std::abs(q0.dot(v)) - h) < 1.0;
+      const bool near_edge =
+          std::abs(std::abs(q0.dot(u)) - h) < 1.0 || std::abs(std::abs(q0.dot(v)) - h) < 1.0;
       const int n = near_edge ? 32 : 1;
       int inside = 0;
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-          const Eigen::Vector2d q = Eigen::Vector2d(x - 0.5 + (i + 0.5) / n, y - 0.5 + (j + 0.5) / n) - centre;
+          const Eigen::Vector2d q =
+              Eigen::Vector2d(x - 0.5 + (i + 0.5) / n, y - 0.5 + (j + 0.5) / n) - centre;
           inside += std::abs(q.dot(u)) <= h && std::abs(q.dot(v)) <= h;
         }
       const double linear = light + (dark - light) * inside / static_cast<double>(n * n);
-      const double encoded = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
+      const double encoded =
+          linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
       s.pixels[static_cast<std::size_t>(y * s.width + x)] =
           static_cast<std::uint8_t>(std::lround(std::clamp(encoded, 0.0, 1.0) * 255));
     }
@@ -57,7 +62,8 @@ TEST(TagSubpixel, RefinedCornersOfADrawnBorderWithinFiveHundredthsOfAPixel) {
     corners[3] += Eigen::Vector2d(-0.1, -0.3);
     ASSERT_TRUE(refine_tag_corners(square.view(), corners, 8)) << angle;
     for (std::size_t k = 0; k < 4; ++k)
-      EXPECT_LT((corners[k] - square.corners[k]).norm(), 0.05) << "angle " << angle << " corner " << k;
+      EXPECT_LT((corners[k] - square.corners[k]).norm(), 0.05)
+          << "angle " << angle << " corner " << k;
   }
 }
 

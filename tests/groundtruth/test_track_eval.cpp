@@ -4,8 +4,8 @@
 // strategies comparison of labelled runs, and the CLI path.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <sys/wait.h>
+#include <cstdlib>
 
 #include "groundtruth/eval.hpp"
 #include "tests/groundtruth/gt_test_support.hpp"
@@ -38,8 +38,12 @@ GtScene two_door_scene(int frames) {
 }
 
 nlohmann::json track(const std::string& status, const nlohmann::json& iou, int measurements) {
-  return {{"status", status}, {"iou", iou}, {"measurements", measurements},
-          {"strategy", "conservative"}, {"hinge", "left"}, {"complete", true},
+  return {{"status", status},
+          {"iou", iou},
+          {"measurements", measurements},
+          {"strategy", "conservative"},
+          {"hinge", "left"},
+          {"complete", true},
           {"updated_blocks", {"door", "handle"}}};
 }
 
@@ -51,7 +55,9 @@ nlohmann::json tracked_line(int frame, const nlohmann::json& door_json) {
   return line;
 }
 
-double num(const nlohmann::json& j) { return j.get<double>(); }
+double num(const nlohmann::json& j) {
+  return j.get<double>();
+}
 
 TEST(TrackEval, OffsetAlongTheNormalShowsOnTheNormalAxisOnly) {
   TempDir dir;
@@ -62,8 +68,9 @@ TEST(TrackEval, OffsetAlongTheNormalShowsOnTheNormalAxisOnly) {
   std::vector<nlohmann::json> lines = {tracked_line(0, nullptr)};
   for (int f = 1; f < 4; ++f) {
     auto d = door(kDoor + offset, kFacing, 0.92, 1.99, handle(kHandle + offset));
-    d["track"] = track(f == 1 ? "init" : (f == 2 ? "predicted" : "updated"),
-                       f == 2 ? nlohmann::json(nullptr) : nlohmann::json(0.5 + 0.1 * f), f == 1 ? 1 : 2);
+    d["track"] =
+        track(f == 1 ? "init" : (f == 2 ? "predicted" : "updated"),
+              f == 2 ? nlohmann::json(nullptr) : nlohmann::json(0.5 + 0.1 * f), f == 1 ? 1 : 2);
     lines.push_back(tracked_line(f, d));
   }
   EvalOptions options;
@@ -95,8 +102,9 @@ TEST(TrackEval, OffsetAlongTheNormalShowsOnTheNormalAxisOnly) {
   EXPECT_NE(result.markdown.find("Target `door0`: nearest ground-truth door"), std::string::npos)
       << result.markdown;
   // Width 2 cm within the 5 cm target; the handle's 3 cm along the normal misses 2 cm.
-  EXPECT_NE(result.markdown.find("| width (m) | 3 | 0.020 | 0.020 | 0.020 | 0.020 | ≤ 0.05 | yes |"),
-            std::string::npos)
+  EXPECT_NE(
+      result.markdown.find("| width (m) | 3 | 0.020 | 0.020 | 0.020 | 0.020 | ≤ 0.05 | yes |"),
+      std::string::npos)
       << result.markdown;
   EXPECT_NE(result.markdown.find("| normal | 0.030 | 0.030 | ≤ 0.02 | **no** | **no** |"),
             std::string::npos)
@@ -127,7 +135,8 @@ TEST(TrackEval, HandleLateralAndVerticalInTheDoorFrameAndTheMeanOverTheLastFrame
   // Without the `track` extension (any door detector) the metric works and says so.
   EXPECT_EQ(t["frames_with_track"], 0);
   bool warned = false;
-  for (const auto& w : result.warnings) warned |= w.find("no `track` extension") != std::string::npos;
+  for (const auto& w : result.warnings)
+    warned |= w.find("no `track` extension") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 
@@ -170,8 +179,8 @@ TEST(TrackEval, MalformedTrackFieldsGiveWarningsNotErrors) {
     d["track"] = track("updated", 0.7, f + 1);
     lines.push_back(tracked_line(f, d));
   }
-  lines[0]["doors"][0]["track"]["iou"] = "NaN";   // a string, as some writers spell NaN
-  lines[1]["doors"][0]["track"]["iou"] = 1.5;     // outside 0..1
+  lines[0]["doors"][0]["track"]["iou"] = "NaN";  // a string, as some writers spell NaN
+  lines[1]["doors"][0]["track"]["iou"] = 1.5;    // outside 0..1
   lines[2]["doors"][0]["track"]["status"] = "tracking";
   lines[2]["doors"][0]["track"]["measurements"] = -3;
   lines[3]["doors"][0]["track"] = 7;
@@ -185,7 +194,7 @@ TEST(TrackEval, MalformedTrackFieldsGiveWarningsNotErrors) {
     return false;
   };
   EXPECT_TRUE(warned(pred + ":1: doors[0].track.iou: must be a number within 0..1 or null; "
-                     "ignored (and 1 more lines)"));
+                            "ignored (and 1 more lines)"));
   EXPECT_TRUE(warned(pred + ":3: doors[0].track.status: 'tracking' is not init"));
   EXPECT_TRUE(warned(pred + ":3: doors[0].track.measurements: must be an integer >= 0"));
   EXPECT_TRUE(warned(pred + ":4: doors[0].track: must be an object, not number"));
@@ -201,7 +210,8 @@ TEST(TrackEval, MalformedTrackFieldsGiveWarningsNotErrors) {
     evaluate(gt.string(), bad, options);
     FAIL() << "a null width must be rejected";
   } catch (const EvalError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.jsonl:2: doors[0].width"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.jsonl:2: doors[0].width"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -215,7 +225,8 @@ TEST(TrackEval, LabelledRunsGiveTheStrategiesTable) {
     std::vector<nlohmann::json> lines;
     for (int f = 0; f < 3; ++f) {
       auto d = door(kDoor, kFacing, name == "dummy" ? 0.95 : 0.91, 2.0, handle(kHandle));
-      d["track"] = track(f == 0 ? "init" : "updated", iou < 0 ? nlohmann::json(nullptr) : nlohmann::json(iou), f + 1);
+      d["track"] = track(f == 0 ? "init" : "updated",
+                         iou < 0 ? nlohmann::json(nullptr) : nlohmann::json(iou), f + 1);
       d["track"]["strategy"] = name;
       lines.push_back(tracked_line(f, d));
     }
@@ -294,9 +305,10 @@ TEST(TrackEval, CliScoresOneRunAndComparesLabelledRuns) {
       << both.out;
 
   const auto missing = lintel_cli(dir, "eval --gt " + gt.string() + " --pred " + files[0] +
-                                            " --metrics tracking --target nope");
+                                           " --metrics tracking --target nope");
   EXPECT_EQ(missing.code, 2);
-  EXPECT_NE(missing.err.find("tracking target 'nope' is not a door"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("tracking target 'nope' is not a door"), std::string::npos)
+      << missing.err;
 }
 
 }  // namespace

@@ -27,9 +27,11 @@ DoorScene door_scene(int width, int height, double door_left_frac, unsigned seed
   cv::Mat grey(height, width, CV_32F, cv::Scalar(170));
   const int floor_y = static_cast<int>(0.85 * height);
   grey(cv::Rect(0, floor_y, width, height - floor_y)).setTo(110);
-  const cv::Rect2d door(door_left_frac * width, floor_y - 0.62 * height, 0.22 * width, 0.62 * height);
-  const cv::Rect leaf(cv::Point(static_cast<int>(std::lround(door.x)), static_cast<int>(std::lround(door.y))),
-                      cv::Point(static_cast<int>(std::lround(door.x + door.width)), floor_y));
+  const cv::Rect2d door(door_left_frac * width, floor_y - 0.62 * height, 0.22 * width,
+                        0.62 * height);
+  const cv::Rect leaf(
+      cv::Point(static_cast<int>(std::lround(door.x)), static_cast<int>(std::lround(door.y))),
+      cv::Point(static_cast<int>(std::lround(door.x + door.width)), floor_y));
   grey(leaf).setTo(95);
   grey += texture(width, height, 6.0, 2.0, rng);
   cv::Mat noise(height, width, CV_32F);

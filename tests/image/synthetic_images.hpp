@@ -14,7 +14,7 @@ namespace lintel::image::testing {
 std::shared_ptr<const Image> share(cv::Mat mat);
 
 struct DoorScene {
-  cv::Mat bgr;   // CV_8UC3
+  cv::Mat bgr;      // CV_8UC3
   cv::Rect2d door;  // the drawn leaf: x0, y0, width, height in pixels
 };
 

@@ -27,13 +27,16 @@ Pairs run_pairs(Segments2D vertical, std::optional<Segments2D> horizontal, cv::M
                 const std::string& params = "{}") {
   graph::NodeHarness node(node_registry(), "image.door_pairs", params);
   node.feed("vertical", std::make_shared<const Segments2D>(std::move(vertical)));
-  if (horizontal) node.feed("horizontal", std::make_shared<const Segments2D>(std::move(*horizontal)));
+  if (horizontal)
+    node.feed("horizontal", std::make_shared<const Segments2D>(std::move(*horizontal)));
   if (!image.empty()) node.feed("image", share(std::move(image)));
   node.run();
   return {*node.output<DoorCandidates2D>("candidates"), *node.output<Boxes>("boxes")};
 }
 
-Segment2D seg(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y1}}; }
+Segment2D seg(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y1}};
+}
 
 const cv::Mat kFrame(480, 640, CV_8UC3, cv::Scalar::all(0));
 
@@ -59,7 +62,8 @@ TEST(DoorPairs, PairsTwoEdgesAndFindsTheTopEdge) {
 TEST(DoorPairs, WithoutAHorizontalInputOrImageStillPairsWithALowerScore) {
   const Pairs with_top = run_pairs({seg(200, 100, 200, 400), seg(300, 100, 300, 400)},
                                    Segments2D{seg(198, 100, 302, 100)}, kFrame);
-  const Pairs bare = run_pairs({seg(200, 100, 200, 400), seg(300, 100, 300, 400)}, std::nullopt, cv::Mat());
+  const Pairs bare =
+      run_pairs({seg(200, 100, 200, 400), seg(300, 100, 300, 400)}, std::nullopt, cv::Mat());
   ASSERT_EQ(bare.boxes.size(), 1u);
   EXPECT_FALSE(bare.candidates[0].top.has_value());
   EXPECT_LT(bare.boxes[0].score, with_top.boxes[0].score);
@@ -67,11 +71,14 @@ TEST(DoorPairs, WithoutAHorizontalInputOrImageStillPairsWithALowerScore) {
 
 TEST(DoorPairs, RejectsCloseEdgesDisjointEdgesAndWrongShapes) {
   // 15 px apart: below min_gap_frac 0.08 x 640 = 51 px.
-  EXPECT_TRUE(run_pairs({seg(200, 100, 200, 400), seg(215, 100, 215, 400)}, std::nullopt, kFrame).boxes.empty());
+  EXPECT_TRUE(run_pairs({seg(200, 100, 200, 400), seg(215, 100, 215, 400)}, std::nullopt, kFrame)
+                  .boxes.empty());
   // No overlap in y.
-  EXPECT_TRUE(run_pairs({seg(200, 20, 200, 200), seg(300, 250, 300, 460)}, std::nullopt, kFrame).boxes.empty());
+  EXPECT_TRUE(run_pairs({seg(200, 20, 200, 200), seg(300, 250, 300, 460)}, std::nullopt, kFrame)
+                  .boxes.empty());
   // 600 px wide, 150 px high: aspect 4 is no door.
-  EXPECT_TRUE(run_pairs({seg(10, 100, 10, 250), seg(610, 100, 610, 250)}, std::nullopt, kFrame).boxes.empty());
+  EXPECT_TRUE(run_pairs({seg(10, 100, 10, 250), seg(610, 100, 610, 250)}, std::nullopt, kFrame)
+                  .boxes.empty());
   // Nothing at all.
   EXPECT_TRUE(run_pairs({}, Segments2D{}, kFrame).boxes.empty());
 }
@@ -125,7 +132,8 @@ Boxes chain(const cv::Mat& bgr) {
 }
 
 TEST(ImageChain, FindsADrawnDoorAtSeveralSizes) {
-  for (const cv::Size size : {cv::Size(320, 240), cv::Size(640, 480), cv::Size(1024, 768), cv::Size(600, 900)}) {
+  for (const cv::Size size :
+       {cv::Size(320, 240), cv::Size(640, 480), cv::Size(1024, 768), cv::Size(600, 900)}) {
     for (double left : {0.15, 0.5}) {
       const testing::DoorScene scene = testing::door_scene(size.width, size.height, left, 7);
       const Boxes boxes = chain(scene.bgr);

@@ -94,7 +94,8 @@ TEST(Bilateral, SmoothsNoiseAndKeepsTheStep) {
 }
 
 TEST(Bilateral, KeepsBgrAndRejectsEmpty) {
-  const cv::Mat out = run_image_node("image.bilateral", "{diameter_px: 7}", testing::noise_image(64, 48, 5));
+  const cv::Mat out =
+      run_image_node("image.bilateral", "{diameter_px: 7}", testing::noise_image(64, 48, 5));
   EXPECT_EQ(out.type(), CV_8UC3);
   EXPECT_THROW(run_image_node("image.bilateral", "{}", cv::Mat()), graph::NodeError);
   EXPECT_THROW(run_image_node("image.bilateral", "{}", cv::Mat(8, 8, CV_32FC1, cv::Scalar(1))),
@@ -102,7 +103,8 @@ TEST(Bilateral, KeepsBgrAndRejectsEmpty) {
 }
 
 TEST(Canny, FindsAStepAsOneEdgeColumn) {
-  const cv::Mat edges = run_image_node("image.canny", "{}", step_image(100, 60, 50, 60, 180), "edges");
+  const cv::Mat edges =
+      run_image_node("image.canny", "{}", step_image(100, 60, 50, 60, 180), "edges");
   ASSERT_EQ(edges.type(), CV_8UC1);
   // Every row has its edge at the step (column 49 or 50) and nowhere else.
   EXPECT_EQ(cv::countNonZero(edges.colRange(49, 51)), 60);
@@ -124,10 +126,12 @@ TEST(Canny, FixedThresholdsAboveTheStepFindNothing) {
   // A 40-level step gives a Sobel (aperture 3) response of 160: high 400 rejects it, 100 keeps it.
   const cv::Mat step = step_image(100, 60, 50, 100, 140);
   EXPECT_EQ(cv::countNonZero(run_image_node(
-                "image.canny", "{automatic: false, low_threshold: 200, high_threshold: 400}", step, "edges")),
+                "image.canny", "{automatic: false, low_threshold: 200, high_threshold: 400}", step,
+                "edges")),
             0);
   EXPECT_GT(cv::countNonZero(run_image_node(
-                "image.canny", "{automatic: false, low_threshold: 50, high_threshold: 100}", step, "edges")),
+                "image.canny", "{automatic: false, low_threshold: 50, high_threshold: 100}", step,
+                "edges")),
             0);
 }
 
@@ -146,7 +150,8 @@ TEST(Canny, AutomaticThresholdsFollowTheNoiseLevel) {
 
 TEST(Canny, EmptyImageAndEvenApertureAreNodeErrors) {
   EXPECT_THROW(run_image_node("image.canny", "{}", cv::Mat(), "edges"), graph::NodeError);
-  EXPECT_THROW(graph::NodeHarness(node_registry(), "image.canny", "{aperture: 4}"), graph::NodeError);
+  EXPECT_THROW(graph::NodeHarness(node_registry(), "image.canny", "{aperture: 4}"),
+               graph::NodeError);
 }
 
 }  // namespace

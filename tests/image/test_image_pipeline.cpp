@@ -20,7 +20,8 @@ TEST(ImageDoorsPipeline, OneResultsLinePerPhotoWithItsBox) {
   const testing::DoorScene small = testing::door_scene(320, 240, 0.2, 5);
   const testing::DoorScene tall = testing::door_scene(600, 900, 0.5, 6);
   ASSERT_TRUE(cv::imwrite((input / "a_small.png").string(), small.bgr));
-  ASSERT_TRUE(cv::imwrite((input / "b_tall.jpg").string(), tall.bgr, {cv::IMWRITE_JPEG_QUALITY, 95}));
+  ASSERT_TRUE(
+      cv::imwrite((input / "b_tall.jpg").string(), tall.bgr, {cv::IMWRITE_JPEG_QUALITY, 95}));
   ASSERT_TRUE(cv::imwrite((input / "c_blank.png").string(), testing::blank_image(200, 150)));
 
   const auto results = dir.path() / "results.jsonl";

@@ -71,9 +71,12 @@ TEST(HoughLines, MinimumVerticalLengthIsAFractionOfTheImageHeight) {
   for (int height : {240, 960}) {
     cv::Mat edges(height, height * 4 / 3, CV_8UC1, cv::Scalar(0));
     const double h = height;
-    cv::line(edges, cv::Point2d(0.2 * h, 0.1 * h), cv::Point2d(0.2 * h, 0.25 * h), cv::Scalar(255));  // 0.15 h
-    cv::line(edges, cv::Point2d(0.6 * h, 0.1 * h), cv::Point2d(0.6 * h, 0.4 * h), cv::Scalar(255));   // 0.30 h
-    const Lines lines = run_hough(edges, "{min_vertical_length_frac: 0.2, min_vertical_length_px: 0}");
+    cv::line(edges, cv::Point2d(0.2 * h, 0.1 * h), cv::Point2d(0.2 * h, 0.25 * h),
+             cv::Scalar(255));  // 0.15 h
+    cv::line(edges, cv::Point2d(0.6 * h, 0.1 * h), cv::Point2d(0.6 * h, 0.4 * h),
+             cv::Scalar(255));  // 0.30 h
+    const Lines lines =
+        run_hough(edges, "{min_vertical_length_frac: 0.2, min_vertical_length_px: 0}");
     ASSERT_EQ(lines.vertical.size(), 1u) << "height " << height;
     EXPECT_NEAR(lines.vertical[0].a.x(), 0.6 * h, 2) << "height " << height;
   }
@@ -103,7 +106,8 @@ TEST(MergeCollinear, KeepsParallelEdgesApartAndJoinsDuplicates) {
   ASSERT_EQ(out.size(), 3u);
   bool joined = false;
   for (const Segment2D& s : out) {
-    if (std::abs(s.a.y() - 10) < 1e-6 && std::abs(s.b.y() - 200) < 1e-6 && s.a.x() < 105) joined = true;
+    if (std::abs(s.a.y() - 10) < 1e-6 && std::abs(s.b.y() - 200) < 1e-6 && s.a.x() < 105)
+      joined = true;
   }
   EXPECT_TRUE(joined);
 }

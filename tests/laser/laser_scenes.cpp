@@ -9,8 +9,7 @@
 namespace lintel::testing {
 
 void ScanBuilder::rect(CloudXYZI& cloud, const Eigen::Vector3d& origin, const Eigen::Vector3d& u,
-                       const Eigen::Vector3d& v, double width, double height,
-                       double reflectivity) {
+                       const Eigen::Vector3d& v, double width, double height, double reflectivity) {
   std::mt19937 rng(seed++);
   std::normal_distribution<double> noise(0.0, range_sigma);
   const Eigen::Vector3d normal = u.cross(v).normalized();
@@ -29,15 +28,15 @@ void ScanBuilder::rect(CloudXYZI& cloud, const Eigen::Vector3d& origin, const Ei
   }
 }
 
-CloudXYZI door_scene(double wall_x, double leaf_offset, double leaf_reflectivity,
-                     double angle_deg, bool with_handle) {
+CloudXYZI door_scene(double wall_x, double leaf_offset, double leaf_reflectivity, double angle_deg,
+                     bool with_handle) {
   CloudXYZI cloud;
   ScanBuilder scan;
   const Eigen::Vector3d y = -Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
   // Wall around the opening y in [-0.45, 0.45], z in [0, 2.0].
-  scan.rect(cloud, {wall_x, 3.0, 0.03}, y, z, 2.55, 2.47, 0.85);          // y 3 .. 0.45
-  scan.rect(cloud, {wall_x, -0.45, 0.03}, y, z, 2.55, 2.47, 0.85);        // y -0.45 .. -3
-  scan.rect(cloud, {wall_x, 0.45, 2.0}, y, z, 0.9, 0.5, 0.85);            // above the opening
+  scan.rect(cloud, {wall_x, 3.0, 0.03}, y, z, 2.55, 2.47, 0.85);    // y 3 .. 0.45
+  scan.rect(cloud, {wall_x, -0.45, 0.03}, y, z, 2.55, 2.47, 0.85);  // y -0.45 .. -3
+  scan.rect(cloud, {wall_x, 0.45, 2.0}, y, z, 0.9, 0.5, 0.85);      // above the opening
   const double angle = angle_deg * 3.14159265358979323846 / 180.0;
   // Leaf: hinge at y = +0.45, rotating away from the viewer (into +x).
   const Eigen::Vector3d hinge(wall_x + leaf_offset, 0.445, 0.03);

@@ -24,7 +24,7 @@ struct ScanBuilder {
 // 2.5 m high, with a 0.9 x 2.0 m opening centred at y = 0 holding a leaf `leaf_offset`
 // metres behind the wall face (negative: proud), rotated `angle_deg` about its hinge at
 // y = +0.45 (push side), of reflectivity `leaf_reflectivity` (wall 0.85).
-CloudXYZI door_scene(double wall_x, double leaf_offset, double leaf_reflectivity,
-                     double angle_deg, bool with_handle);
+CloudXYZI door_scene(double wall_x, double leaf_offset, double leaf_reflectivity, double angle_deg,
+                     bool with_handle);
 
 }  // namespace lintel::testing

@@ -31,7 +31,8 @@ TEST(ChebyshevCut, SeparatesAFewFarOutliers) {
   EXPECT_EQ(cut.counts.front(), 2015);  // alpha 0: everything is outside mu +- 0
   for (std::size_t i = 1; i < cut.counts.size(); ++i) EXPECT_LE(cut.counts[i], cut.counts[i - 1]);
   int outliers_kept = 0, inliers_kept = 0;
-  for (std::size_t i = 0; i < values.size(); ++i) (i >= 2000 ? outliers_kept : inliers_kept) += cut.outside[i];
+  for (std::size_t i = 0; i < values.size(); ++i)
+    (i >= 2000 ? outliers_kept : inliers_kept) += cut.outside[i];
   EXPECT_EQ(outliers_kept, 15);          // every handle point survives the cut
   EXPECT_LT(inliers_kept, 2000 * 0.35);  // and most door points do not
 }
@@ -55,7 +56,7 @@ TEST(Curvature, PlaneIsFlatAndCornerIsNot) {
 
 TEST(EuclideanClusters, SplitsAtTheTolerance) {
   std::vector<Eigen::Vector3f> points;
-  for (int i = 0; i < 10; ++i) points.emplace_back(0.05f * i, 0, 0);         // 0 .. 0.45
+  for (int i = 0; i < 10; ++i) points.emplace_back(0.05f * i, 0, 0);        // 0 .. 0.45
   for (int i = 0; i < 5; ++i) points.emplace_back(1.0f + 0.05f * i, 0, 0);  // gap of 0.55
   const auto clusters = euclidean_clusters(points, 0.06, 3);
   ASSERT_EQ(clusters.size(), 2u);
@@ -76,7 +77,7 @@ TEST(VerticalSurfacePoints, KeepsWallDropsFloorAndOrientsTowardsViewpoint) {
   const SurfacePoints surface = vertical_surface_points(scan, SurfaceParams{});
   ASSERT_FALSE(surface.points.empty());
   for (std::size_t i = 0; i < surface.points.size(); ++i) {
-    EXPECT_NEAR(surface.points[i].x(), 2.0f, 1e-4);  // no floor voxel survives
+    EXPECT_NEAR(surface.points[i].x(), 2.0f, 1e-4);    // no floor voxel survives
     EXPECT_NEAR(surface.normals[i].x(), -1.0f, 1e-3);  // n . (v - p) > 0 (eq. 1)
   }
   EXPECT_TRUE(vertical_surface_points(Scan{}, SurfaceParams{}).points.empty());
@@ -93,11 +94,13 @@ TEST(VerticalPlanes, FindsWallAndAjarLeafInOneCluster) {
       points.emplace_back(2.0f + 0.033f * i * std::sin(a), -0.033f * i * std::cos(a), 0.033f * k);
   std::vector<int> cluster(points.size());
   for (std::size_t i = 0; i < cluster.size(); ++i) cluster[i] = static_cast<int>(i);
-  const auto planes = fit_vertical_planes(points, cluster, Eigen::Vector3f(0, 0, 1.2), DoorParams{});
+  const auto planes =
+      fit_vertical_planes(points, cluster, Eigen::Vector3f(0, 0, 1.2), DoorParams{});
   ASSERT_GE(planes.size(), 2u);
   EXPECT_NEAR(planes[0].normal.x(), -1.0, 1e-3);  // leaf points near the hinge tilt it slightly
   EXPECT_NEAR(planes[0].offset(Eigen::Vector3d(2, 1, 1)), 0.0, 5e-3);
-  const double leaf_angle = std::acos(std::abs(planes[1].normal.dot(planes[0].normal))) * 180 / 3.14159265358979;
+  const double leaf_angle =
+      std::acos(std::abs(planes[1].normal.dot(planes[0].normal))) * 180 / 3.14159265358979;
   EXPECT_NEAR(leaf_angle, 20.0, 0.5);
 }
 

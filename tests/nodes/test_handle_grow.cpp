@@ -94,7 +94,8 @@ TEST(HandleGrow, PlacesTheHandleIn3DFromStereoPointsOrTheDoorPlane) {
     }
   NodeHarness node(node_registry(), "image.handle_grow", "{hinge_side: left}");
   node.feed("image", std::make_shared<const Image>(Image{door.image}));
-  node.feed("candidates", std::make_shared<const DoorCandidates2D>(DoorCandidates2D{door.candidate}));
+  node.feed("candidates",
+            std::make_shared<const DoorCandidates2D>(DoorCandidates2D{door.candidate}));
   node.feed("doors", std::make_shared<const Doors>(Doors{door_3d}));
   node.feed("disparity", std::make_shared<const Disparity>(Disparity{cv::Mat(), points}));
   node.feed("camera", std::make_shared<const Camera>(camera));
@@ -103,7 +104,8 @@ TEST(HandleGrow, PlacesTheHandleIn3DFromStereoPointsOrTheDoorPlane) {
   ASSERT_EQ(handles->size(), 1u);
   // Lever centre pixel (409.5, 249.5) at 1.94 m (ring pixels at 2.0 m pull the median
   // by < 3 cm): base x forward, y left, z up.
-  const Eigen::Vector3d expected(1.94, -(409.5 - 319.5) / 400.0 * 1.94, -(249.5 - 239.5) / 400.0 * 1.94);
+  const Eigen::Vector3d expected(1.94, -(409.5 - 319.5) / 400.0 * 1.94,
+                                 -(249.5 - 239.5) / 400.0 * 1.94);
   EXPECT_LT(((*handles)[0].position - expected).norm(), 0.03) << (*handles)[0].position.transpose();
   EXPECT_NEAR((*handles)[0].axis.norm(), 1.0, 1e-9);
   EXPECT_NEAR(std::abs((*handles)[0].axis.y()), 1.0, 1e-9);  // lever: along the door
@@ -131,7 +133,8 @@ TEST(HandleGrow, MisalignedDoorsAndEmptyImagesAreErrors) {
   const DrawnDoor door = drawn_door();
   NodeHarness node(node_registry(), "image.handle_grow", "{}");
   node.feed("image", std::make_shared<const Image>(Image{door.image}));
-  node.feed("candidates", std::make_shared<const DoorCandidates2D>(DoorCandidates2D{door.candidate}));
+  node.feed("candidates",
+            std::make_shared<const DoorCandidates2D>(DoorCandidates2D{door.candidate}));
   node.feed("doors", std::make_shared<const Doors>(Doors{}));
   EXPECT_THROW(node.run(), graph::NodeError);
   NodeHarness empty(node_registry(), "image.handle_grow", "{}");

@@ -169,7 +169,8 @@ TEST(ImageSource, UndistortsDatasetImagesAndHandsOnAPinholeCamera) {
   SourceHarness undistorted(node_registry(), "io.image_source", path_params(dir.path()));
   ASSERT_TRUE(undistorted.next());
   EXPECT_TRUE(undistorted.output<Camera>("camera")->distortion.empty());
-  SourceHarness raw(node_registry(), "io.image_source", path_params(dir.path(), "undistort: false"));
+  SourceHarness raw(node_registry(), "io.image_source",
+                    path_params(dir.path(), "undistort: false"));
   ASSERT_TRUE(raw.next());
   EXPECT_EQ(raw.output<Camera>("camera")->distortion.size(), 4u);
   const double difference = cv::norm(undistorted.output<Image>("image")->mat,
@@ -177,7 +178,8 @@ TEST(ImageSource, UndistortsDatasetImagesAndHandsOnAPinholeCamera) {
   EXPECT_GT(difference, 255.0 * 10);
 }
 
-std::string stereo_sensors(const std::string& right_xyz, const std::string& right_rpy = "[-90, 0, -90]",
+std::string stereo_sensors(const std::string& right_xyz,
+                           const std::string& right_rpy = "[-90, 0, -90]",
                            const std::string& extra = "") {
   std::string yaml =
       "  left:\n    frame: l\n    T_base_sensor: {xyz: [0, 0.06, 1], rpy_deg: [-90, 0, -90]}\n"
@@ -214,9 +216,10 @@ TEST(StereoSource, RefusesPairsThatAreNotRectified) {
                        "0,0,,,,img/c.png,img/r.png");
   expect_contains(error_of("io.stereo_source", path_params(wrong_baseline.path())),
                   "disagrees with the poses");
-  write_camera_dataset(distorted, stereo_sensors("[0, -0.06, 1]", "[-90, 0, -90]",
-                                                 "    distortion: [0.1, 0, 0, 0]\n"),
-                       "0,0,,,,img/c.png,img/r.png");
+  write_camera_dataset(
+      distorted,
+      stereo_sensors("[0, -0.06, 1]", "[-90, 0, -90]", "    distortion: [0.1, 0, 0, 0]\n"),
+      "0,0,,,,img/c.png,img/r.png");
   expect_contains(error_of("io.stereo_source", path_params(distorted.path())), "distortion");
   write_camera_dataset(missing, stereo_sensors("[0, -0.06, 1]"), "0,0,,,,img/c.png,");
   expect_contains(error_of("io.stereo_source", path_params(missing.path())), "no right file");

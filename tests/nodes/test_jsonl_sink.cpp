@@ -206,8 +206,8 @@ TEST(JsonlWriter, DoorAttributesAndHandleCueAreWrittenWhenGiven) {
   door.handle->points = 14;
   door.attributes = DoorAttributes{-0.45, 0.45, 0.0, 2.0, 1.7, 5400, 1.9, 2.0, true};
   const Doors doors{door};
-  const json line = json::parse(io::result_line(frame_info(0, 0.0, "a.pcd"), &doors, nullptr,
-                                                nullptr, nullptr, nullptr));
+  const json line = json::parse(
+      io::result_line(frame_info(0, 0.0, "a.pcd"), &doors, nullptr, nullptr, nullptr, nullptr));
   const json& out = line["doors"][0];
   EXPECT_EQ(out["handle"]["cue"], "geometry");
   EXPECT_EQ(out["handle"]["points"], 14);

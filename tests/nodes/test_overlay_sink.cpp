@@ -18,7 +18,8 @@ using testing::TempDir;
 
 std::vector<std::filesystem::path> files_in(const std::filesystem::path& folder) {
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) files.push_back(entry.path());
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -90,7 +91,8 @@ TEST(OverlaySink, EdgesOfAnotherSizeAreAnError) {
   TempDir dir;
   NodeHarness overlay(node_registry(), "io.overlay_sink", "{path: " + quoted(dir.path()) + "}");
   overlay.feed("image", grey_image());
-  overlay.feed("edges", std::make_shared<const Image>(Image{cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))}));
+  overlay.feed("edges",
+               std::make_shared<const Image>(Image{cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))}));
   try {
     overlay.run();
     FAIL() << "expected an error";

@@ -65,7 +65,8 @@ std::vector<std::array<float, 4>> wall() {
   std::vector<std::array<float, 4>> points;
   for (int iy = -50; iy <= 50; ++iy)
     for (int iz = 5; iz <= 200; iz += 2)
-      points.push_back({2.0f, 0.02f * static_cast<float>(iy), 0.01f * static_cast<float>(iz), 1.0f});
+      points.push_back(
+          {2.0f, 0.02f * static_cast<float>(iy), 0.01f * static_cast<float>(iz), 1.0f});
   return points;
 }
 
@@ -100,8 +101,7 @@ TEST(BadClouds, MainPipelinesSurviveDegenerateClouds) {
       const fs::path cloud = dir.write(c.name + ".pcd", pcd_xyzi(c.points));
       const fs::path out = dir.path() / "results.jsonl";
       const auto r = lintel(dir, "run " + pipeline + " -q --input " + cloud.string() +
-                                     " --output " + out.string() +
-                                     " --sensor-pose 0,0,0,0,0,0");
+                                     " --output " + out.string() + " --sensor-pose 0,0,0,0,0,0");
       SCOPED_TRACE(pipeline + " on " + c.name + ": " + r.err);
       ASSERT_TRUE(r.exited);
       ASSERT_TRUE(r.code == 0 || r.code == 1);
@@ -170,9 +170,9 @@ TEST(BadFiles, NotAPcdAndMissingFileAreFrameErrors) {
   ASSERT_TRUE(r.exited);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("000000.pcd:1: not a PCD file"), std::string::npos) << r.err;
-  const auto missing = lintel(dir, "run pipelines/cloud_preprocess.yaml -q --input " +
-                                       (dir.path() / "nothing.pcd").string() + " --output " +
-                                       out.string());
+  const auto missing =
+      lintel(dir, "run pipelines/cloud_preprocess.yaml -q --input " +
+                      (dir.path() / "nothing.pcd").string() + " --output " + out.string());
   ASSERT_TRUE(missing.exited);
   EXPECT_EQ(missing.code, 2) << missing.err;  // configuration: the input does not exist
   EXPECT_NE(missing.err.find("nothing.pcd"), std::string::npos) << missing.err;
@@ -234,7 +234,8 @@ TEST(BadFiles, ImageSizeDifferentFromIntrinsicsFailsNamingBothSizes) {
 
 TEST(BadFiles, ZeroFocalLengthIsAConfigErrorWithFileAndLine) {
   TempDir dir;
-  write_color_dataset(dir, "ds", 1, "{fx: 0, fy: 525, cx: 319.5, cy: 239.5, width: 640, height: 480}");
+  write_color_dataset(dir, "ds", 1,
+                      "{fx: 0, fy: 525, cx: 319.5, cy: 239.5, width: 640, height: 480}");
   const fs::path out = dir.path() / "results.jsonl";
   const auto r = lintel(dir, "run pipelines/image_doors.yaml -q --input " +
                                  (dir.path() / "ds").string() + " --output " + out.string());
@@ -259,9 +260,9 @@ void write_cloud_dataset(const TempDir& dir, const std::vector<std::string>& row
 TEST(BadDatasets, DuplicateFrameIsAConfigErrorNamingBothLines) {
   TempDir dir;
   write_cloud_dataset(dir, {"0,0,cloud/a.pcd", "1,0.1,cloud/a.pcd", "1,0.2,cloud/a.pcd"});
-  const auto r = lintel(dir, "run pipelines/cloud_preprocess.yaml -q --input " +
-                                 (dir.path() / "ds").string() + " --output " +
-                                 (dir.path() / "r.jsonl").string());
+  const auto r =
+      lintel(dir, "run pipelines/cloud_preprocess.yaml -q --input " + (dir.path() / "ds").string() +
+                      " --output " + (dir.path() / "r.jsonl").string());
   ASSERT_TRUE(r.exited);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("frames.csv:4: frame 1 appears twice (first on line 3"), std::string::npos)

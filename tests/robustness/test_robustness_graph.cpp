@@ -18,8 +18,9 @@ graph::Plan plan_of(const TempDir& dir, const std::string& yaml) {
 
 // A chain of `n` probe.add nodes behind a counter, ending in a collector.
 std::string chain_yaml(int n, int frames) {
-  std::string yaml = "source: {id: c, type: probe.counter, params: {count: " +
-                     std::to_string(frames) + "}}\nnodes:\n";
+  std::string yaml =
+      "source: {id: c, type: probe.counter, params: {count: " + std::to_string(frames) +
+      "}}\nnodes:\n";
   std::string previous = "c";
   for (int i = 0; i < n; ++i) {
     std::string id = "n";
@@ -58,7 +59,7 @@ nodes:
   EXPECT_LT(report.frames, 20u);
   const auto run = graph::collected("watchdog");
   EXPECT_TRUE(run.finished);
-  EXPECT_FALSE(run.complete);  // sinks are told the run did not complete: nothing committed
+  EXPECT_FALSE(run.complete);       // sinks are told the run did not complete: nothing committed
   EXPECT_TRUE(run.values.empty());  // no late result of a timed-out call got through
 }
 
@@ -95,8 +96,8 @@ nodes:
 TEST(Watchdog, BadTimeoutValuesAreConfigErrorsWithTheirLine) {
   TempDir dir;
   for (const std::string value : {"-1", "abc", ".nan", "[1]"}) {
-    const auto loaded = load_text(dir, "version: 1\nnode_timeout_s: " + value +
-                                           "\nsource: {type: probe.counter}\n");
+    const auto loaded = load_text(
+        dir, "version: 1\nnode_timeout_s: " + value + "\nsource: {type: probe.counter}\n");
     EXPECT_FALSE(loaded.plan) << value;
     const std::string text = loaded.diagnostics.format();
     EXPECT_NE(text.find(":2:"), std::string::npos) << text;
@@ -156,8 +157,8 @@ TEST(PathologicalYaml, DeepNestingIsAnErrorNotAStackOverflow) {
   TempDir dir;
   // 100,000 nested flow sequences as a parameter value.
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
-  const auto loaded = load_text(dir, "source: {type: probe.counter, params: {count: " + deep +
-                                         "}}\n");
+  const auto loaded =
+      load_text(dir, "source: {type: probe.counter, params: {count: " + deep + "}}\n");
   EXPECT_FALSE(loaded.plan);
   EXPECT_TRUE(loaded.diagnostics.has_errors());
 }

@@ -27,9 +27,9 @@ const graph::Registry& registry() {
 // io.dataset_source `repeat` (the soak test's way to 100,000 frames): frame numbers continue
 // past the last one, sources are marked with the pass, and size() counts every pass.
 TEST(DatasetSourceRepeat, PlaysTheDatasetAgainWithContinuingFrameNumbers) {
-  graph::SourceHarness source(registry(), "io.dataset_source",
-                              std::string("{path: ") + LINTEL_SOURCE_DIR +
-                                  "/examples/doorway_scan, repeat: 3}");
+  graph::SourceHarness source(
+      registry(), "io.dataset_source",
+      std::string("{path: ") + LINTEL_SOURCE_DIR + "/examples/doorway_scan, repeat: 3}");
   ASSERT_EQ(source.size(), std::optional<std::size_t>(9));
   std::vector<std::int64_t> frames;
   std::vector<std::string> sources;
@@ -202,11 +202,11 @@ TEST(FuzzFindings, FieldNameOfRawBytesIsRejected) {
 // value that is not a whole number, are now header errors with their line.
 TEST(FuzzFindings, RepeatedOrMangledHeaderLinesAreRejected) {
   TempDir dir;
-  const auto file = dir.write(
-      "twice.pcd",
-      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
-      "VIEWPOINT 0 0 0 1S x y z\nSIZE 4HEIG0 0 0\nPOINTS 3\nDATA ascii\n1 2 3\n0.5 -1`2\n"
-      "nan nan nan\n");
+  const auto file =
+      dir.write("twice.pcd",
+                "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                "VIEWPOINT 0 0 0 1S x y z\nSIZE 4HEIG0 0 0\nPOINTS 3\nDATA ascii\n1 2 3\n0.5 -1`2\n"
+                "nan nan nan\n");
   std::string error = load_error(file);
   EXPECT_NE(error.find("twice.pcd:8: corrupt PCD header (VIEWPOINT must be 7 numbers)"),
             std::string::npos)
@@ -238,9 +238,10 @@ TEST(FuzzFindings, CarriageReturnLineIsRejected) {
   const std::string body =
       "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
       "VIEWPOINT 0 3 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
-  std::string error = load_error(dir.write(
-      "found.pcd", "\r\n\r\rVERSION .7\nFIELDS x yQQQQ z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                   "WIDTH 0\nHEIGHT 2\nVIEWPOINT 0 3 0 1 0 0 0\nPOINTS 0\nDATA ascii\n"));
+  std::string error = load_error(
+      dir.write("found.pcd",
+                "\r\n\r\rVERSION .7\nFIELDS x yQQQQ z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                "WIDTH 0\nHEIGHT 2\nVIEWPOINT 0 3 0 1 0 0 0\nPOINTS 0\nDATA ascii\n"));
   EXPECT_NE(error.find("found.pcd:1: corrupt PCD header (a line is blank or starts with white "
                        "space)"),
             std::string::npos)
@@ -273,8 +274,9 @@ TEST(FuzzFindings, DataThatPclWouldReadAsHeaderIsRejected) {
   std::string error = load_error(dir.write(
       "found.pcd",
       header + "FIELDS" +
-          from_hex("0000000065a5f5d9ffffffdbc43b3b4649454c532e0a204f364e494649454c44532078565f5f5f5f"
-                   "5f5f5f5f4445203320340000803e000040400000c04003000080bf")));
+          from_hex(
+              "0000000065a5f5d9ffffffdbc43b3b4649454c532e0a204f364e494649454c44532078565f5f5f5f"
+              "5f5f5f5f4445203320340000803e000040400000c04003000080bf")));
   EXPECT_NE(error.find("found.pcd: corrupt PCD file (the data after the DATA line starts with "
                        "'FIELDS', which PCL would read as more header)"),
             std::string::npos)
@@ -287,7 +289,8 @@ TEST(FuzzFindings, DataThatPclWouldReadAsHeaderIsRejected) {
                                  from_hex("000000000000f03f0000004000004040") +
                                  from_hex("000000000000f03f0000004000004040");
   const auto commented = dir.write("hash_first.pcd", header + hash_first);
-  EXPECT_EQ(graph::packet_as<CloudXYZ>(io::load_pcd(commented, io::PointType::XYZ), "c")->size(), 3u);
+  EXPECT_EQ(graph::packet_as<CloudXYZ>(io::load_pcd(commented, io::PointType::XYZ), "c")->size(),
+            3u);
   error = load_error(dir.write("hash_then_size.pcd", header + "#\nSIZE" + std::string(43, 'a')));
   EXPECT_NE(error.find("starts with 'SIZE'"), std::string::npos) << error;
   // 3 points of 16 bytes: x = 1.0 (double), y = 2, z = 3 (float), no newline in the data.
@@ -332,8 +335,8 @@ TEST(FuzzFindings, HeaderThatDisagreesWithItselfOrTheFileIsRejected) {
 // A valid binary_compressed file (LZF literal runs, fields stored one after the other) still
 // loads, with its values.
 TEST(FuzzFindings, ValidCompressedPcdStillLoads) {
-  const auto file = std::filesystem::path(LINTEL_SOURCE_DIR) /
-                    "fuzz/corpus/fuzz_pcd/binary_compressed_xyz.pcd";
+  const auto file =
+      std::filesystem::path(LINTEL_SOURCE_DIR) / "fuzz/corpus/fuzz_pcd/binary_compressed_xyz.pcd";
   const auto cloud = graph::packet_as<CloudXYZ>(io::load_pcd(file, io::PointType::XYZ), "cloud");
   ASSERT_EQ(cloud->size(), 3u);
   EXPECT_FLOAT_EQ((*cloud)[1].x, 4.0f);

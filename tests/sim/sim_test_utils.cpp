@@ -12,7 +12,8 @@ Built build(const std::string& yaml) {
   return built;
 }
 
-std::string frontal_wall_yaml(double distance, const std::string& sensors, const std::string& extra_walls) {
+std::string frontal_wall_yaml(double distance, const std::string& sensors,
+                              const std::string& extra_walls) {
   // Wall centre line at distance + thickness / 2, so the front face is exactly at `distance`.
   std::ostringstream text;
   text.precision(12);

@@ -21,7 +21,8 @@ const std::string kKinect =
 
 DepthImage render(const testing::Built& b, std::uint64_t seed = 1, int frame = 0) {
   const World world(*b.scene, 0);
-  return render_depth(world, *b.scenario.depth, b.scenario.depth->mount.T_base_sensor(), seed, frame);
+  return render_depth(world, *b.scenario.depth, b.scenario.depth->mount.T_base_sensor(), seed,
+                      frame);
 }
 
 TEST(SimDepth, ExactPlaneWithoutNoise) {
@@ -66,8 +67,9 @@ TEST(SimDepth, DisparityIsQuantisedToAnEighthPixel) {
 TEST(SimDepth, GrazingIncidenceOnTheFloorDropsOut) {
   // Camera 1 m above an endless floor, looking horizontally: a pixel whose ray is e degrees
   // below the horizon meets the floor at 90 - e degrees incidence.
-  const auto b = build("name: floor\nscene: {}\nsensors:\n"
-                       "  depth: {noise: false, max_range: 100, mount: {xyz: [0, 0, 1], rpy_deg: [-90, 0, -90]}}\n");
+  const auto b = build(
+      "name: floor\nscene: {}\nsensors:\n"
+      "  depth: {noise: false, max_range: 100, mount: {xyz: [0, 0, 1], rpy_deg: [-90, 0, -90]}}\n");
   const DepthImage depth = render(b);
   for (int v = 240; v < 480; ++v) {
     const double below_deg = std::atan((v - 239.5) / 525.0) * 180 / 3.14159265358979;
@@ -94,8 +96,10 @@ TEST(SimDepth, SpecularSurfacesDropOutAndRangeIsLimited) {
 
 TEST(SimDepth, GlassIsInvisibleButTheWallBehindIsSeen) {
   const std::string glass =
-      "    - {id: pane, start: [1.5, -30], end: [1.5, 30], height: 20, thickness: 0.01, material: glass}\n";
-  const auto b = build(frontal_wall_yaml(3.0, "  depth: {noise: false, mount: {xyz: [0, 0, 1], rpy_deg: [-90, 0, -90]}}\n", glass));
+      "    - {id: pane, start: [1.5, -30], end: [1.5, 30], height: 20, thickness: 0.01, material: "
+      "glass}\n";
+  const auto b = build(frontal_wall_yaml(
+      3.0, "  depth: {noise: false, mount: {xyz: [0, 0, 1], rpy_deg: [-90, 0, -90]}}\n", glass));
   const std::vector<double> values = centre_patch(render(b), 50);
   ASSERT_EQ(values.size(), 100u * 100u);
   for (const double z : values) ASSERT_NEAR(z, 3.0, 1e-6);

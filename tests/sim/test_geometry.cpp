@@ -53,7 +53,8 @@ TEST(SimGeometry, BvhMatchesBruteForce) {
   for (int i = 0; i < 300; ++i) {
     const Vector3d c(rng.uniform() * 20 - 10, rng.uniform() * 20 - 10, rng.uniform() * 3);
     const Eigen::Matrix3d axes =
-        Eigen::AngleAxisd(rng.uniform() * 6.28, Vector3d(rng.uniform(), rng.uniform(), 1).normalized())
+        Eigen::AngleAxisd(rng.uniform() * 6.28,
+                          Vector3d(rng.uniform(), rng.uniform(), 1).normalized())
             .toRotationMatrix();
     if (i % 3 == 0) prims.push_back(make_box(axes, c, {0.5, 0.2, 1.0}, 0, i));
     if (i % 3 == 1) prims.push_back(make_cylinder(c, c + axes.col(2) * 0.7, 0.1, 0, i));

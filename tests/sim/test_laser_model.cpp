@@ -22,7 +22,8 @@ std::string room(const std::string& laser) {
          "    - {id: north, start: [5, 5], end: [-5, 5], height: 6}\n"
          "    - {id: west, start: [-5, 5], end: [-5, -5], height: 6}\n"
          "    - {id: south, start: [-5, -5], end: [5, -5], height: 6}\n"
-         "sensors:\n  laser: {" + laser + "}\n";
+         "sensors:\n  laser: {" +
+         laser + "}\n";
 }
 
 std::vector<LaserPoint> render(const testing::Built& b, std::uint64_t seed = 1) {
@@ -41,7 +42,8 @@ TEST(SimLaser, AngularStepAndFieldOfViewFromTheCloud) {
   }
   std::sort(azimuth.begin(), azimuth.end());
   EXPECT_NEAR(azimuth.back() - azimuth.front(), 270.0, 1e-3);
-  for (std::size_t i = 1; i < azimuth.size(); ++i) ASSERT_NEAR(azimuth[i] - azimuth[i - 1], 0.25, 1e-3);
+  for (std::size_t i = 1; i < azimuth.size(); ++i)
+    ASSERT_NEAR(azimuth[i] - azimuth[i - 1], 0.25, 1e-3);
 }
 
 TEST(SimLaser, TiltSweepGivesOneLinePerStep) {
@@ -57,7 +59,8 @@ TEST(SimLaser, RangeNoiseIsOneCentimetre) {
   const auto b = build(room("tilt_min_deg: -20, tilt_max_deg: 20, tilt_step_deg: 0.5"));
   std::vector<double> errors;
   for (const LaserPoint& p : render(b)) {
-    if (std::fabs(p.y) > 3 || std::fabs(p.x - 4.94) > 0.1) continue;  // east wall, front face x = 4.94
+    if (std::fabs(p.y) > 3 || std::fabs(p.x - 4.94) > 0.1)
+      continue;  // east wall, front face x = 4.94
     const double range = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
     errors.push_back(range - range * 4.94 / p.x);  // measured minus true range along the beam
   }
@@ -69,7 +72,8 @@ TEST(SimLaser, RangeNoiseIsOneCentimetre) {
 TEST(SimLaser, GlassGivesNoReturnsTheWallBehindDoes) {
   std::string yaml = room("tilt_min_deg: 0, tilt_max_deg: 0, noise: false");
   yaml.replace(yaml.find("sensors:"), 0,
-               "    - {id: pane, start: [2, -5], end: [2, 5], height: 6, thickness: 0.01, material: glass}\n");
+               "    - {id: pane, start: [2, -5], end: [2, 5], height: 6, thickness: 0.01, "
+               "material: glass}\n");
   // "walls:" list continues: the pane is appended to the scene's walls.
   const auto b = build(yaml);
   for (const LaserPoint& p : render(b))

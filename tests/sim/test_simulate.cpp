@@ -13,8 +13,8 @@
 
 #include "nodes/io/dataset.hpp"
 #include "sim/scenario.hpp"
-#include "sim/simulate.hpp"
 #include "sim/sensors.hpp"
+#include "sim/simulate.hpp"
 #include "tests/helpers.hpp"
 
 namespace lintel::sim {
@@ -34,8 +34,10 @@ Eigen::Isometry3d pose_of(const nlohmann::json& p) {
   const auto& q = p["quat_xyzw"];
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
-                                  q[2].get<double>()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p["xyz"][0].get<double>(), p["xyz"][1].get<double>(), p["xyz"][2].get<double>());
+                                  q[2].get<double>())
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p["xyz"][0].get<double>(), p["xyz"][1].get<double>(),
+                                    p["xyz"][2].get<double>());
   return T;
 }
 
@@ -70,13 +72,15 @@ TEST(SimDataset, DefaultScenarioLoadsWithTheDatasetReader) {
   ASSERT_EQ(pcl::io::loadPCDFile((out / dataset.frames[0].file("cloud")).string(), cloud), 0);
   EXPECT_EQ(cloud.width, 640u);
   EXPECT_EQ(cloud.height, 480u);
-  const cv::Mat depth = cv::imread((out / dataset.frames[0].file("depth")).string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat depth =
+      cv::imread((out / dataset.frames[0].file("depth")).string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(depth.type(), CV_16UC1);
   // The cloud is the depth image back-projected: same z in millimetres.
   const auto& p = cloud.at(320, 240);
   ASSERT_TRUE(std::isfinite(p.z));
   EXPECT_NEAR(p.z * 1000, depth.at<std::uint16_t>(240, 320), 1e-3);
-  const cv::Mat color = cv::imread((out / dataset.frames[0].file("color")).string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat color =
+      cv::imread((out / dataset.frames[0].file("color")).string(), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(color.type(), CV_8UC3);
 
   const nlohmann::json gt = nlohmann::json::parse(bytes(out / "groundtruth.json"));
@@ -147,14 +151,14 @@ TEST(SimDataset, RefusesToOverwriteAFolderThatIsNotADataset) {
 TEST(SimDataset, ScenarioErrorsNameFileLineAndColumn) {
   TempDir dir;
   const fs::path file = dir.write("bad.yaml",
-                                  "name: bad\n"                                  // 1
-                                  "scene:\n"                                     // 2
-                                  "  walls:\n"                                   // 3
-                                  "    - id: w\n"                                // 4
-                                  "      start: [0, 0]\n"                        // 5
-                                  "      end: [4, 0]\n"                          // 6
-                                  "      thicknes: 0.1\n"                        // 7
-                                  "sensors: {depth: {}}\n");                     // 8
+                                  "name: bad\n"               // 1
+                                  "scene:\n"                  // 2
+                                  "  walls:\n"                // 3
+                                  "    - id: w\n"             // 4
+                                  "      start: [0, 0]\n"     // 5
+                                  "      end: [4, 0]\n"       // 6
+                                  "      thicknes: 0.1\n"     // 7
+                                  "sensors: {depth: {}}\n");  // 8
   try {
     simulate(file.string(), (dir.path() / "out").string(), {});
     FAIL() << "expected SimError";
@@ -163,8 +167,8 @@ TEST(SimDataset, ScenarioErrorsNameFileLineAndColumn) {
     EXPECT_NE(message.find("bad.yaml:7:7:"), std::string::npos) << message;
     EXPECT_NE(message.find("did you mean 'thickness'"), std::string::npos) << message;
   }
-  const fs::path range = dir.write("range.yaml",
-                                   "name: r\nscene: {}\nsensors:\n  depth: {max_range: -3}\n");
+  const fs::path range =
+      dir.write("range.yaml", "name: r\nscene: {}\nsensors:\n  depth: {max_range: -3}\n");
   try {
     simulate(range.string(), (dir.path() / "out").string(), {});
     FAIL() << "expected SimError";
@@ -191,8 +195,11 @@ TEST(SimDataset, GroundTruthCornersProjectOntoDepthEdges) {
   const nlohmann::json gt = nlohmann::json::parse(bytes(dir.path() / "out/groundtruth.json"));
   const Eigen::Isometry3d T_sensor_world =
       pose_of(gt["frames"][0]["sensors"]["depth"]["T_world_sensor"]).inverse();
-  const cv::Mat depth = cv::imread((dir.path() / "out/depth/000000.png").string(), cv::IMREAD_UNCHANGED);
-  const auto at = [&](int row, int column) { return static_cast<int>(depth.at<std::uint16_t>(row, column)); };
+  const cv::Mat depth =
+      cv::imread((dir.path() / "out/depth/000000.png").string(), cv::IMREAD_UNCHANGED);
+  const auto at = [&](int row, int column) {
+    return static_cast<int>(depth.at<std::uint16_t>(row, column));
+  };
   const Pinhole camera;  // the default scenario's intrinsics
   const auto corner = [&](int i) {
     const auto& c = gt["doors"][0]["corners"][static_cast<std::size_t>(i)];
@@ -203,20 +210,25 @@ TEST(SimDataset, GroundTruthCornersProjectOntoDepthEdges) {
     const bool vertical_edge = second == 3;
     for (const double f : {0.3, 0.5, 0.7}) {
       Eigen::Vector2d pixel;
-      ASSERT_TRUE(project(camera, T_sensor_world * (corner(first) + f * (corner(second) - corner(first))), pixel));
-      ASSERT_TRUE(pixel.x() > 3 && pixel.x() < 636 && pixel.y() > 3 && pixel.y() < 476) << pixel.transpose();
+      ASSERT_TRUE(project(
+          camera, T_sensor_world * (corner(first) + f * (corner(second) - corner(first))), pixel));
+      ASSERT_TRUE(pixel.x() > 3 && pixel.x() < 636 && pixel.y() > 3 && pixel.y() < 476)
+          << pixel.transpose();
       // The nearest place across the edge where depth jumps by more than 1 cm.
       double best = 1e9;
       if (vertical_edge) {
         const int row = static_cast<int>(std::lround(pixel.y()));
         for (int u = 1; u < 640; ++u)
-          if (std::abs(at(row, u) - at(row, u - 1)) > 10) best = std::min(best, std::fabs((u - 0.5) - pixel.x()));
+          if (std::abs(at(row, u) - at(row, u - 1)) > 10)
+            best = std::min(best, std::fabs((u - 0.5) - pixel.x()));
       } else {
         const int column = static_cast<int>(std::lround(pixel.x()));
         for (int v = 1; v < 480; ++v)
-          if (std::abs(at(v, column) - at(v - 1, column)) > 10) best = std::min(best, std::fabs((v - 0.5) - pixel.y()));
+          if (std::abs(at(v, column) - at(v - 1, column)) > 10)
+            best = std::min(best, std::fabs((v - 0.5) - pixel.y()));
       }
-      EXPECT_LE(best, 1.0) << (vertical_edge ? "hinge" : "bottom") << " edge at " << pixel.transpose();
+      EXPECT_LE(best, 1.0) << (vertical_edge ? "hinge" : "bottom") << " edge at "
+                           << pixel.transpose();
       ++checked;
     }
   }
@@ -227,7 +239,8 @@ TEST(SimDataset, GroundTruthCornersProjectOntoDepthEdges) {
 // main sensor sees some door or doorway in the first frame.
 TEST(SimScenarios, EveryBundledScenarioBuilds) {
   int count = 0;
-  for (const auto& entry : fs::directory_iterator(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios")) {
+  for (const auto& entry :
+       fs::directory_iterator(std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
     ++count;
     SCOPED_TRACE(entry.path().string());
@@ -301,10 +314,12 @@ TEST(SimDataset, CameraFramesAreLabelledWithDoorAndHandleBoxes) {
 
   std::ifstream in(out / "groundtruth.json");
   const auto gt = nlohmann::json::parse(in);
-  const Eigen::Isometry3d T_world_left = pose_of(gt["frames"][0]["sensors"]["left"]["T_world_sensor"]);
+  const Eigen::Isometry3d T_world_left =
+      pose_of(gt["frames"][0]["sensors"]["left"]["T_world_sensor"]);
   auto project = [&](const nlohmann::json& p) {
-    const Eigen::Vector3d c = T_world_left.inverse() *
-                              Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    const Eigen::Vector3d c =
+        T_world_left.inverse() *
+        Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
     return Eigen::Vector2d(400 * c.x() / c.z() + 319.5 + 0.5, 400 * c.y() / c.z() + 239.5 + 0.5);
   };
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;

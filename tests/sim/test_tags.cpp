@@ -11,8 +11,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "nodes/io/dataset.hpp"
 #include "sim/scenario.hpp"
@@ -45,7 +45,9 @@ Isometry3d look_at(const Vector3d& eye, const Vector3d& target, double roll_deg)
   const Vector3d y = z.cross(x);
   Isometry3d T = Isometry3d::Identity();
   T.linear() << x, y, z;
-  T.linear() = T.linear() * Eigen::AngleAxisd(roll_deg * 3.14159265358979 / 180, Vector3d::UnitZ()).toRotationMatrix();
+  T.linear() =
+      T.linear() *
+      Eigen::AngleAxisd(roll_deg * 3.14159265358979 / 180, Vector3d::UnitZ()).toRotationMatrix();
   T.translation() = eye;
   return T;
 }
@@ -53,9 +55,12 @@ Isometry3d look_at(const Vector3d& eye, const Vector3d& target, double roll_deg)
 struct Image {
   ColorImage rgb;
   double at(const Vector2d& pixel) const {  // nearest pixel, mean of the channels
-    const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+    const int u = static_cast<int>(std::lround(pixel.x())),
+              v = static_cast<int>(std::lround(pixel.y()));
     if (u < 0 || v < 0 || u >= rgb.width || v >= rgb.height) return -1;
-    const std::size_t i = (static_cast<std::size_t>(v) * static_cast<std::size_t>(rgb.width) + static_cast<std::size_t>(u)) * 3;
+    const std::size_t i = (static_cast<std::size_t>(v) * static_cast<std::size_t>(rgb.width) +
+                           static_cast<std::size_t>(u)) *
+                          3;
     return (rgb.rgb[i] + rgb.rgb[i + 1] + rgb.rgb[i + 2]) / 3.0;
   }
   double at(int u, int v) const { return at(Vector2d(u, v)); }
@@ -73,7 +78,8 @@ void expect_decodes(const Image& image, const Pinhole& camera, const Isometry3d&
   const Isometry3d T_camera_tag = T_scene_camera.inverse() * tag.pose;
   const double wab = f->width_at_border;
   const auto pixel_of_cell = [&](double cx, double cy) {  // cell coordinates relative to the quad
-    const Vector3d p_tag(((cx + 0.5) / wab - 0.5) * tag.size, ((cy + 0.5) / wab - 0.5) * tag.size, 0);
+    const Vector3d p_tag(((cx + 0.5) / wab - 0.5) * tag.size, ((cy + 0.5) / wab - 0.5) * tag.size,
+                         0);
     Vector2d pixel;
     EXPECT_TRUE(project(camera, T_camera_tag * p_tag, pixel));
     return pixel;
@@ -107,11 +113,13 @@ void expect_decodes(const Image& image, const Pinhole& camera, const Isometry3d&
   // for edges steeper than 45 deg in the image, column scan otherwise) is within 1 px.
   std::array<Vector2d, 4> corner_px;
   for (int c = 0; c < 4; ++c)
-    ASSERT_TRUE(project(camera, T_scene_camera.inverse() * tag.corners[static_cast<std::size_t>(c)], corner_px[static_cast<std::size_t>(c)]));
+    ASSERT_TRUE(project(camera, T_scene_camera.inverse() * tag.corners[static_cast<std::size_t>(c)],
+                        corner_px[static_cast<std::size_t>(c)]));
   const auto dark = [&](int u, int v) { return image.at(u, v) < threshold; };
   int edges_checked = 0;
   for (int c = 0; c < 4; ++c) {
-    const Vector2d a = corner_px[static_cast<std::size_t>(c)], b = corner_px[static_cast<std::size_t>((c + 1) % 4)];
+    const Vector2d a = corner_px[static_cast<std::size_t>(c)],
+                   b = corner_px[static_cast<std::size_t>((c + 1) % 4)];
     const bool steep = std::fabs((b - a).y()) > std::fabs((b - a).x());
     // Near the corners but >= 2.5 px from them (a row through a corner may miss the tag).
     const double f0 = std::max(0.03, 2.5 / (b - a).norm());
@@ -139,8 +147,10 @@ void expect_decodes(const Image& image, const Pinhole& camera, const Isometry3d&
   const Vector2d centre = 0.25 * (corner_px[0] + corner_px[1] + corner_px[2] + corner_px[3]);
   for (const Vector2d& c : corner_px) {
     const Vector2d in = (centre - c).normalized() * 1.5;
-    EXPECT_EQ(image.at(c + in) < threshold, !f->reversed_border) << "inside corner " << c.transpose();
-    EXPECT_EQ(image.at(c - in) < threshold, static_cast<bool>(f->reversed_border)) << "outside corner " << c.transpose();
+    EXPECT_EQ(image.at(c + in) < threshold, !f->reversed_border)
+        << "inside corner " << c.transpose();
+    EXPECT_EQ(image.at(c - in) < threshold, static_cast<bool>(f->reversed_border))
+        << "outside corner " << c.transpose();
   }
   functions.destroy(f);
 }
@@ -157,7 +167,8 @@ TEST(SimTags, CellsMatchLibapriltagTagImages) {
       int differ = 0;
       for (int y = 0; y < im->height; ++y)
         for (int x = 0; x < im->width; ++x)
-          differ += (im->buf[y * im->stride + x] > 127) != cells[static_cast<std::size_t>(y * family.total_width + x)];
+          differ += (im->buf[y * im->stride + x] > 127) !=
+                    cells[static_cast<std::size_t>(y * family.total_width + x)];
       EXPECT_EQ(im->width, family.total_width);
       EXPECT_EQ(differ, 0) << name << " id " << id;
       // image_u8_destroy() lives in Debian's libapriltag-utils; it is free(buf) + free(im).
@@ -183,13 +194,16 @@ TEST(SimTags, TagOnAWallDecodesFromAnObliqueView) {
   EXPECT_EQ(tag.id, 7);
   // Corners: bottom-left, bottom-right, top-right, top-left seen from the front (from -x, so
   // "right" is -y), the border square 0.16 m on the wall face.
-  EXPECT_TRUE(tag.corners[0].isApprox(Vector3d(1.2, 0.28, 1.02), 1e-9)) << tag.corners[0].transpose();
-  EXPECT_TRUE(tag.corners[2].isApprox(Vector3d(1.2, 0.12, 1.18), 1e-9)) << tag.corners[2].transpose();
+  EXPECT_TRUE(tag.corners[0].isApprox(Vector3d(1.2, 0.28, 1.02), 1e-9))
+      << tag.corners[0].transpose();
+  EXPECT_TRUE(tag.corners[2].isApprox(Vector3d(1.2, 0.12, 1.18), 1e-9))
+      << tag.corners[2].transpose();
   EXPECT_TRUE(tag.pose.translation().isApprox(Vector3d(1.2, 0.2, 1.1), 1e-9));
   EXPECT_TRUE((tag.pose.linear().col(2)).isApprox(Vector3d(1, 0, 0)));  // z into the wall
 
   Pinhole camera;
-  for (const auto& [eye, roll] : {std::pair{Vector3d(0, -0.4, 1.3), 12.0}, std::pair{Vector3d(0.3, 0.6, 0.9), -25.0}}) {
+  for (const auto& [eye, roll] :
+       {std::pair{Vector3d(0, -0.4, 1.3), 12.0}, std::pair{Vector3d(0.3, 0.6, 0.9), -25.0}}) {
     const Isometry3d T = look_at(eye, Vector3d(1.2, 0.0, 1.05), roll);
     const World world(scene, 0);
     CameraSpec spec = built.scenario.color.value();
@@ -221,9 +235,11 @@ TEST(SimTags, Standard41h12TagOnTheBackOfAnAjarDoor) {
       "          width: 0.9\n"
       "          door: {id: d, angle_deg: 20, swing: pull, hinge: right}\n"
       "  tags:\n"
-      "    - {id: 1234, family: tagStandard41h12, size: 0.15, door: d, face: back, at: [0.45, 1.4], rotate_deg: 90}\n"
+      "    - {id: 1234, family: tagStandard41h12, size: 0.15, door: d, face: back, at: [0.45, "
+      "1.4], rotate_deg: 90}\n"
       "    - {id: 3, size: 0.1, wall: w, face: back, at: [0.8, 1.2]}\n"
-      "sensors:\n" + kSensors;
+      "sensors:\n" +
+      kSensors;
   testing::Built built = testing::build(yaml);
   ASSERT_EQ(built.scene->tags.size(), 2u);
   const Pinhole camera;
@@ -235,14 +251,15 @@ TEST(SimTags, Standard41h12TagOnTheBackOfAnAjarDoor) {
 
 TEST(SimTags, BoardIdsRunFromTheBottomLeftAndGroundTruthListsThem) {
   lintel::testing::TempDir dir;
-  const auto file = dir.write("board.yaml",
-                              "name: board\n"
-                              "scene:\n"
-                              "  tag_boards:\n"
-                              "    - {name: grid, rows: 2, cols: 3, size: 0.05, spacing: 0.015, first_id: 10,\n"
-                              "       center: [1, 0, 0.8], rpy_deg: [90, 0, -90]}\n"
-                              "sensors:\n"
-                              "  color: {noise: false, mount: {xyz: [0, 0, 0.8], rpy_deg: [-90, 0, -90]}}\n");
+  const auto file =
+      dir.write("board.yaml",
+                "name: board\n"
+                "scene:\n"
+                "  tag_boards:\n"
+                "    - {name: grid, rows: 2, cols: 3, size: 0.05, spacing: 0.015, first_id: 10,\n"
+                "       center: [1, 0, 0.8], rpy_deg: [90, 0, -90]}\n"
+                "sensors:\n"
+                "  color: {noise: false, mount: {xyz: [0, 0, 0.8], rpy_deg: [-90, 0, -90]}}\n");
   SimOptions options;
   options.frames = 1;
   simulate(file.string(), (dir.path() / "out").string(), options);
@@ -298,8 +315,9 @@ TEST(SimTags, EyeInHandCalibrationBoardDecodesAtEveryArmPose) {
       bool inside = true;
       for (const Vector3d& c : t.corners) {
         Vector2d pixel;
-        inside = inside && project(spec.camera, T.inverse() * c, pixel) && pixel.x() > 8 && pixel.y() > 8 &&
-                 pixel.x() < spec.camera.width - 8 && pixel.y() < spec.camera.height - 8;
+        inside = inside && project(spec.camera, T.inverse() * c, pixel) && pixel.x() > 8 &&
+                 pixel.y() > 8 && pixel.x() < spec.camera.width - 8 &&
+                 pixel.y() < spec.camera.height - 8;
       }
       if (!inside) continue;
       expect_decodes(image, spec.camera, T, t);
@@ -311,8 +329,10 @@ TEST(SimTags, EyeInHandCalibrationBoardDecodesAtEveryArmPose) {
   lintel::testing::TempDir dir;
   SimOptions options;
   options.frames = 2;  // keyframes spread over the frames: frame 1 is the last arm pose
-  simulate(kScenarios + "calibration_tag_board_eye_in_hand.yaml", (dir.path() / "out").string(), options);
-  EXPECT_EQ(io::read_dataset(dir.path() / "out").frames.size(), 2u);  // the strict reader accepts it
+  simulate(kScenarios + "calibration_tag_board_eye_in_hand.yaml", (dir.path() / "out").string(),
+           options);
+  EXPECT_EQ(io::read_dataset(dir.path() / "out").frames.size(),
+            2u);  // the strict reader accepts it
   std::ifstream csv(dir.path() / "out/robot_poses.csv");
   std::string header, row;
   std::getline(csv, header);
@@ -331,7 +351,8 @@ TEST(SimTags, EyeInHandCalibrationBoardDecodesAtEveryArmPose) {
   const nlohmann::json gt = nlohmann::json::parse(in);
   const auto& camera = gt["frames"][1]["sensors"]["color"]["T_world_sensor"];
   const Vector3d expected = (T_base_ee * s.color->mount.T_base_sensor()).translation();
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(camera["xyz"][static_cast<std::size_t>(i)].get<double>(), expected[i], 1e-6);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(camera["xyz"][static_cast<std::size_t>(i)].get<double>(), expected[i], 1e-6);
   EXPECT_NEAR(gt["arm"]["sensors"]["color"]["T_ee_sensor"]["xyz"][1].get<double>(), -0.05, 1e-9);
   EXPECT_EQ(gt["tags"].size(), 35u);
 }
@@ -365,16 +386,22 @@ TEST(SimTags, BadTagsAreReported) {
     }
     return std::string();
   };
-  EXPECT_NE(error("  tags:\n    - {id: 1, size: 0.1, wall: target, at: [30, 1], sise: 2}\n").find("did you mean 'size'"),
+  EXPECT_NE(error("  tags:\n    - {id: 1, size: 0.1, wall: target, at: [30, 1], sise: 2}\n")
+                .find("did you mean 'size'"),
             std::string::npos);
-  EXPECT_NE(error("  tags:\n    - {id: 1, size: 0.1, at: [30, 1]}\n").find("exactly one of"), std::string::npos);
-  EXPECT_NE(error("  tags:\n    - {id: 587, size: 0.1, wall: target, at: [30, 1]}\n").find("test.yaml:"),
-            std::string::npos);  // tag36h11 has ids 0-586
-  EXPECT_NE(error("  tags:\n    - {id: 1, size: 0.1, wall: target, at: [0.01, 1]}\n").find("does not fit"),
+  EXPECT_NE(error("  tags:\n    - {id: 1, size: 0.1, at: [30, 1]}\n").find("exactly one of"),
             std::string::npos);
-  EXPECT_NE(error("  tag_boards:\n    - {rows: 2, cols: 2, size: 0.1, spacing: 0.01, center: [1, 0, 1]}\n")
-                .find("spacing"),
+  EXPECT_NE(
+      error("  tags:\n    - {id: 587, size: 0.1, wall: target, at: [30, 1]}\n").find("test.yaml:"),
+      std::string::npos);  // tag36h11 has ids 0-586
+  EXPECT_NE(error("  tags:\n    - {id: 1, size: 0.1, wall: target, at: [0.01, 1]}\n")
+                .find("does not fit"),
             std::string::npos);
+  EXPECT_NE(
+      error(
+          "  tag_boards:\n    - {rows: 2, cols: 2, size: 0.1, spacing: 0.01, center: [1, 0, 1]}\n")
+          .find("spacing"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -52,8 +52,8 @@ Disparity render(const StereoCamera& rig, const std::vector<Panel>& panels, doub
       double z = best;  // ray_camera has z = 1, so the ray parameter is the optical depth
       z += sigma_m * z * z * noise(rng);
       const Eigen::Vector3d p = ray_camera * z;
-      out.points.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                 static_cast<float>(p.z()));
+      out.points.at<cv::Vec3f>(v, u) = cv::Vec3f(
+          static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
       out.disparity.at<float>(v, u) = static_cast<float>(c.fx * rig.baseline / z);
     }
   return out;
@@ -70,9 +70,7 @@ Segment2D vertical_segment(const StereoCamera& rig, double x, double y, double z
   Segment2D s{pixel(z_top), pixel(z_bottom)};
   // Clip to the image rows (the line is vertical in the image for this level camera).
   const double margin = 2;
-  auto clip = [&](Eigen::Vector2d& e) {
-    e.y() = std::clamp(e.y(), margin, c.height - 1 - margin);
-  };
+  auto clip = [&](Eigen::Vector2d& e) { e.y() = std::clamp(e.y(), margin, c.height - 1 - margin); };
   clip(s.a);
   clip(s.b);
   return s;
@@ -81,10 +79,10 @@ Segment2D vertical_segment(const StereoCamera& rig, double x, double y, double z
 std::vector<Panel> wall_with_door(double wall_x, double width, double centre_y, double inset_m) {
   const double y0 = centre_y - width / 2, y1 = centre_y + width / 2;
   return {
-      {wall_x, -10, y0, 0, 2.6},                  // wall left of the door (from the camera: +y)
-      {wall_x, y1, 10, 0, 2.6},                   // wall on the other side
-      {wall_x, y0, y1, 2.05, 2.6},                // wall above the door
-      {wall_x + inset_m, y0, y1, 0, 2.05},        // the leaf, set back
+      {wall_x, -10, y0, 0, 2.6},            // wall left of the door (from the camera: +y)
+      {wall_x, y1, 10, 0, 2.6},             // wall on the other side
+      {wall_x, y0, y1, 2.05, 2.6},          // wall above the door
+      {wall_x + inset_m, y0, y1, 0, 2.05},  // the leaf, set back
   };
 }
 

@@ -29,7 +29,8 @@ Disparity render(const StereoCamera& rig, const std::vector<Panel>& panels, doub
 
 // The image segment of the vertical base-frame line at (x, y) from z_bottom to z_top, clipped
 // to the image rows (a = upper end).
-Segment2D vertical_segment(const StereoCamera& rig, double x, double y, double z_bottom, double z_top);
+Segment2D vertical_segment(const StereoCamera& rig, double x, double y, double z_bottom,
+                           double z_top);
 
 // A wall at wall_x with a door leaf `width` wide centred at y = centre_y, set back by inset_m,
 // 2.05 m tall.

@@ -62,10 +62,14 @@ TEST(StereoDoorLines, FindsTheDoorOfAWallWithItsGeometry) {
 
 TEST(StereoDoorLines, KeepsPairsOnlyWithinFiveCentimetresOfTheDoorWidth) {
   const std::string params = "{min_width_m: 0.9, max_width_m: 0.9, width_tolerance_m: 0.05}";
-  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.935), door_edges(1.5, 0.935), params).doors->size(), 1u);
-  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.865), door_edges(1.5, 0.865), params).doors->size(), 1u);
-  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.965), door_edges(1.5, 0.965), params).doors->size(), 0u);
-  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.835), door_edges(1.5, 0.835), params).doors->size(), 0u);
+  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.935), door_edges(1.5, 0.935), params).doors->size(),
+            1u);
+  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.865), door_edges(1.5, 0.865), params).doors->size(),
+            1u);
+  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.965), door_edges(1.5, 0.965), params).doors->size(),
+            0u);
+  EXPECT_EQ(run(testing::wall_with_door(1.5, 0.835), door_edges(1.5, 0.835), params).doors->size(),
+            0u);
 }
 
 TEST(StereoDoorLines, MergesAnEdgeBrokenInTwoIntoOne) {
@@ -75,7 +79,9 @@ TEST(StereoDoorLines, MergesAnEdgeBrokenInTwoIntoOne) {
   const Segment2D whole = edges[0];
   const Eigen::Vector2d at40 = whole.a + 0.4 * (whole.b - whole.a);
   const Eigen::Vector2d at55 = whole.a + 0.55 * (whole.b - whole.a);
-  Segments2D broken{{whole.a, at40}, {at55, whole.b}, {whole.a + Eigen::Vector2d(1, 0), at40 + Eigen::Vector2d(1, 0)},
+  Segments2D broken{{whole.a, at40},
+                    {at55, whole.b},
+                    {whole.a + Eigen::Vector2d(1, 0), at40 + Eigen::Vector2d(1, 0)},
                     edges[1]};
   const auto result = run(testing::wall_with_door(1.5, 0.9), broken);
   ASSERT_EQ(result.doors->size(), 1u);
@@ -88,10 +94,11 @@ TEST(StereoDoorLines, MergesAnEdgeBrokenInTwoIntoOne) {
 
 TEST(StereoDoorLines, DiagonalCheckRejectsTwoPolesWithNoDoorBetween) {
   // Two 6 cm poles 0.9 m apart (inner faces) at 1.5 m, the room wall 4 m away behind them.
-  const std::vector<testing::Panel> poles{{1.5, 0.45, 0.51, 0, 2.2}, {1.5, -0.51, -0.45, 0, 2.2},
-                                          {4.0, -10, 10, 0, 3}};
+  const std::vector<testing::Panel> poles{
+      {1.5, 0.45, 0.51, 0, 2.2}, {1.5, -0.51, -0.45, 0, 2.2}, {4.0, -10, 10, 0, 3}};
   const StereoCamera rig = atlas_rig();
-  const Segments2D edges{vertical_segment(rig, 1.5, 0.45, 0, 2.2), vertical_segment(rig, 1.5, -0.45, 0, 2.2)};
+  const Segments2D edges{vertical_segment(rig, 1.5, 0.45, 0, 2.2),
+                         vertical_segment(rig, 1.5, -0.45, 0, 2.2)};
   EXPECT_EQ(run(poles, edges).doors->size(), 0u);
   // Without the check the pair passes every other test: the check is what rejects it.
   EXPECT_EQ(run(poles, edges, "{min_diagonal_fraction: 0}").doors->size(), 1u);
@@ -117,10 +124,13 @@ TEST(StereoDoorLines, RefusesAMapWithoutPointsAndBadParams) {
   NodeHarness node(node_registry(), "stereo.door_lines");
   Disparity no_points;
   no_points.disparity = cv::Mat(480, 640, CV_32F, cv::Scalar(10));
-  node.feed("vertical", share(Segments2D{})).feed("disparity", share(no_points)).feed("stereo", share(rig));
+  node.feed("vertical", share(Segments2D{}))
+      .feed("disparity", share(no_points))
+      .feed("stereo", share(rig));
   EXPECT_THROW(node.run(), graph::NodeError);
-  EXPECT_THROW(NodeHarness(node_registry(), "stereo.door_lines", "{min_width_m: 1.2, max_width_m: 0.9}"),
-               graph::NodeError);
+  EXPECT_THROW(
+      NodeHarness(node_registry(), "stereo.door_lines", "{min_width_m: 1.2, max_width_m: 0.9}"),
+      graph::NodeError);
   // Empty inputs are fine: no doors.
   EXPECT_TRUE(run(testing::wall_with_door(1.5, 0.9), {}).doors->empty());
 }

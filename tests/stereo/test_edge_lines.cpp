@@ -46,7 +46,8 @@ Line3D vertical_line(double x, double y, double z0, double z1) {
 TEST(StereoEdgeLines, CollinearPiecesOfOneEdgeMergeAndOthersStay) {
   // One edge seen in two pieces (a gap where the Hough line broke), 1 cm apart in depth
   // noise; a second edge 0.9 m away.
-  const std::vector<Line3D> lines{vertical_line(1.5, 0.45, 0.2, 0.8), vertical_line(1.51, 0.452, 1.1, 1.9),
+  const std::vector<Line3D> lines{vertical_line(1.5, 0.45, 0.2, 0.8),
+                                  vertical_line(1.51, 0.452, 1.1, 1.9),
                                   vertical_line(1.5, -0.45, 0.2, 1.9)};
   std::vector<std::vector<int>> members;
   const auto merged = merge_collinear(lines, 5 * 3.14159 / 180, 0.04, &members);
@@ -60,15 +61,17 @@ TEST(StereoEdgeLines, CollinearPiecesOfOneEdgeMergeAndOthersStay) {
   EXPECT_NEAR(horizontal_distance(merged[0], merged[1], 1.0), 0.9, 0.01);
 
   // No chaining: lines 2 cm apart each, 6 cm end to end, are not all one edge.
-  const std::vector<Line3D> chain{vertical_line(1.5, 0.45, 0.2, 1.9), vertical_line(1.5, 0.47, 0.2, 1.8),
-                                  vertical_line(1.5, 0.49, 0.2, 1.7), vertical_line(1.5, 0.51, 0.2, 1.6)};
+  const std::vector<Line3D> chain{
+      vertical_line(1.5, 0.45, 0.2, 1.9), vertical_line(1.5, 0.47, 0.2, 1.8),
+      vertical_line(1.5, 0.49, 0.2, 1.7), vertical_line(1.5, 0.51, 0.2, 1.6)};
   EXPECT_GE(merge_collinear(chain, 5 * 3.14159 / 180, 0.025, nullptr).size(), 2u);
 }
 
 TEST(StereoEdgeLines, DiagonalsOfADoorExistAndOfAGapDoNot) {
   const StereoCamera rig = testing::atlas_rig();
-  const std::array<Eigen::Vector3d, 4> quad{Eigen::Vector3d(1.5, 0.45, 0.5), Eigen::Vector3d(1.5, -0.45, 0.5),
-                                            Eigen::Vector3d(1.5, -0.45, 1.5), Eigen::Vector3d(1.5, 0.45, 1.5)};
+  const std::array<Eigen::Vector3d, 4> quad{
+      Eigen::Vector3d(1.5, 0.45, 0.5), Eigen::Vector3d(1.5, -0.45, 0.5),
+      Eigen::Vector3d(1.5, -0.45, 1.5), Eigen::Vector3d(1.5, 0.45, 1.5)};
   const auto door = testing::render(rig, {{1.5, -5, 5, 0, 3}});
   const auto check = check_diagonals(quad, door.points, rig.left, 0.03, 20);
   EXPECT_EQ(check.samples, 40);

@@ -48,7 +48,8 @@ sensors:
 trajectory: {type: approach, from: [0.5, 0.0], to: [1.3, 0.0]}
 )");
   const auto dataset = dir.path() / "scene";
-  ASSERT_EQ(run("sim " + scenario.string() + " --out " + dataset.string() + " --seed 2 --quiet"), 0);
+  ASSERT_EQ(run("sim " + scenario.string() + " --out " + dataset.string() + " --seed 2 --quiet"),
+            0);
   const auto results = dir.path() / "scene.jsonl";
   // A 3-of-8 vote so that most of the 8 frames can report (the pipeline's default is 5 of 10).
   ASSERT_EQ(run("run pipelines/atlas_stereo.yaml --input " + dataset.string() + " --output " +

@@ -47,7 +47,9 @@ TEST(StereoVote, KeepsADoorSeenInEnoughFramesWhileTheRobotMovesAndDropsAGhost) {
       doors.push_back(door_at(pose.T.inverse() * Eigen::Vector3d(3.0, -1.5, 1.0), 0.95));
       candidates.push_back(candidate(450));
     }
-    vote.feed("doors", share(doors)).feed("candidates", share(candidates)).feed("T_world_base", share(pose));
+    vote.feed("doors", share(doors))
+        .feed("candidates", share(candidates))
+        .feed("T_world_base", share(pose));
     graph::FrameInfo info;
     info.seq = static_cast<std::uint64_t>(frame);
     info.frame = frame;
@@ -96,9 +98,11 @@ TEST(StereoVote, ForgetsFramesThatLeftTheWindow) {
 }
 
 TEST(StereoVote, RefusesMisalignedInputAndImpossibleVotes) {
-  EXPECT_THROW(NodeHarness(node_registry(), "stereo.vote", "{window: 10, min_votes: 11}"), graph::NodeError);
+  EXPECT_THROW(NodeHarness(node_registry(), "stereo.vote", "{window: 10, min_votes: 11}"),
+               graph::NodeError);
   NodeHarness vote(node_registry(), "stereo.vote");
-  vote.feed("doors", share(Doors{door_at({2, 0, 1}, 0.9)})).feed("candidates", share(DoorCandidates2D{}));
+  vote.feed("doors", share(Doors{door_at({2, 0, 1}, 0.9)}))
+      .feed("candidates", share(DoorCandidates2D{}));
   EXPECT_THROW(vote.run(), graph::NodeError);
 }
 
