@@ -21,6 +21,14 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# lld links the test programs (PCL, VTK, OpenCV, Ceres) in 1-2 s where ld.bfd takes 15-35 s;
+# scripts/setup.sh installs it. docs/ci.md has the measurement.
+option(LINTEL_LLD "Link with lld when it is installed" ON)
+find_program(LINTEL_LD_LLD ld.lld)
+if(LINTEL_LLD AND LINTEL_LD_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+
 add_library(lintel_warnings INTERFACE)
 target_compile_options(lintel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
                                                   -Wnon-virtual-dtor)
@@ -42,13 +50,15 @@ if(LINTEL_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(LINTEL_FUZZ)
-  # libFuzzer targets (fuzz/): everything in this build gets coverage instrumentation plus
-  # ASan/UBSan; only the fuzz executables link the libFuzzer driver (-fsanitize=fuzzer).
+  # libFuzzer targets (fuzz/) and the sanitizer subset's tests (scripts/ci_sanitize.sh):
+  # everything in this build gets coverage instrumentation plus ASan/UBSan; only the fuzz
+  # executables link the libFuzzer driver (-fsanitize=fuzzer).
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LINTEL_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
+  # Line tables are what the sanitizers' stack traces need, at a fraction of -g's compile time.
   set(LINTEL_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -Wno-unknown-warning-option
-                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer -gline-tables-only)
   add_compile_options(${LINTEL_FUZZ_FLAGS})
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
@@ -85,8 +95,14 @@ endif()
 if(LINTEL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  # The sanitizer subset's test programs (tests/CMakeLists.txt, lintel_sanitize_subset; ctest
+  # label `sanitize`), built in the clang fuzz tree by scripts/ci_sanitize.sh.
+  get_property(sanitize_targets GLOBAL PROPERTY LINTEL_SANITIZE_TARGETS)
+  add_custom_target(sanitize_tests DEPENDS ${sanitize_targets})
 endif()
 if(LINTEL_BUILD_BENCH)
+  # Built on request only (`cmake --build build --target bench_all` or one bench_* target,
+  # docs/benchmarks.md): the test suite and the demo do not run them.
   find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
+  add_subdirectory(bench EXCLUDE_FROM_ALL)
 endif()

@@ -14,3 +14,7 @@ foreach(name bench_laser bench_doorway bench_cloud bench_image bench_stereo benc
     include(${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake)
   endif()
 endforeach()
+
+# Every benchmark program of this folder (the folder is EXCLUDE_FROM_ALL).
+get_property(lintel_bench_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+add_custom_target(bench_all DEPENDS ${lintel_bench_targets})

@@ -1,6 +1,7 @@
 # libFuzzer targets (configure with clang and -DLINTEL_FUZZ=ON; scripts/ci_fuzz.sh runs them).
-# Each target compiles only the reader sources it exercises, so a fuzz build does not have to
-# build all of lintel_nodes (PCL) with clang. Seed corpora: fuzz/corpus/<target>/.
+# The targets link lintel_io (the readers) and compile the few other reader sources they
+# exercise, so a fuzz build does not build the detection families with clang. The same build
+# tree serves the sanitizer subset (scripts/ci_sanitize.sh). Seed corpora: fuzz/corpus/<target>/.
 set(src ${PROJECT_SOURCE_DIR})
 
 function(lintel_fuzz_target name)
@@ -19,12 +20,11 @@ endfunction()
 
 lintel_fuzz_target(fuzz_pipeline)
 lintel_fuzz_target(fuzz_pcd
-  SOURCES ${src}/nodes/io/pcd_load.cpp ${src}/nodes/common/types.cpp
-  LIBS ${PCL_LIBRARIES} Eigen3::Eigen
+  LIBS lintel_io ${PCL_LIBRARIES} Eigen3::Eigen
   PCL ON)
 lintel_fuzz_target(fuzz_dataset
-  SOURCES ${src}/nodes/io/dataset.cpp ${src}/nodes/common/types.cpp ${src}/groundtruth/truth.cpp
-  LIBS yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen)
+  SOURCES ${src}/groundtruth/truth.cpp
+  LIBS lintel_io yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen)
 lintel_fuzz_target(fuzz_calibration
   SOURCES ${src}/calibration/robot_poses.cpp ${src}/calibration/board.cpp
           ${src}/calibration/types.cpp
@@ -32,8 +32,8 @@ lintel_fuzz_target(fuzz_calibration
 # The YOLO / JSON box-file reader of nodes/detect (parse_box_text), when present.
 if(EXISTS ${src}/nodes/detect/box_file.cpp AND EXISTS ${src}/nodes/detect/box_file.hpp)
   lintel_fuzz_target(fuzz_box_file
-    SOURCES ${src}/nodes/detect/box_file.cpp ${src}/nodes/common/types.cpp
-    LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
+    SOURCES ${src}/nodes/detect/box_file.cpp
+    LIBS lintel_io nlohmann_json::nlohmann_json Eigen3::Eigen)
 endif()
 
 add_custom_target(fuzz_all DEPENDS ${LINTEL_FUZZ_TARGETS})

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang and runs each for a bounded time (CI step).
+# Needs clang and its runtime (clang, libclang-rt-14-dev; installed when missing).
 #
 # Each target starts from a copy of its seed corpus (fuzz/corpus/<target>/), so the repository
 # stays clean; new inputs it finds go to the copy. Any crash, sanitizer report, leak, timeout or
@@ -19,11 +20,11 @@ jobs=${LINTEL_JOBS:-2}
 seed=${LINTEL_FUZZ_SEED:-1}
 out=${LINTEL_FUZZ_OUT:-$build/fuzz-run}
 start=$(date +%s)
+bash scripts/sanitize/install_clang.sh
 
-launcher=()
-if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLINTEL_FUZZ=ON \
-  -DLINTEL_BUILD_TESTS=OFF -DLINTEL_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
+# The same clang tree as the sanitizer subset (scripts/ci_sanitize.sh): what one built, the
+# other reuses.
+bash scripts/sanitize/configure_clang_tree.sh "$build"
 cmake --build "$build" -j"$jobs" --target fuzz_all
 built=$(date +%s)
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Sets up lintel and runs the whole test suite (GoogleTest through ctest).
+# Sets up lintel and runs the whole test suite (GoogleTest through ctest). Builds lintel and
+# the test programs (not the benchmarks).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh all
 # Test-only data from the Debian archive: visp-images-data (~75 MB; real and rendered AprilTag
 # images with reference corners and poses, tests/groundtruth/test_tag_detector.cpp) and
 # python3-onnx (~2 MB; the detect tests write their small ONNX models with it,

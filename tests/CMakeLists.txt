@@ -1,20 +1,37 @@
 include(GoogleTest)
 
+# The sanitizer subset (scripts/ci_sanitize.sh): the test programs that run in-process over the
+# code that reads untrusted input (lintel_io, the dataset and PCD readers) and the code that
+# runs everything else (lintel_graph, lintel_batch). `lintel_sanitize_subset(target)` puts a
+# program in it: its tests get the ctest label `sanitize`, and the `sanitize_tests` target
+# (top-level CMakeLists.txt) builds it. Such a program may link only lintel_graph, lintel_io,
+# lintel_batch and lintel_test_support, so the subset builds without the detection families.
+function(lintel_sanitize_subset target)
+  set_property(GLOBAL APPEND PROPERTY LINTEL_SANITIZE_TARGETS ${target})
+endfunction()
+
 # Temporary folders, probe pipelines and file helpers shared by every test program.
 add_library(lintel_test_support STATIC helpers.cpp)
 target_link_libraries(lintel_test_support PUBLIC lintel_graph PRIVATE lintel_warnings)
 
+# The framework in process: loader, validator, executor (sanitizer subset).
 add_executable(lintel_tests
   test_loader.cpp
   test_validator.cpp
-  test_executor.cpp
-  test_cli.cpp)
+  test_executor.cpp)
 target_link_libraries(lintel_tests PRIVATE lintel_test_support lintel_graph lintel_warnings
                                            nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(lintel_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                LINTEL_BINARY="$<TARGET_FILE:lintel>")
-add_dependencies(lintel_tests lintel)
-gtest_discover_tests(lintel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(lintel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS sanitize)
+lintel_sanitize_subset(lintel_tests)
+
+# The lintel program's commands, run as a child process.
+add_executable(lintel_cli_tests test_cli.cpp)
+target_link_libraries(lintel_cli_tests PRIVATE lintel_test_support lintel_graph lintel_warnings
+                                               nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(lintel_cli_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    LINTEL_BINARY="$<TARGET_FILE:lintel>")
+add_dependencies(lintel_cli_tests lintel)
+gtest_discover_tests(lintel_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_subdirectory(nodes)
 # Families whose folders hold their own test programs.

@@ -446,6 +446,9 @@ Summary Runner::run() {
                    [&](std::size_t a, std::size_t b) { return work[a] > work[b]; });
   write_manifest(manifest_path_, manifest_);
 
+  // A stop asked for before the first item starts (the monitor polls only every 100 ms, and a
+  // batch of short items can end sooner) leaves every item pending.
+  if (hooks_.should_stop && hooks_.should_stop()) stopping_.store(true);
   std::thread monitor_thread([this] { monitor(); });
   {
     const int jobs = std::max(1, options_.jobs);

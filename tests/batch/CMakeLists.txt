@@ -9,3 +9,10 @@ add_dependencies(lintel_batch_tests lintel)
 target_link_libraries(lintel_batch_tests PRIVATE lintel_test_support GTest::gtest_main
                                                  nlohmann_json::nlohmann_json lintel_warnings)
 gtest_discover_tests(lintel_batch_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# lintel_batch in process over a reader-only pipeline (sanitizer subset).
+add_executable(lintel_batch_inprocess_tests test_batch_inprocess.cpp)
+target_link_libraries(lintel_batch_inprocess_tests PRIVATE lintel_batch lintel_io lintel_test_support
+                                                           GTest::gtest_main lintel_warnings)
+gtest_discover_tests(lintel_batch_inprocess_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS sanitize)
+lintel_sanitize_subset(lintel_batch_inprocess_tests)

@@ -2,7 +2,6 @@
 # graph::NodeHarness on synthetic images with known answers, the 2D chain on drawn doors at
 # several sizes, bad input, and pipelines/image_doors.yaml through the lintel program.
 add_executable(lintel_image_tests
-  ../nodes/node_test_utils.cpp
   synthetic_images.cpp
   test_filters.cpp
   test_lines.cpp
@@ -11,7 +10,7 @@ add_executable(lintel_image_tests
 target_compile_definitions(lintel_image_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       LINTEL_BINARY="$<TARGET_FILE:lintel>")
 add_dependencies(lintel_image_tests lintel)
-target_link_libraries(lintel_image_tests PRIVATE lintel_nodes lintel_test_support lintel_graph
+target_link_libraries(lintel_image_tests PRIVATE lintel_node_test_utils lintel_node_registry_all lintel_nodes lintel_test_support lintel_graph
                                                  GTest::gtest_main nlohmann_json::nlohmann_json
                                                  lintel_warnings)
 gtest_discover_tests(lintel_image_tests DISCOVERY_TIMEOUT 60)

@@ -6,19 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "nodes/register_all.hpp"
-
 namespace lintel::testing {
 namespace fs = std::filesystem;
-
-const graph::Registry& node_registry() {
-  static const graph::Registry registry = [] {
-    graph::Registry r;
-    register_all(r);
-    return r;
-  }();
-  return registry;
-}
 
 std::string cloud_sensor_yaml(const std::string& xyz, const std::string& rpy_deg) {
   return "format: lintel-dataset\n"

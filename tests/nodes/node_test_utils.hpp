@@ -23,7 +23,8 @@ std::shared_ptr<const pcl::PointCloud<PointT>> share(pcl::PointCloud<PointT> clo
   return std::make_shared<const pcl::PointCloud<PointT>>(std::move(cloud));
 }
 
-// Every node family (lintel::register_all), built once.
+// The nodes the test program links, built once: every family (node_registry_all.cpp) or the
+// probe and io nodes (node_registry_io.cpp, the io tests of the sanitizer subset).
 const graph::Registry& node_registry();
 
 // A sensor.yaml with a `cloud` sensor at `xyz_rpy_deg` ("[0, 0, 1.2], rpy_deg: [0, 0, 90]").

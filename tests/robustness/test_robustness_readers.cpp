@@ -18,7 +18,8 @@ namespace {
 const graph::Registry& registry() {
   static const graph::Registry reg = [] {
     graph::Registry r;
-    register_all(r);
+    graph::register_probe(r);
+    register_io(r);
     return r;
   }();
   return reg;

@@ -3,7 +3,6 @@
 # gating, collinear merge, diagonal validation), stereo.vote, and pipelines/atlas_stereo.yaml
 # end to end (sim -> run -> eval) through the lintel program.
 add_executable(lintel_stereo_tests
-  ../nodes/node_test_utils.cpp
   stereo_scenes.cpp
   test_disparity.cpp
   test_edge_lines.cpp
@@ -13,7 +12,7 @@ add_executable(lintel_stereo_tests
 target_compile_definitions(lintel_stereo_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        LINTEL_BINARY="$<TARGET_FILE:lintel>")
 add_dependencies(lintel_stereo_tests lintel)
-target_link_libraries(lintel_stereo_tests PRIVATE lintel_nodes lintel_test_support lintel_graph
+target_link_libraries(lintel_stereo_tests PRIVATE lintel_node_test_utils lintel_node_registry_all lintel_nodes lintel_test_support lintel_graph
                                                   GTest::gtest_main nlohmann_json::nlohmann_json
                                                   lintel_warnings)
 gtest_discover_tests(lintel_stereo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
