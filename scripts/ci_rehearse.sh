@@ -3,7 +3,8 @@
 # beside it (as CI sees the checkout), runs .ci/run there and prints how long it took.
 # Uncommitted changes are not part of the rehearsal. docs/ci.md has the measured times.
 #   bash scripts/ci_rehearse.sh          # with this machine's ccache (~15 min when warm)
-#   bash scripts/ci_rehearse.sh --cold   # with an empty ccache, as on a fresh machine
+#   bash scripts/ci_rehearse.sh --cold   # with a new, empty ccache, as on a fresh machine
+#   CCACHE_DIR=DIR bash scripts/ci_rehearse.sh   # with the cache DIR (e.g. the --cold one)
 # The scratch folder is removed when CI passes and kept (its path printed) when it fails; the
 # log stays in /tmp/lintel-ci.*.log either way.
 set -euo pipefail
@@ -16,8 +17,9 @@ scratch=$(mktemp -d /tmp/lintel-ci.XXXXXX)
 git clone -q --no-hardlinks "$repo" "$scratch/main"
 ln -s "$shared" "$scratch/shared"
 if [ "${1:-}" = --cold ]; then
-  export CCACHE_DIR="$scratch/ccache"
-  mkdir -p "$CCACHE_DIR"
+  # Kept afterwards: CCACHE_DIR=<it> bash scripts/ci_rehearse.sh is then the warm re-run.
+  CCACHE_DIR=$(mktemp -d /tmp/lintel-ci-ccache.XXXXXX)
+  export CCACHE_DIR
 fi
 echo "ci_rehearse: $(git -C "$scratch/main" log -1 --format='%h %s') in $scratch/main" \
      "(ccache: ${CCACHE_DIR:-default})" >&2
