@@ -24,9 +24,11 @@ if [ "${1:-}" = --fix ]; then
 fi
 
 # One clang-format per 40 files; each difference is reported as "FILE:LINE:COL: error: ...".
+# Listed as "FILE (first difference at line N)".
 mapfile -t unformatted < <(printf '%s\0' "${files[@]}" |
   xargs -0 -P2 -n 40 clang-format --dry-run --Werror 2>&1 |
-  sed -nE 's/^(.+):[0-9]+:[0-9]+: error: .*/\1/p' | sort -u)
+  sed -nE 's/^(.+):([0-9]+):[0-9]+: error: .*/\1 \2/p' | sort -k1,1 -k2,2n -u |
+  awk '$1 != last { print $1 " (first difference at line " $2 ")"; last = $1 }')
 if ((${#unformatted[@]})); then
   echo "check_format: FAILED: ${#unformatted[@]} of ${#files[@]} files are not formatted" \
        "($(clang-format --version | head -1)):" >&2

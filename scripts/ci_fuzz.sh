@@ -14,6 +14,8 @@
 # for the same code and corpus; 0 = a random seed, for searching).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# As in scripts/setup.sh: a fresh clone anywhere reuses the cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(pwd)}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 build=${LINTEL_FUZZ_BUILD:-build-fuzz}
 seconds=${LINTEL_FUZZ_SECONDS:-25}
 jobs=${LINTEL_JOBS:-2}

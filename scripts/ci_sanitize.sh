@@ -24,6 +24,8 @@
 # default build-asan), LINTEL_JOBS (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# As in scripts/setup.sh: a fresh clone anywhere reuses the cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(pwd)}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 root=$(pwd)
 jobs=${LINTEL_JOBS:-2}
 mode=subset
