@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace lintel::groundtruth {
 
@@ -23,11 +24,19 @@ class ConvertError : public std::runtime_error {
 int convert_image_folder(const std::string& images_dir, const std::string& out_dir,
                          const std::string& intrinsics_yaml);
 
-// Depth images (16-bit PNG in depth_scale units, default mm; or 32-bit float EXR in metres)
-// + intrinsics YAML + camera poses CSV (frame,t,x,y,z,qx,qy,qz,qw of T_world_camera) ->
-// dataset folder with a `depth` sensor, depth/NNNNNN.png (uint16 mm for EXR input) and
-// odometry columns re-based so that the first frame's base is the world origin.
-int convert_depth_folder(const std::string& depth_dir, const std::string& intrinsics_yaml,
-                         const std::string& poses_csv, const std::string& out_dir);
+struct DepthConversion {
+  int written = 0;                   // frames in the dataset
+  std::vector<std::string> dropped;  // depth images without one valid depth value, not written
+};
+
+// Depth images (16-bit PNG in depth_scale units, default mm; or 32-bit float EXR in metres,
+// one channel, as OpenCV decodes it with 1, 3 or 4 channels) + intrinsics YAML + camera poses
+// CSV (frame,t,x,y,z,qx,qy,qz,qw of T_world_camera) -> dataset folder with a `depth` sensor,
+// depth/NNNNNN.png (uint16 mm for EXR input) and odometry columns re-based so that the first
+// written frame's base is the world origin. A frame whose depth holds no valid value (all zero,
+// NaN or beyond 65.535 m) is dropped and named in `dropped`; when every frame is, ConvertError.
+DepthConversion convert_depth_folder(const std::string& depth_dir,
+                                     const std::string& intrinsics_yaml,
+                                     const std::string& poses_csv, const std::string& out_dir);
 
 }  // namespace lintel::groundtruth

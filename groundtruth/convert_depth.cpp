@@ -98,10 +98,51 @@ std::string csv_pose(const Eigen::Isometry3d& T) {
   return out;
 }
 
+// The depth channel of a float EXR as OpenCV decodes it. A one-channel EXR comes back with one
+// channel when the channel is named Y, but as three (BGR) when it is named R, G or B (Record3D
+// writes R), with the missing channels zero and the data in the channel of its name; a fourth
+// channel is alpha. So: the one colour channel that holds data, or any when they all hold the
+// same. Different data in several colour channels is a colour image, not depth: refused.
+cv::Mat depth_channel(const cv::Mat& image, const fs::path& file) {
+  if (image.channels() == 1) return image;
+  if (image.channels() != 3 && image.channels() != 4)
+    throw ConvertError(file.string() + ": EXR with " + std::to_string(image.channels()) +
+                       " channels; depth is one channel in metres");
+  std::vector<cv::Mat> channels;
+  cv::split(image, channels);
+  const auto zero = [](const cv::Mat& c) {
+    for (int r = 0; r < c.rows; ++r)
+      for (int k = 0; k < c.cols; ++k)
+        if (c.at<float>(r, k) != 0.0f) return false;  // NaN is data here too
+    return true;
+  };
+  const auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    for (int r = 0; r < a.rows; ++r)
+      for (int k = 0; k < a.cols; ++k) {
+        const float x = a.at<float>(r, k), y = b.at<float>(r, k);
+        if (x != y && !(std::isnan(x) && std::isnan(y))) return false;
+      }
+    return true;
+  };
+  std::vector<int> with_data;
+  for (int c = 0; c < 3; ++c)
+    if (!zero(channels[static_cast<std::size_t>(c)])) with_data.push_back(c);
+  if (with_data.empty()) return channels[0];
+  for (std::size_t i = 1; i < with_data.size(); ++i)
+    if (!same(channels[static_cast<std::size_t>(with_data[0])],
+              channels[static_cast<std::size_t>(with_data[i])]))
+      throw ConvertError(file.string() +
+                         ": EXR whose colour channels hold different data (a colour image?); "
+                         "depth is one channel in metres");
+  return channels[static_cast<std::size_t>(with_data[0])];
+}
+
 }  // namespace
 
-int convert_depth_folder(const std::string& depth_dir, const std::string& intrinsics_yaml,
-                         const std::string& poses_csv, const std::string& out_dir) {
+DepthConversion convert_depth_folder(const std::string& depth_dir,
+                                     const std::string& intrinsics_yaml,
+                                     const std::string& poses_csv, const std::string& out_dir) {
+  DepthConversion result;
   // OpenCV reads EXR only when this is set before its first EXR use.
   ::setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0);
   if (!fs::is_directory(depth_dir)) throw ConvertError(depth_dir + ": no such folder");
@@ -158,15 +199,15 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
     const std::string name = frame_file_name(frame, ".png");
     if (depth.type() == CV_16UC1) {
       any_png = true;
+      if (cv::countNonZero(depth) == 0) {
+        result.dropped.push_back(file.string());
+        continue;
+      }
       fs::copy_file(file, out.path() / "depth" / name);
     } else if (depth.depth() == CV_32F) {
       // Metres -> uint16 millimetres; no return (NaN, <= 0) and beyond 65.535 m become 0.
       any_exr = true;
-      cv::Mat metres;
-      if (depth.channels() == 1)
-        metres = depth;
-      else
-        cv::extractChannel(depth, metres, 0);
+      const cv::Mat metres = depth_channel(depth, file);
       cv::Mat mm(metres.size(), CV_16UC1);
       for (int r = 0; r < metres.rows; ++r)
         for (int c = 0; c < metres.cols; ++c) {
@@ -175,6 +216,10 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
                                            ? static_cast<std::uint16_t>(std::lround(m * 1000.0))
                                            : 0;
         }
+      if (cv::countNonZero(mm) == 0) {
+        result.dropped.push_back(file.string());
+        continue;
+      }
       if (!cv::imwrite((out.path() / "depth" / name).string(), mm))
         throw ConvertError((out.path() / "depth" / name).string() + ": cannot write");
     } else {
@@ -185,7 +230,12 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
     if (!T_first_world) T_first_world = T_world_base.inverse();
     csv += std::to_string(frame) + "," + format_number(pose->second.t) + ",,depth/" + name + ",,,";
     csv += csv_pose(*T_first_world * T_world_base) + "\n";
+    ++result.written;
   }
+  if (result.written == 0)
+    throw ConvertError(
+        depth_dir + ": none of the " + std::to_string(frames.size()) +
+        " depth images holds a valid depth value (all zero, NaN or beyond 65.535 m)");
   if (any_exr && any_png) throw ConvertError(depth_dir + ": mixes PNG and EXR depth images");
   if (any_exr && camera.depth_scale && *camera.depth_scale != 0.001)
     throw ConvertError(intrinsics_yaml +
@@ -201,7 +251,7 @@ int convert_depth_folder(const std::string& depth_dir, const std::string& intrin
       camera.frame.empty() ? "camera_depth_optical" : camera.frame, camera,
       "converted from " + fs::path(depth_dir).generic_string() + " by lintel convert depth");
   out.commit();
-  return static_cast<int>(frames.size());
+  return result;
 }
 
 }  // namespace lintel::groundtruth

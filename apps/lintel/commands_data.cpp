@@ -88,12 +88,21 @@ int eval(const EvalArgs& args) {
 int convert(const ConvertArgs& args) {
   try {
     int frames = 0;
+    std::vector<std::string> dropped;
     if (args.kind == "images") {
       frames = groundtruth::convert_image_folder(args.input, args.out, args.intrinsics);
     } else {
-      frames = groundtruth::convert_depth_folder(args.input, args.intrinsics, args.poses, args.out);
+      auto result =
+          groundtruth::convert_depth_folder(args.input, args.intrinsics, args.poses, args.out);
+      frames = result.written;
+      dropped = std::move(result.dropped);
     }
-    std::cout << "lintel convert: " << frames << " frames written to " << args.out << "\n";
+    for (const std::string& file : dropped)
+      std::cerr << "lintel convert: warning: " << file
+                << ": no valid depth value (all zero, NaN or beyond 65.535 m); frame dropped\n";
+    std::cout << "lintel convert: " << frames << " frames written to " << args.out;
+    if (!dropped.empty()) std::cout << "; " << dropped.size() << " dropped (no valid depth)";
+    std::cout << "\n";
     return kExitOk;
   } catch (const std::runtime_error& e) {
     std::cerr << "lintel convert: error: " << e.what() << "\n";

@@ -2,6 +2,8 @@
 // reader (nodes/io/dataset.hpp) reads back.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -110,7 +112,8 @@ TEST(ConvertDepth, PngDepthAndPosesReadBackWithRebasedOdometry) {
   const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 2.5\ncy: 1.5\n");
   const fs::path out = dir.path() / "dataset";
   ASSERT_EQ(groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                              poses_csv.string(), out.string()),
+                                              poses_csv.string(), out.string())
+                .written,
             3);
   const io::Dataset dataset = io::read_dataset(out);
   ASSERT_EQ(dataset.frames.size(), 3u);
@@ -148,12 +151,192 @@ TEST(ConvertDepth, ExrMetresBecomeMillimetres) {
   const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 1.5\ncy: 1\n");
   const fs::path out = dir.path() / "dataset";
   ASSERT_EQ(groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                              poses_csv.string(), out.string()),
+                                              poses_csv.string(), out.string())
+                .written,
             1);
   const cv::Mat mm = cv::imread((out / "depth" / "000000.png").string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(mm.type(), CV_16UC1);
   EXPECT_EQ(mm.at<std::uint16_t>(0, 0), 0);  // NaN: no return
   EXPECT_EQ(mm.at<std::uint16_t>(1, 2), 2345);
+}
+
+// A scan-line, uncompressed OpenEXR 2.0 file with one FLOAT channel named `channel`, as
+// Record3D's "EXR + JPG" export writes depth (channel R, metres), written byte by byte from the
+// OpenEXR file layout: magic and version, the required header attributes, the line offset
+// table, then per line its y, its byte count and its floats (little-endian).
+void write_one_channel_exr(const fs::path& file, const cv::Mat& metres,
+                           const std::string& channel) {
+  std::string bytes;
+  const auto put = [&](const void* data, std::size_t n) {
+    bytes.append(static_cast<const char*>(data), n);
+  };
+  const auto put_i32 = [&](std::int32_t v) { put(&v, 4); };
+  const auto put_f32 = [&](float v) { put(&v, 4); };
+  const auto attribute = [&](const std::string& name, const std::string& type, std::int32_t size) {
+    put(name.c_str(), name.size() + 1);
+    put(type.c_str(), type.size() + 1);
+    put_i32(size);
+  };
+  const std::int32_t w = metres.cols, h = metres.rows;
+  put("\x76\x2f\x31\x01", 4);
+  put_i32(2);
+  attribute("channels", "chlist", static_cast<std::int32_t>(channel.size() + 1 + 16 + 1));
+  put(channel.c_str(), channel.size() + 1);
+  put_i32(2);  // FLOAT
+  put_i32(0);  // pLinear + reserved
+  put_i32(1);  // x sampling
+  put_i32(1);  // y sampling
+  bytes.push_back('\0');
+  attribute("compression", "compression", 1);
+  bytes.push_back('\0');  // NO_COMPRESSION
+  for (const char* window : {"dataWindow", "displayWindow"}) {
+    attribute(window, "box2i", 16);
+    for (std::int32_t v : {0, 0, w - 1, h - 1}) put_i32(v);
+  }
+  attribute("lineOrder", "lineOrder", 1);
+  bytes.push_back('\0');  // INCREASING_Y
+  attribute("pixelAspectRatio", "float", 4);
+  put_f32(1.0f);
+  attribute("screenWindowCenter", "v2f", 8);
+  put_f32(0.0f);
+  put_f32(0.0f);
+  attribute("screenWindowWidth", "float", 4);
+  put_f32(1.0f);
+  bytes.push_back('\0');  // end of header
+  const std::uint64_t table_end = bytes.size() + 8 * static_cast<std::size_t>(h);
+  for (std::int32_t y = 0; y < h; ++y) {
+    const std::uint64_t offset = table_end + static_cast<std::uint64_t>(y) * (8 + 4 * w);
+    put(&offset, 8);
+  }
+  for (std::int32_t y = 0; y < h; ++y) {
+    put_i32(y);
+    put_i32(4 * w);
+    for (std::int32_t x = 0; x < w; ++x) put_f32(metres.at<float>(y, x));
+  }
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
+// Whether this OpenCV has its EXR codec (Debian's has; OPENCV_IO_ENABLE_OPENEXR switches it on).
+bool have_exr(const TempDir& dir) {
+  ::setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 1);
+  const std::string probe = (dir.path() / "probe.exr").string();
+  try {
+    return cv::imwrite(probe, cv::Mat(1, 1, CV_32FC1, cv::Scalar(1.0f))) &&
+           !cv::imread(probe, cv::IMREAD_UNCHANGED).empty();
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+// Depth with a different value in every pixel (1.000 m + 1 mm per pixel) and one NaN.
+cv::Mat ramp_metres(int rows, int cols) {
+  cv::Mat metres(rows, cols, CV_32FC1);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) metres.at<float>(r, c) = 1.0f + 0.001f * (r * cols + c);
+  metres.at<float>(1, 1) = std::numeric_limits<float>::quiet_NaN();
+  return metres;
+}
+
+// Every pixel of `metres` (NaN -> 0) is in the converted frame, in millimetres.
+void expect_millimetres(const fs::path& png, const cv::Mat& metres) {
+  const cv::Mat mm = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(mm.type(), CV_16UC1) << png;
+  ASSERT_EQ(mm.size(), metres.size());
+  for (int r = 0; r < mm.rows; ++r)
+    for (int c = 0; c < mm.cols; ++c) {
+      const float m = metres.at<float>(r, c);
+      EXPECT_EQ(mm.at<std::uint16_t>(r, c), std::isnan(m) ? 0 : std::lround(m * 1000.0))
+          << "pixel " << r << "," << c;
+    }
+}
+
+// Issue: a one-channel EXR (channel R, Record3D) decodes as three channels with the data in the
+// third; reading the first wrote all-zero depth for every frame.
+TEST(ConvertDepth, OneChannelExrNamedRRoundTripsItsValues) {
+  TempDir dir;
+  if (!have_exr(dir)) GTEST_SKIP() << "this OpenCV cannot write and read EXR";
+  fs::create_directories(dir.path() / "depth");
+  const cv::Mat metres = ramp_metres(4, 5);
+  write_one_channel_exr(dir.path() / "depth" / "0.exr", metres, "R");
+  write_one_channel_exr(dir.path() / "depth" / "1.exr", metres + 0.5f, "R");
+  const cv::Mat decoded =
+      cv::imread((dir.path() / "depth" / "0.exr").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(decoded.empty()) << "the hand-written EXR does not decode";
+  const auto poses_csv =
+      dir.write("poses.csv", "frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n1,0.1,0,0,0,0,0,0,1\n");
+  const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 2\ncy: 1.5\n");
+  const fs::path out = dir.path() / "dataset";
+  const auto result = groundtruth::convert_depth_folder(
+      (dir.path() / "depth").string(), yaml.string(), poses_csv.string(), out.string());
+  EXPECT_EQ(result.written, 2);
+  EXPECT_TRUE(result.dropped.empty());
+  expect_millimetres(out / "depth" / "000000.png", metres);
+  expect_millimetres(out / "depth" / "000001.png", metres + 0.5f);
+}
+
+TEST(ConvertDepth, ThreeChannelExrWithDataInOneChannelIsThatChannelAndColourIsRefused) {
+  TempDir dir;
+  if (!have_exr(dir)) GTEST_SKIP() << "this OpenCV cannot write and read EXR";
+  fs::create_directories(dir.path() / "depth");
+  const cv::Mat metres = ramp_metres(3, 4);
+  const cv::Mat zero = cv::Mat::zeros(metres.size(), CV_32FC1);
+  cv::Mat bgr;
+  cv::merge(std::vector<cv::Mat>{zero, metres, zero}, bgr);  // data in G only
+  ASSERT_TRUE(cv::imwrite((dir.path() / "depth" / "0.exr").string(), bgr));
+  const auto poses_csv = dir.write("poses.csv", "frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n");
+  const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 2\ncy: 1.5\n");
+  const fs::path out = dir.path() / "dataset";
+  EXPECT_EQ(groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
+                                              poses_csv.string(), out.string())
+                .written,
+            1);
+  expect_millimetres(out / "depth" / "000000.png", metres);
+
+  cv::merge(std::vector<cv::Mat>{metres, metres + 1.0f, zero}, bgr);  // two channels differ
+  ASSERT_TRUE(cv::imwrite((dir.path() / "depth" / "0.exr").string(), bgr));
+  try {
+    groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
+                                      poses_csv.string(), (dir.path() / "colour").string());
+    FAIL() << "a colour EXR was converted";
+  } catch (const ConvertError& e) {
+    EXPECT_NE(std::string(e.what()).find("0.exr: EXR whose colour channels hold different data"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "colour"));
+}
+
+TEST(ConvertDepth, FramesWithoutValidDepthAreDroppedAndNamed) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "depth");
+  cv::imwrite((dir.path() / "depth" / "0.png").string(), cv::Mat(2, 2, CV_16UC1, cv::Scalar(0)));
+  cv::imwrite((dir.path() / "depth" / "1.png").string(), cv::Mat(2, 2, CV_16UC1, cv::Scalar(900)));
+  const auto poses_csv =
+      dir.write("poses.csv", "frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n1,0.1,1,0,0,0,0,0,1\n");
+  const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 1\ncy: 1\n");
+  const fs::path out = dir.path() / "dataset";
+  const auto result = groundtruth::convert_depth_folder(
+      (dir.path() / "depth").string(), yaml.string(), poses_csv.string(), out.string());
+  EXPECT_EQ(result.written, 1);
+  ASSERT_EQ(result.dropped.size(), 1u);
+  EXPECT_NE(result.dropped[0].find("0.png"), std::string::npos);
+  const io::Dataset dataset = io::read_dataset(out);
+  ASSERT_EQ(dataset.frames.size(), 1u);
+  EXPECT_EQ(dataset.frames[0].frame, 1);
+  // The world is re-based to the first frame written, not the dropped one.
+  EXPECT_TRUE(dataset.frames[0].T_world_base->isApprox(Eigen::Isometry3d::Identity(), 1e-9));
+
+  cv::imwrite((dir.path() / "depth" / "1.png").string(), cv::Mat(2, 2, CV_16UC1, cv::Scalar(0)));
+  try {
+    groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
+                                      poses_csv.string(), (dir.path() / "none").string());
+    FAIL() << "a recording without valid depth was converted";
+  } catch (const ConvertError& e) {
+    EXPECT_NE(std::string(e.what()).find("none of the 2 depth images holds a valid depth value"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "none"));
 }
 
 TEST(ConvertDepth, BadPosesAreNamedWithTheirLine) {
