@@ -73,8 +73,8 @@ end=$(date +%s)
 echo "== ci_fuzz summary (build $((built - start)) s, fuzzing $((end - built)) s)"
 printf '   %s\n' "${summary[@]}"
 if [ ${#failed[@]} -gt 0 ]; then
-  # LINTEL_FUZZ_FINDINGS=report (what .ci/run sets while known findings are open, see
-  # docs/robustness.md) lists the findings and their inputs without failing the run.
+  # LINTEL_FUZZ_FINDINGS=report lists the findings and their inputs without failing, for long
+  # search runs by hand; .ci/run never sets it, so a finding fails CI.
   if [ "${LINTEL_FUZZ_FINDINGS:-fail}" = report ]; then
     echo "ci_fuzz: findings (reported, not fatal): ${failed[*]}"
     exit 0

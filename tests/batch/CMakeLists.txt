@@ -12,7 +12,7 @@ gtest_discover_tests(lintel_batch_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 
 # lintel_batch in process over a reader-only pipeline (sanitizer subset).
 add_executable(lintel_batch_inprocess_tests test_batch_inprocess.cpp)
-target_link_libraries(lintel_batch_inprocess_tests PRIVATE lintel_batch lintel_io lintel_test_support
+target_link_libraries(lintel_batch_inprocess_tests PRIVATE lintel_batch lintel_node_test_utils lintel_io lintel_test_support
                                                            GTest::gtest_main lintel_warnings)
 gtest_discover_tests(lintel_batch_inprocess_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS sanitize)
 lintel_sanitize_subset(lintel_batch_inprocess_tests)

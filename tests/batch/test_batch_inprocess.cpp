@@ -11,24 +11,13 @@
 #include <vector>
 
 #include "apps/lintel/batch.hpp"
-#include "graph/registry.hpp"
-#include "nodes/register_all.hpp"
 #include "tests/helpers.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-const graph::Registry& io_registry() {
-  static const graph::Registry registry = [] {
-    graph::Registry r;
-    graph::register_probe(r);
-    register_io(r);
-    return r;
-  }();
-  return registry;
-}
 
 // An ASCII PCD of `n` points on a line, offset by `offset` (so every item's results differ).
 std::string pcd_text(int n, double offset) {

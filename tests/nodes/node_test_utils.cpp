@@ -6,8 +6,20 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nodes/register_all.hpp"
+
 namespace lintel::testing {
 namespace fs = std::filesystem;
+
+const graph::Registry& io_registry() {
+  static const graph::Registry registry = [] {
+    graph::Registry r;
+    graph::register_probe(r);
+    register_io(r);
+    return r;
+  }();
+  return registry;
+}
 
 std::string cloud_sensor_yaml(const std::string& xyz, const std::string& rpy_deg) {
   return "format: lintel-dataset\n"

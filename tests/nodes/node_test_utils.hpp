@@ -27,6 +27,9 @@ std::shared_ptr<const pcl::PointCloud<PointT>> share(pcl::PointCloud<PointT> clo
 // probe and io nodes (node_registry_io.cpp, the io tests of the sanitizer subset).
 const graph::Registry& node_registry();
 
+// The probe nodes and the io family only (what the sanitizer subset's programs link), built once.
+const graph::Registry& io_registry();
+
 // A sensor.yaml with a `cloud` sensor at `xyz_rpy_deg` ("[0, 0, 1.2], rpy_deg: [0, 0, 90]").
 std::string cloud_sensor_yaml(const std::string& xyz = "[0, 0, 0]",
                               const std::string& rpy_deg = "[0, 0, 0]");

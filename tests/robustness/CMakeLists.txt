@@ -17,7 +17,7 @@ gtest_discover_tests(test_robustness_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
 
 # The readers on bad input and the fuzz-finding regressions (sanitizer subset: lintel_io only).
 add_executable(test_robustness_readers test_robustness_readers.cpp)
-target_link_libraries(test_robustness_readers PRIVATE lintel_test_support lintel_io lintel_warnings
+target_link_libraries(test_robustness_readers PRIVATE lintel_node_test_utils lintel_test_support lintel_io lintel_warnings
                                                       GTest::gtest_main ${PCL_COMMON_LIBRARIES})
 target_compile_definitions(test_robustness_readers PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                            ${PCL_DEFINITIONS})

@@ -9,20 +9,14 @@
 #include "nodes/common/types.hpp"
 #include "nodes/io/dataset.hpp"
 #include "nodes/io/pcd_load.hpp"
-#include "nodes/register_all.hpp"
 #include "tests/helpers.hpp"
+#include "tests/nodes/node_test_utils.hpp"
 
 namespace lintel::testing {
 namespace {
 
 const graph::Registry& registry() {
-  static const graph::Registry reg = [] {
-    graph::Registry r;
-    graph::register_probe(r);
-    register_io(r);
-    return r;
-  }();
-  return reg;
+  return io_registry();
 }
 
 // io.dataset_source `repeat` (the soak test's way to 100,000 frames): frame numbers continue
