@@ -22,7 +22,7 @@ jobs=${LINTEL_JOBS:-2}
 seed=${LINTEL_FUZZ_SEED:-1}
 out=${LINTEL_FUZZ_OUT:-$build/fuzz-run}
 start=$(date +%s)
-bash scripts/sanitize/install_clang.sh
+bash scripts/install_packages.sh clang libclang-rt-14-dev
 
 # The same clang tree as the sanitizer subset (scripts/ci_sanitize.sh): what one built, the
 # other reuses.

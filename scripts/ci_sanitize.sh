@@ -42,7 +42,7 @@ export LSAN_OPTIONS="suppressions=$root/scripts/sanitize/lsan.supp:print_suppres
 
 if [ "$mode" = subset ]; then
   build=${LINTEL_FUZZ_BUILD:-build-fuzz}
-  bash scripts/sanitize/install_clang.sh
+  bash scripts/install_packages.sh clang libclang-rt-14-dev
   bash scripts/sanitize/configure_clang_tree.sh "$build"
   cmake --build "$build" -j"$jobs" --target sanitize_tests
   built=$(date +%s)

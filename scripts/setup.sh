@@ -17,22 +17,8 @@ packages=(
   libopencv-dev libapriltag-dev libceres-dev
   libgtest-dev libbenchmark-dev
 )
-missing=()
-for package in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
-    missing+=("$package")
-done
-if ((${#missing[@]})); then
-  echo "setup: installing ${#missing[@]} Debian packages and their dependencies" \
-       "(about 3 min on a fresh machine): ${missing[*]}" >&2
-  sudo=""
-  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-  started=$(date +%s)
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
-    "${missing[@]}" >/dev/null
-  echo "setup: packages installed in $(($(date +%s) - started)) s" >&2
-fi
+# About 3 min on a fresh machine (docs/ci.md).
+bash scripts/install_packages.sh "${packages[@]}"
 
 # Paths under the checkout are hashed relative to it (and the build folder's name is left out),
 # so a fresh clone elsewhere reuses the cache.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Configures the one clang tree that serves the fuzz targets (scripts/ci_fuzz.sh) and the
+# Configures (clang and libclang-rt-14-dev installed) the one clang tree that serves the fuzz targets (scripts/ci_fuzz.sh) and the
 # sanitizer subset (scripts/ci_sanitize.sh): -DLINTEL_FUZZ=ON gives every object coverage
 # instrumentation plus ASan + UBSan (CMakeLists.txt), the tests are configured so that the
 # subset's programs (ctest label `sanitize`) can be built, the benchmarks are not. Neither
