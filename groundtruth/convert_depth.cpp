@@ -110,12 +110,6 @@ cv::Mat depth_channel(const cv::Mat& image, const fs::path& file) {
                        " channels; depth is one channel in metres");
   std::vector<cv::Mat> channels;
   cv::split(image, channels);
-  const auto zero = [](const cv::Mat& c) {
-    for (int r = 0; r < c.rows; ++r)
-      for (int k = 0; k < c.cols; ++k)
-        if (c.at<float>(r, k) != 0.0f) return false;  // NaN is data here too
-    return true;
-  };
   const auto same = [](const cv::Mat& a, const cv::Mat& b) {
     for (int r = 0; r < a.rows; ++r)
       for (int k = 0; k < a.cols; ++k) {
@@ -126,7 +120,8 @@ cv::Mat depth_channel(const cv::Mat& image, const fs::path& file) {
   };
   std::vector<int> with_data;
   for (int c = 0; c < 3; ++c)
-    if (!zero(channels[static_cast<std::size_t>(c)])) with_data.push_back(c);
+    if (cv::countNonZero(channels[static_cast<std::size_t>(c)]) > 0)  // NaN counts as data
+      with_data.push_back(c);
   if (with_data.empty()) return channels[0];
   for (std::size_t i = 1; i < with_data.size(); ++i)
     if (!same(channels[static_cast<std::size_t>(with_data[0])],

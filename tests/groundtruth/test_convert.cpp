@@ -216,6 +216,18 @@ void write_one_channel_exr(const fs::path& file, const cv::Mat& metres,
   std::ofstream(file, std::ios::binary) << bytes;
 }
 
+// The ConvertError a depth conversion gives, or "(no error)" when it succeeds.
+std::string conversion_error(const fs::path& depth_dir, const fs::path& yaml,
+                             const fs::path& poses_csv, const fs::path& out) {
+  try {
+    groundtruth::convert_depth_folder(depth_dir.string(), yaml.string(), poses_csv.string(),
+                                      out.string());
+  } catch (const ConvertError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 // Whether this OpenCV has its EXR codec (Debian's has; OPENCV_IO_ENABLE_OPENEXR switches it on).
 bool have_exr(const TempDir& dir) {
   ::setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 1);
@@ -294,15 +306,10 @@ TEST(ConvertDepth, ThreeChannelExrWithDataInOneChannelIsThatChannelAndColourIsRe
 
   cv::merge(std::vector<cv::Mat>{metres, metres + 1.0f, zero}, bgr);  // two channels differ
   ASSERT_TRUE(cv::imwrite((dir.path() / "depth" / "0.exr").string(), bgr));
-  try {
-    groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                      poses_csv.string(), (dir.path() / "colour").string());
-    FAIL() << "a colour EXR was converted";
-  } catch (const ConvertError& e) {
-    EXPECT_NE(std::string(e.what()).find("0.exr: EXR whose colour channels hold different data"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string colour =
+      conversion_error(dir.path() / "depth", yaml, poses_csv, dir.path() / "colour");
+  EXPECT_NE(colour.find("0.exr: EXR whose colour channels hold different data"), std::string::npos)
+      << colour;
   EXPECT_FALSE(fs::exists(dir.path() / "colour"));
 }
 
@@ -327,15 +334,10 @@ TEST(ConvertDepth, FramesWithoutValidDepthAreDroppedAndNamed) {
   EXPECT_TRUE(dataset.frames[0].T_world_base->isApprox(Eigen::Isometry3d::Identity(), 1e-9));
 
   cv::imwrite((dir.path() / "depth" / "1.png").string(), cv::Mat(2, 2, CV_16UC1, cv::Scalar(0)));
-  try {
-    groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                      poses_csv.string(), (dir.path() / "none").string());
-    FAIL() << "a recording without valid depth was converted";
-  } catch (const ConvertError& e) {
-    EXPECT_NE(std::string(e.what()).find("none of the 2 depth images holds a valid depth value"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string none =
+      conversion_error(dir.path() / "depth", yaml, poses_csv, dir.path() / "none");
+  EXPECT_NE(none.find("none of the 2 depth images holds a valid depth value"), std::string::npos)
+      << none;
   EXPECT_FALSE(fs::exists(dir.path() / "none"));
 }
 
@@ -346,14 +348,8 @@ TEST(ConvertDepth, BadPosesAreNamedWithTheirLine) {
   cv::imwrite((dir.path() / "depth" / "1.png").string(), cv::Mat(2, 2, CV_16UC1, cv::Scalar(1000)));
   const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 1\ncy: 1\n");
   auto message = [&](const std::string& poses) {
-    try {
-      groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                        dir.write("poses.csv", poses).string(),
-                                        (dir.path() / "out").string());
-    } catch (const ConvertError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
+    return conversion_error(dir.path() / "depth", yaml, dir.write("poses.csv", poses),
+                            dir.path() / "out");
   };
   EXPECT_NE(message("frame,x,y\n").find("poses.csv:1: header must be"), std::string::npos);
   EXPECT_NE(message("frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,0,2\n")
