@@ -69,11 +69,13 @@ class Loader {
     std::vector<Override> profile_overrides;
     VarScope profile_vars;
     std::optional<YAML::Node> sensors;
+    std::optional<YAML::Node> sensor_choice;
     std::string profile_file;
     if (!options_.robot_profile.empty()) {
       profile_file = options_.robot_profile;
       if (auto profile = read_yaml(profile_file, Loc{"--robot", 0, 0}, diagnostics_)) {
         read_profile(*profile, profile_file, profile_vars, profile_overrides, sensors);
+        if (const YAML::Node chosen = (*profile)["sensor"]) sensor_choice = chosen;
       }
     }
     const auto loaded = read_yaml(path, Loc{path, 0, 0}, diagnostics_);
@@ -86,7 +88,9 @@ class Loader {
       return doc_;
     read_header(root, path);
 
-    VarScope vars = read_vars(root["vars"], path, {});
+    VarScope builtins;
+    for (const auto& [name, text] : options_.builtin_vars) builtins[name] = YAML::Node(text);
+    VarScope vars = read_vars(root["vars"], path, builtins);
     for (auto& [name, value] : profile_vars) vars[name] = value;
     for (const auto& [name, text] : options_.vars) vars[name] = YAML::Load(text);
 
@@ -101,7 +105,7 @@ class Loader {
     }
     if (const YAML::Node outputs = root["outputs"]) read_outputs(outputs, path, vars);
 
-    if (sensors) apply_sensors(*sensors, profile_file);
+    if (sensors) apply_sensors(*sensors, sensor_choice, profile_file);
     for (const auto& o : profile_overrides) apply(o);
     for (const auto& o : options_.overrides) apply(o);
     return doc_;
@@ -355,7 +359,7 @@ class Loader {
 
   void read_profile(const YAML::Node& profile, const std::string& file, VarScope& vars,
                     std::vector<Override>& overrides, std::optional<YAML::Node>& sensors) {
-    if (!check_keys(profile, {"robot", "doc", "pipeline", "sensors", "vars", "set"}, file,
+    if (!check_keys(profile, {"robot", "doc", "pipeline", "sensor", "sensors", "vars", "set"}, file,
                     "robot profile", diagnostics_))
       return;
     vars = read_vars(profile["vars"], file, {});
@@ -386,29 +390,40 @@ class Loader {
   }
 
   // The robot profile's sensor pose becomes the source's `sensor_pose` parameter
-  // [x, y, z, roll_deg, pitch_deg, yaw_deg]. The source's `sensor` parameter picks the
-  // entry; with a single sensor in the profile it is taken as the one meant.
-  void apply_sensors(const YAML::Node& sensors, const std::string& file) {
+  // [x, y, z, roll_deg, pitch_deg, yaw_deg]. The entry is the one a source's own `sensor`
+  // parameter names (where the source type has one), else the profile's `sensor:` key, else
+  // the profile's only sensor.
+  void apply_sensors(const YAML::Node& sensors, const std::optional<YAML::Node>& choice,
+                     const std::string& file) {
     if (doc_.nodes.empty() || !doc_.nodes.front().is_source) return;
     NodeDecl& source = doc_.nodes.front();
-    std::string wanted;
-    for (const auto& p : source.params)
-      if (p.name == "sensor" && p.value.IsScalar()) wanted = p.value.Scalar();
     std::vector<std::string> names;
     for (auto it = sensors.begin(); it != sensors.end(); ++it) names.push_back(it->first.Scalar());
-    if (wanted.empty()) {
-      if (names.size() != 1) {
-        diagnostics_.error(loc_of(sensors, file),
-                           "the robot profile lists several sensors; set the source's 'sensor' "
-                           "parameter to one of them");
+    std::string wanted;
+    for (const auto& p : source.params)  // io.pcd_source's and io.stereo_source's `sensor`
+      if (p.name == "sensor" && p.value.IsScalar()) wanted = p.value.Scalar();
+    if (wanted.empty() && choice) {
+      if (!choice->IsScalar() || choice->Scalar().empty()) {
+        diagnostics_.error(loc_of(*choice, file), "sensor must name one of the profile's sensors");
         return;
       }
-      wanted = names.front();
+      wanted = choice->Scalar();
+    }
+    if (wanted.empty() && names.size() == 1) wanted = names.front();
+    if (wanted.empty()) {
+      std::string listed;
+      for (const auto& n : names) listed += (listed.empty() ? "" : ", ") + n;
+      diagnostics_.error(loc_of(sensors, file),
+                         "the robot profile lists several sensors (" + listed +
+                             "); add 'sensor: NAME' to the profile to name the one the source '" +
+                             source.id + "' reads");
+      return;
     }
     const YAML::Node pose = sensors[wanted];
     if (!pose) {
-      diagnostics_.error(source.loc, "robot profile " + file + " has no sensor '" + wanted + "'" +
-                                         did_you_mean(wanted, names));
+      diagnostics_.error(choice ? loc_of(*choice, file) : source.loc,
+                         "robot profile " + file + " has no sensor '" + wanted + "'" +
+                             did_you_mean(wanted, names));
       return;
     }
     if (!check_keys(pose, {"xyz", "rpy_deg", "doc"}, file, "sensor pose", diagnostics_)) return;

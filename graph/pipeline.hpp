@@ -63,8 +63,12 @@ struct Override {
 
 struct LoadOptions {
   std::map<std::string, std::string> vars;  // --var name=value (highest priority)
-  std::vector<Override> overrides;          // applied after the robot profile
-  std::string robot_profile;                // path of pipelines/robots/NAME.yaml, or empty
+  // Variables the application defines before the pipeline's own `vars:` are read, so their
+  // defaults may use them: the CLI sets `input` to the --input path, "." without one (e.g.
+  // `labels: ${input}/labels` finds a dataset's labels/ wherever it is run from).
+  std::map<std::string, std::string> builtin_vars;
+  std::vector<Override> overrides;  // applied after the robot profile
+  std::string robot_profile;        // path of pipelines/robots/NAME.yaml, or empty
   // `outputs:` becomes a node of this type with id `outputs_node_id`, its inputs the
   // listed fields (the application decides the sink, e.g. io.jsonl_sink).
   std::string outputs_sink_type;

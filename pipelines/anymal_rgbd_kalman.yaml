@@ -9,12 +9,13 @@ doc: >
   measurement (plane, edges, centre, normal, width, height, handle), moved into the world by the
   odometry and fused block-wise. Writes the target door (doors[0], base frame, with its `track`
   extension), and the selected and validation boxes.
-  The box files are a variable: --var labels=DATASET/labels (a `lintel sim` dataset's labels/).
+  The box files are a variable, by default the input dataset's labels/ (a `lintel sim`
+  dataset's labels, or a detector's boxes written there): --var labels=FOLDER for others.
   --set tracker.strategy=bold picks another strategy; --set tracker.initial_roi=[x0,y0,x1,y1]
   marks the target in the first frame (default: the best-scoring door detection).
   pipelines/anymal_rgbd_kalman_onnx.yaml runs a YOLO ONNX model instead of box files.
 vars:
-  labels: labels              # folder of per-frame box files (YOLO txt or JSON)
+  labels: ${input}/labels     # folder of per-frame box files (YOLO txt or JSON)
   strategy: conservative
   iou_threshold: 0.5
 max_in_flight: 4

@@ -81,7 +81,7 @@ if selected kalman; then
       [[ -d "$dir" ]] || "$LINTEL" sim "$scenario" --out "$dir" --seed "$SEED" --quiet >/dev/null
       echo "accuracy: kalman: $name $strategy" >&2
       "$LINTEL" run pipelines/anymal_rgbd_kalman.yaml --input "$dir" --output "$dir.$strategy.jsonl" \
-        --var labels="$dir/labels" --set tracker.strategy="$strategy" --quiet
+        --set tracker.strategy="$strategy" --quiet
       eval_args+=(--gt "$dir" --pred "$dir.$strategy.jsonl")
     done
     { echo "## Strategy $strategy"; echo

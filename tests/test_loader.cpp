@@ -199,6 +199,36 @@ sensors:
             (dir.path() / "pipeline.yaml").string());
 }
 
+TEST(Loader, RobotProfileWithSeveralSensorsNamesTheOneTheSourceReads) {
+  TempDir dir;
+  const std::string sensors = R"(sensors:
+  front: {xyz: [0.1, 0, 1.2], rpy_deg: [0, 10, 0]}
+  rear: {xyz: [-0.1, 0, 1.2], rpy_deg: [0, 0, 180]}
+)";
+  LoadOptions options;
+  options.robot_profile = (dir.path() / "robots/bot.yaml").string();
+  // Without `sensor:` the hint names a key that exists, and lists the choices.
+  dir.write("robots/bot.yaml", "robot: bot\n" + sensors);
+  auto unnamed = load_text(dir, kChain, options);
+  ASSERT_FALSE(unnamed.plan);
+  const std::string text = unnamed.diagnostics.format();
+  EXPECT_NE(text.find("several sensors (front, rear); add 'sensor: NAME' to the profile"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("parameter"), std::string::npos) << text;
+  // A misspelt choice is reported at the `sensor:` line with a suggestion.
+  dir.write("robots/bot.yaml", "robot: bot\nsensor: raer\n" + sensors);
+  const std::string misspelt = load_text(dir, kChain, options).diagnostics.format();
+  EXPECT_NE(misspelt.find("bot.yaml:2:9: error: robot profile"), std::string::npos) << misspelt;
+  EXPECT_NE(misspelt.find("did you mean 'rear'?"), std::string::npos) << misspelt;
+  // With `sensor: rear` that pose goes to the source (probe.counter has no sensor_pose, so the
+  // plan fails on the parameter, at the rear entry's line).
+  dir.write("robots/bot.yaml", "robot: bot\nsensor: rear\n" + sensors);
+  const std::string chosen = load_text(dir, kChain, options).diagnostics.format();
+  EXPECT_NE(chosen.find("unknown parameter 'sensor_pose'"), std::string::npos) << chosen;
+  EXPECT_NE(chosen.find("bot.yaml:5:9"), std::string::npos) << chosen;
+}
+
 TEST(Loader, RobotProfileVarsAndSetApply) {
   TempDir dir;
   dir.write("robots/bot.yaml", "robot: bot\nvars: {step: 5}\nset: {collect.name: from_profile}\n");
@@ -208,6 +238,28 @@ TEST(Loader, RobotProfileVarsAndSetApply) {
   ASSERT_TRUE(loaded.plan) << loaded.diagnostics.format();
   EXPECT_EQ(node(*loaded.plan, "add").params.get_int("constant"), 5);
   EXPECT_EQ(node(*loaded.plan, "collect").params.get_string("name"), "from_profile");
+}
+
+TEST(Loader, BuiltinVarsAreVisibleToVarDefaultsAndVarsOverrideThem) {
+  TempDir dir;
+  const std::string pipeline = R"(vars:
+  name: ${input}/labels
+source: {type: probe.counter}
+nodes:
+  - id: collect
+    type: probe.collect
+    params: {name: "${name}"}
+    inputs: {value: source.value}
+)";
+  LoadOptions options;
+  options.builtin_vars["input"] = "/data/run1";
+  auto loaded = load_text(dir, pipeline, options);
+  ASSERT_TRUE(loaded.plan) << loaded.diagnostics.format();
+  EXPECT_EQ(node(*loaded.plan, "collect").params.get_string("name"), "/data/run1/labels");
+  options.vars["name"] = "elsewhere";
+  auto overridden = load_text(dir, pipeline, options);
+  ASSERT_TRUE(overridden.plan) << overridden.diagnostics.format();
+  EXPECT_EQ(node(*overridden.plan, "collect").params.get_string("name"), "elsewhere");
 }
 
 TEST(Loader, OutputsBecomeASinkNode) {

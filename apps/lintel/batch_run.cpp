@@ -105,6 +105,7 @@ std::optional<graph::Plan> item_plan(const graph::Registry& registry, const Opti
     }
     load.vars[var.substr(0, eq)] = var.substr(eq + 1);
   }
+  load.builtin_vars["input"] = input;
   load.vars["batch_out"] = staging.string();
   load.vars["batch_item"] = name;
   for (const auto& set : options.sets)

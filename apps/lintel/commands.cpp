@@ -94,7 +94,12 @@ Prepared prepare(const graph::Registry& registry, const PipelineArgs& args,
   }
   for (const auto& set : args.sets)
     if (auto o = graph::parse_set(set, out.diagnostics)) options.overrides.push_back(*o);
-  for (auto& o : app_overrides) options.overrides.push_back(std::move(o));
+  options.builtin_vars["input"] = ".";
+  for (auto& o : app_overrides) {
+    if (o.node.empty() && o.param == "path" && o.value.IsScalar())
+      options.builtin_vars["input"] = o.value.Scalar();
+    options.overrides.push_back(std::move(o));
+  }
   if (!fs::exists(out.pipeline)) {
     out.diagnostics.error(graph::Loc{out.pipeline, 0, 0}, "pipeline file not found");
     return out;

@@ -113,6 +113,7 @@ CloudInput resolve_cloud_input(const std::string& path, const std::string& senso
     }
   }
   if (!sensor_pose.empty()) input.T_base_sensor = pose_from_xyz_rpy_deg(sensor_pose);
+  input.pose_from_viewpoint = !input.is_dataset && sensor_pose.empty();
   return input;
 }
 
@@ -123,7 +124,11 @@ const CloudFrame* CloudFrameReader::next(graph::SourceContext& ctx, std::string_
   ctx.frame().t = frame.t;
   ctx.frame().source = frame.source;
   if (frame.file.empty()) throw graph::NodeError(frame.missing_reason);
-  ctx.set_packet(cloud_port, load_pcd(frame.file, point_type_));
+  if (input_.pose_from_viewpoint) {
+    ctx.set_packet(cloud_port, load_pcd(frame.file, point_type_, &T_base_sensor_));
+  } else {
+    ctx.set_packet(cloud_port, load_pcd(frame.file, point_type_));
+  }
   return &frame;
 }
 

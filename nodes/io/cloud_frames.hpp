@@ -28,13 +28,16 @@ struct CloudInput {
   std::vector<CloudFrame> frames;
   Eigen::Isometry3d T_base_sensor = Eigen::Isometry3d::Identity();
   bool is_dataset = false;
+  // Neither the dataset nor sensor_pose gave the pose: each file's VIEWPOINT gives it.
+  bool pose_from_viewpoint = false;
 };
 
 enum class InputKind { AnyCloudInput, DatasetOnly };
 
 // Resolves `path`. Sensor pose precedence: `sensor_pose` ([x,y,z,roll,pitch,yaw] in m and
-// deg, empty = not given) > the dataset's sensor.yaml > identity (a bare PCD is taken as
-// already in the base frame). `sensor` picks the dataset sensor ("" = "cloud").
+// deg, empty = not given) > the dataset's sensor.yaml > each bare PCD's VIEWPOINT (its points
+// are taken as stored in the base frame, the VIEWPOINT as the sensor's pose there; identity
+// when the file has none). `sensor` picks the dataset sensor ("" = "cloud").
 // Throws std::runtime_error subclasses with messages naming the path.
 CloudInput resolve_cloud_input(const std::string& path, const std::string& sensor,
                                const std::vector<double>& sensor_pose, InputKind kind);
@@ -51,11 +54,14 @@ class CloudFrameReader {
   // before loading, so a missing or corrupt file fails (throws for) only its own frame
   // and the next call moves on.
   const CloudFrame* next(graph::SourceContext& ctx, std::string_view cloud_port);
+  // T_base_sensor of the frame `next` returned last (the input's, or its file's VIEWPOINT).
+  const Eigen::Isometry3d& T_base_sensor() const { return T_base_sensor_; }
 
  private:
   CloudInput input_;
   PointType point_type_;
   std::size_t next_index_ = 0;
+  Eigen::Isometry3d T_base_sensor_ = input_.T_base_sensor;
 };
 
 }  // namespace lintel::io

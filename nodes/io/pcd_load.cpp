@@ -2,6 +2,7 @@
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
+#include <pcl/common/transforms.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -333,8 +334,9 @@ void narrow_doubles(pcl::PCLPointCloud2& blob) {
   blob.data = std::move(data);
 }
 
+// `T_sensor_file` (identity: as stored) moves the points into the sensor frame.
 template <class PointT>
-graph::Packet convert(const pcl::PCLPointCloud2& blob) {
+graph::Packet convert(const pcl::PCLPointCloud2& blob, const Eigen::Isometry3d& T_sensor_file) {
   auto cloud = std::make_shared<pcl::PointCloud<PointT>>();
   // PCL 1.13's fromPCLPointCloud2 takes &points[0] even of an empty cloud (undefined
   // behaviour, found by fuzz/fuzz_pcd): an empty file gives an empty cloud without it.
@@ -344,7 +346,11 @@ graph::Packet convert(const pcl::PCLPointCloud2& blob) {
     cloud->is_dense = true;
   } else {
     pcl::fromPCLPointCloud2(blob, *cloud);
+    if (!T_sensor_file.isApprox(Eigen::Isometry3d::Identity(), 1e-12))
+      pcl::transformPointCloud(*cloud, *cloud, T_sensor_file.matrix().cast<float>());
   }
+  cloud->sensor_origin_ = Eigen::Vector4f(0, 0, 0, 1);
+  cloud->sensor_orientation_ = Eigen::Quaternionf::Identity();
   return graph::Packet{std::shared_ptr<const void>(std::move(cloud)),
                        &graph::port_type<pcl::PointCloud<PointT>>()};
 }
@@ -374,7 +380,8 @@ const graph::PortType* cloud_type_from_point_type_param(const graph::Params& par
   return &cloud_port_type(parse_point_type(params.get_string("point_type")));
 }
 
-graph::Packet load_pcd(const std::filesystem::path& file, PointType type) {
+graph::Packet load_pcd(const std::filesystem::path& file, PointType type,
+                       Eigen::Isometry3d* viewpoint) {
   check_pcd_header(file);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
@@ -395,21 +402,31 @@ graph::Packet load_pcd(const std::filesystem::path& file, PointType type) {
     throw graph::NodeError(file.string() +
                            ": corrupt PCD file (less data than WIDTH x HEIGHT points)");
   narrow_doubles(blob);
+  Eigen::Isometry3d T_sensor_file = Eigen::Isometry3d::Identity();
+  if (viewpoint != nullptr) {
+    const Eigen::Quaterniond q = orientation.cast<double>();
+    if (!origin.head<3>().allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
+      throw graph::NodeError(file.string() + ": VIEWPOINT is not a finite pose");
+    *viewpoint = Eigen::Isometry3d::Identity();
+    viewpoint->linear() = q.normalized().toRotationMatrix();
+    viewpoint->translation() = origin.head<3>().cast<double>();
+    T_sensor_file = viewpoint->inverse();
+  }
   switch (type) {
     case PointType::XYZ:
-      return convert<pcl::PointXYZ>(blob);
+      return convert<pcl::PointXYZ>(blob, T_sensor_file);
     case PointType::XYZI:
       if (!has_field(blob, "intensity"))
         throw graph::NodeError(
             file.string() +
             ": point_type xyzi needs an 'intensity' field, the file has: " + field_names(blob));
-      return convert<pcl::PointXYZI>(blob);
+      return convert<pcl::PointXYZI>(blob, T_sensor_file);
     case PointType::XYZRGB:
       if (!has_field(blob, "rgb") && !has_field(blob, "rgba"))
         throw graph::NodeError(
             file.string() + ": point_type xyzrgb needs an 'rgb' or 'rgba' field, the file has: " +
             field_names(blob));
-      return convert<pcl::PointXYZRGB>(blob);
+      return convert<pcl::PointXYZRGB>(blob, T_sensor_file);
   }
   throw std::logic_error("unhandled point type");
 }

@@ -2,6 +2,7 @@
 // io.dataset_source). No PCL here: the loaded cloud travels as a graph::Packet.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,6 +25,11 @@ const graph::PortType* cloud_type_from_point_type_param(const graph::Params& par
 // it to `type`. Organised clouds keep width x height and their NaN points. Throws
 // graph::NodeError naming the file for an unreadable or corrupt file, or when the file
 // lacks a field the type needs (listing the fields it has).
-graph::Packet load_pcd(const std::filesystem::path& file, PointType type);
+// With `viewpoint` given, the file's VIEWPOINT (PCL's sensor origin and orientation in the
+// frame the points are stored in) is returned there as T_file_sensor, and the points are moved
+// into that sensor frame, so that T_file_sensor * point gives the stored point back. A file
+// without a VIEWPOINT line (or with the identity) is returned as stored.
+graph::Packet load_pcd(const std::filesystem::path& file, PointType type,
+                       Eigen::Isometry3d* viewpoint = nullptr);
 
 }  // namespace lintel::io

@@ -5,7 +5,9 @@
 // width x height and their NaN points.
 // Inputs:  none (source)
 // Outputs: cloud          Cloud   CloudXYZ | CloudXYZI | CloudXYZRGB, chosen by point_type
-//          T_base_sensor  Pose    sensor pose in the base frame (same every frame)
+//          T_base_sensor  Pose    sensor pose in the base frame: sensor_pose, else the dataset's,
+//                                 else a bare PCD's VIEWPOINT (its points are moved into that
+//                                 sensor frame), else identity
 // Params:  path "" (required at run time; the CLI fills it from --input), point_type xyz,
 //          sensor "" (robot-profile sensor whose pose is used), sensor_pose [] (m, deg)
 // Example:
@@ -37,20 +39,21 @@ class PcdSource final : public graph::Source {
       // sensor_pose); a dataset always provides its clouds as the `cloud` sensor.
       : reader_(resolve_cloud_input(params.get_string("path"), "", params.get_list("sensor_pose"),
                                     InputKind::AnyCloudInput),
-                parse_point_type(params.get_string("point_type"))),
-        T_base_sensor_(std::make_shared<const Pose>(Pose{reader_.input().T_base_sensor})) {}
+                parse_point_type(params.get_string("point_type"))) {}
 
   std::optional<std::size_t> size() const override { return reader_.size(); }
 
   bool next(graph::SourceContext& ctx) override {
     if (reader_.next(ctx, kCloud.name) == nullptr) return false;
+    if (!T_base_sensor_ || T_base_sensor_->T.matrix() != reader_.T_base_sensor().matrix())
+      T_base_sensor_ = std::make_shared<const Pose>(Pose{reader_.T_base_sensor()});
     ctx.set(kSensorPose, T_base_sensor_);
     return true;
   }
 
  private:
   CloudFrameReader reader_;
-  std::shared_ptr<const Pose> T_base_sensor_;
+  std::shared_ptr<const Pose> T_base_sensor_;  // shared while it stays the same
 };
 
 }  // namespace
@@ -71,7 +74,8 @@ graph::NodeSpec pcd_source_spec() {
                     "becomes sensor_pose; empty: the profile's only sensor")
       .param_list("sensor_pose", std::vector<double>{}, 0, "m, deg",
                   "T_base_sensor as [x, y, z, roll_deg, pitch_deg, yaw_deg] (R = Rz Ry Rx); "
-                  "overrides sensor.yaml; empty: from the dataset, else identity (base frame)")
+                  "overrides sensor.yaml; empty: from the dataset, else each bare PCD's "
+                  "VIEWPOINT (points stored in the base frame), else identity")
       .example(kExample)
       .make_source<PcdSource>();
 }

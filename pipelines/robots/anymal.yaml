@@ -3,7 +3,7 @@
 # scenarios of sim/scenarios/): the colour camera's optical frame 0.2 m ahead of the base, 0.8 m
 # above the floor, pitched 5 degrees down. The pose overrides the dataset's own sensor pose, so
 # use the profile for recordings whose sensor.yaml does not give it:
-#   lintel run --robot anymal --input recording --output results.jsonl --var labels=recording/labels
+#   lintel run --robot anymal --input recording --output results.jsonl   # boxes: recording/labels/
 robot: anymal
 doc: RealSense L515 on ANYmal, 0.8 m up, 5 deg down; RGB-D Kalman door tracking.
 pipeline: ../anymal_rgbd_kalman.yaml

@@ -197,9 +197,9 @@ Final track(const std::string& scenario, const std::string& extra = "") {
     return out;
   }
   const auto results = dir.path() / "results.jsonl";
+  // No --var labels: the pipeline's default finds the boxes in the input dataset's labels/.
   if (run("run pipelines/anymal_rgbd_kalman.yaml --input " + data.string() + " --output " +
-          results.string() + " --var labels=" + (data / "labels").string() + " --quiet " + extra) !=
-      0) {
+          results.string() + " --quiet " + extra) != 0) {
     ADD_FAILURE() << "lintel run on " << scenario << " failed";
     return out;
   }

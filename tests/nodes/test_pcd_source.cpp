@@ -65,6 +65,48 @@ void expect_contains(const std::string& text, const std::string& fragment) {
       << "message: " << text << "\nmissing: " << fragment;
 }
 
+// A scan stored in the base frame with its VIEWPOINT (PCL's sensor origin) set, as PCL and
+// ROS tools write it: the VIEWPOINT becomes T_base_sensor and the points come out in that
+// sensor frame, so that T_base_sensor * point is the stored point again.
+TEST(PcdSource, BarePcdViewpointGivesTheSensorPose) {
+  TempDir dir;
+  CloudXYZI cloud = tagged_cloud(1);
+  const Eigen::Quaternionf q(Eigen::AngleAxisf(0.3f, Eigen::Vector3f::UnitZ()) *
+                             Eigen::AngleAxisf(-0.2f, Eigen::Vector3f::UnitY()));
+  cloud.sensor_origin_ = Eigen::Vector4f(0.1f, -0.2f, 1.2f, 0.0f);
+  cloud.sensor_orientation_ = q;
+  save_xyzi(dir.path() / "scan.pcd", cloud);
+  save_xyzi(dir.path() / "plain" / "scan.pcd", tagged_cloud(1));
+
+  SourceHarness source(node_registry(), "io.pcd_source", params(dir.path() / "scan.pcd"));
+  ASSERT_TRUE(source.next());
+  const Eigen::Isometry3d T = source.output<Pose>("T_base_sensor")->T;
+  EXPECT_TRUE(T.translation().isApprox(Eigen::Vector3d(0.1, -0.2, 1.2), 1e-6));
+  EXPECT_TRUE(T.linear().isApprox(q.cast<double>().toRotationMatrix(), 1e-6));
+  const auto moved = source.output<CloudXYZ>("cloud");
+  ASSERT_EQ(moved->size(), cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d back = T * (*moved)[i].getVector3fMap().cast<double>();
+    // float points through a double transform and back: well under a micrometre at 3 m.
+    EXPECT_LT((back - cloud[i].getVector3fMap().cast<double>()).norm(), 1e-5) << i;
+  }
+
+  // A given sensor_pose wins: the points are then taken as in the sensor frame already.
+  SourceHarness posed(node_registry(), "io.pcd_source",
+                      params(dir.path() / "scan.pcd", "sensor_pose: [0, 0, 1, 0, 0, 0]"));
+  ASSERT_TRUE(posed.next());
+  EXPECT_TRUE(posed.output<Pose>("T_base_sensor")
+                  ->T.translation()
+                  .isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+  EXPECT_EQ((*posed.output<CloudXYZ>("cloud"))[2].x, 3.0f);
+
+  // No VIEWPOINT (PCL writes the identity): identity, points as stored.
+  SourceHarness plain(node_registry(), "io.pcd_source", params(dir.path() / "plain"));
+  ASSERT_TRUE(plain.next());
+  EXPECT_TRUE(plain.output<Pose>("T_base_sensor")->T.isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_EQ((*plain.output<CloudXYZ>("cloud"))[2].x, 3.0f);
+}
+
 TEST(PcdSource, ReadsASingleFileAsOneFrameInTheBaseFrame) {
   TempDir dir;
   save_xyzi(dir.path() / "scan.pcd", tagged_cloud(1));
