@@ -15,6 +15,7 @@ namespace lintel::laser {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kMinRowWidthShare = 0.25;  // of the median row width: rows above are no leaf
 
 double median_of(std::vector<int> values) {
   const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
@@ -149,12 +150,28 @@ std::vector<DoorCandidate> plane_door_candidates(const PlaneGrid& grid,
       left[row] = std::min(left[row], c % grid.nu);
       right[row] = std::max(right[row], c % grid.nu);
     }
+    // Top edge: the highest row that still spans the leaf. Above an ajar leaf, the wall over
+    // the opening crosses the leaf's plane along the hinge line, and the few cells of that
+    // line within offset_step_m of the leaf join its region as a column one or two cells
+    // wide up to the ceiling, which would raise the door's top and centre. Rows narrower
+    // than a quarter of the region's median row width are not leaf (a leaf row spans the
+    // leaf; a strip cut off by the tilt range at close range still spans half of it).
+    std::vector<int> widths;
+    for (std::size_t row = 0; row < left.size(); ++row)
+      if (right[row] >= 0) widths.push_back(right[row] - left[row] + 1);
+    const double min_row_width = kMinRowWidthShare * median_of(widths);
+    const auto row_of = [&](int iz) { return static_cast<std::size_t>(iz - iz_min); };
+    while (iz_max > iz_min && (right[row_of(iz_max)] < 0 ||
+                               right[row_of(iz_max)] - left[row_of(iz_max)] + 1 < min_row_width))
+      --iz_max;
     std::vector<int> lefts, rights;
-    for (std::size_t row = 0; row < left.size(); ++row) {
+    int cells_in_rows = 0;
+    for (std::size_t row = 0; row <= row_of(iz_max); ++row) {
       if (right[row] < 0) continue;
       lefts.push_back(left[row]);
       rights.push_back(right[row]);
     }
+    for (const int c : region.cells) cells_in_rows += c / grid.nu <= iz_max ? 1 : 0;
     const double left_edge = median_of(lefts), right_edge = median_of(rights);
     int left_rows = 0, right_rows = 0;
     for (std::size_t k = 0; k < lefts.size(); ++k) {
@@ -180,8 +197,8 @@ std::vector<DoorCandidate> plane_door_candidates(const PlaneGrid& grid,
     const double width = candidate.u_max - candidate.u_min;
     const double height = candidate.z_max - candidate.z_min;
     // Fill over the occupied rows: a sparse tilt sweep leaves whole rows empty.
-    const double fill = static_cast<double>(region.cells.size()) /
-                        std::max(1.0, (right_edge - left_edge + 1) * rows);
+    const double fill =
+        static_cast<double>(cells_in_rows) / std::max(1.0, (right_edge - left_edge + 1) * rows);
     // F(c_i, A, b_ADA, b_r): ADA width, robot height, both edges, a leaf reaching the floor.
     if (width < params.min_width_m || width > params.max_width_m) continue;
     if (height < params.min_height_m || candidate.z_min > 0) continue;
@@ -262,19 +279,37 @@ std::vector<DoorCandidate> doors_from_clusters(const Scan& scan, const SurfacePo
   std::vector<std::vector<DoorCandidate>> per_plane(planes.size());
   tbb::parallel_for(std::size_t{0}, planes.size(), [&](std::size_t k) {
     const VerticalPlane& plane = planes[k];
+    // The plane's 2D bounds (section IV: "the inliers ... projected onto their respective
+    // planes and a set of bounding 2D polygonal structures is estimated") are taken from the
+    // full-resolution points on the plane, not from its inliers in P_Z: P_Z is a conservative
+    // subset (a voxel needs a full neighbourhood for a normal), so a leaf's far edge seen
+    // obliquely or from a sparse sweep, or a leaf split into several clusters (one scan line
+    // band each), has no inliers over part of its extent, and a grid bounded by them cut the
+    // leaf short (too narrow or too low for the ADA tests). The grid reaches one door width
+    // beyond the inliers and up to the highest full-resolution point in that band.
     const Eigen::Vector3d u_axis = plane.u_axis();
     double u_lo = std::numeric_limits<double>::max(), u_hi = std::numeric_limits<double>::lowest();
-    double z_hi = 0;
     for (const int i : plane.inliers) {
-      const Eigen::Vector3d p = surface.points[static_cast<std::size_t>(i)].cast<double>();
-      u_lo = std::min(u_lo, u_axis.dot(p));
-      u_hi = std::max(u_hi, u_axis.dot(p));
-      z_hi = std::max(z_hi, p.z());
+      const double u = u_axis.dot(surface.points[static_cast<std::size_t>(i)].cast<double>());
+      u_lo = std::min(u_lo, u);
+      u_hi = std::max(u_hi, u);
+    }
+    // Whole cells beyond the inliers' first cell, so the cell lattice stays where the inliers put
+    // it.
+    const double reach = std::ceil(params.max_width_m / params.cell_m) * params.cell_m;
+    u_lo -= params.surface.leaf_m + reach;
+    u_hi += params.surface.leaf_m + reach;
+    double z_hi = 0;
+    for (const Eigen::Vector3f& point : scan.points) {
+      const Eigen::Vector3d p = point.cast<double>();
+      if (std::abs(plane.offset(p)) > params.band_m) continue;
+      const double u = u_axis.dot(p);
+      if (u >= u_lo && u <= u_hi) z_hi = std::max(z_hi, p.z());
     }
     // Seen at grazing incidence (median cos below min_grazing_cos), a leaf's far part is too
     // sparse for normals and clusters but its points still lie on the plane, at a few per
-    // cell, and intensity / cos is no stable reflectivity: such a plane's grid reaches one
-    // door width beyond its inliers, counts single-point cells, and ignores reflectivity.
+    // cell, and intensity / cos is no stable reflectivity: such a plane's grid counts
+    // single-point cells and ignores reflectivity.
     std::vector<double> cosines;
     for (std::size_t i = 0; i < plane.inliers.size(); i += 5) {
       const Eigen::Vector3d p =
@@ -286,14 +321,9 @@ std::vector<DoorCandidate> doors_from_clusters(const Scan& scan, const SurfacePo
     std::nth_element(cosines.begin(), mid, cosines.end());
     const bool grazing = !cosines.empty() && *mid < params.min_grazing_cos;
     DoorParams local = params;
-    double margin = params.surface.leaf_m;
-    if (grazing) {
-      margin = params.max_width_m;
-      local.min_cell_points = 1;
-    }
+    if (grazing) local.min_cell_points = 1;
     const bool use_reflectivity = scan.has_intensity() && !grazing;
-    const PlaneGrid grid = build_plane_grid(scan, plane, u_lo - margin, u_hi + margin,
-                                            z_hi + params.surface.leaf_m, local);
+    const PlaneGrid grid = build_plane_grid(scan, plane, u_lo, u_hi, z_hi + params.cell_m, local);
     const auto regions = segment_plane_grid(grid, use_reflectivity, local);
     per_plane[k] =
         plane_door_candidates(grid, regions, plane, static_cast<int>(k), use_reflectivity, local);

@@ -11,7 +11,10 @@
 // (within reflectivity_step, the intensity step between leaf and wall); empty or different
 // cells between regions are the casing and gap edges. A region is a door candidate when it
 // passes the ADA tests and differs from the plane's dominant region (the wall), or when it
-// is the dominant region of a door-sized plane (an ajar or open leaf). PCL-free header.
+// is the dominant region of a door-sized plane (an ajar or open leaf). A plane's grid is
+// bounded by its full-resolution points, not by its P_Z inliers (one max_width_m beyond
+// them), and a door's top edge is the highest row spanning a quarter of the median row
+// width (docs/laser.md, steps 5 and 7). PCL-free header.
 #pragma once
 
 #include <string>
