@@ -18,7 +18,10 @@ add_library(lintel_groundtruth
   eval.cpp
   convert_common.cpp
   convert_images.cpp
+  convert_writer.cpp
   convert_depth.cpp
+  convert_tum.cpp
+  convert_record3d.cpp
   tag_detector.cpp
   tag_subpixel.cpp
   door_layout.cpp

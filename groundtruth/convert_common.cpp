@@ -2,9 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstdlib>
+#include <map>
 #include <set>
 
 #include "graph/parse.hpp"
@@ -117,6 +120,7 @@ ConvertCamera read_convert_intrinsics(const fs::path& file) {
       check.fail(pose, "T_base_sensor must be {xyz: [x, y, z], rpy_deg: [r, p, y]}");
     out.xyz = check.triple(pose["xyz"], "T_base_sensor.xyz");
     out.rpy_deg = check.triple(pose["rpy_deg"], "T_base_sensor.rpy_deg");
+    out.pose_given = true;
   }
   if (const YAML::Node frame = root["frame"]) out.frame = frame.Scalar();
   return out;
@@ -169,12 +173,93 @@ std::string frame_file_name(std::int64_t frame, const std::string& extension) {
   return text + extension;
 }
 
-void write_sensor_yaml(const fs::path& file, const std::string& sensor,
-                       const std::string& frame_name, const ConvertCamera& camera,
-                       const std::string& description) {
-  std::string y = "format: lintel-dataset\nversion: 1\ndescription: \"";
-  y += description;
-  y += "\"\nsensors:\n  " + sensor + ":\n    frame: " + frame_name + "\n";
+double parse_number(const std::string& cell, const std::string& where) {
+  char* end = nullptr;
+  const double value = std::strtod(cell.c_str(), &end);
+  if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(value))
+    throw ConvertError(where + "'" + cell + "' is not a number");
+  return value;
+}
+
+std::string lower_extension(const fs::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+std::vector<fs::path> list_files(const fs::path& folder,
+                                 const std::vector<std::string>& extensions) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.is_regular_file() && std::find(extensions.begin(), extensions.end(),
+                                             lower_extension(entry.path())) != extensions.end())
+      files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+namespace {
+
+std::optional<std::int64_t> stem_number(const fs::path& file) {
+  const std::string stem = file.stem().string();
+  if (stem.empty() || stem.size() > 18 ||
+      !std::all_of(stem.begin(), stem.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return std::nullopt;
+  return std::stoll(stem);
+}
+
+}  // namespace
+
+std::vector<NumberedFile> number_files(const std::vector<fs::path>& files) {
+  const bool numbered = std::all_of(files.begin(), files.end(),
+                                    [](const fs::path& f) { return stem_number(f).has_value(); });
+  std::vector<NumberedFile> out;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    out.push_back({numbered ? *stem_number(files[i]) : static_cast<std::int64_t>(i), files[i]});
+  std::sort(out.begin(), out.end(),
+            [](const NumberedFile& a, const NumberedFile& b) { return a.frame < b.frame; });
+  for (std::size_t i = 1; i < out.size(); ++i)
+    if (out[i].frame == out[i - 1].frame)
+      throw ConvertError(out[i].file.string() + ": frame " + std::to_string(out[i].frame) +
+                         " is also " + out[i - 1].file.string());
+  return out;
+}
+
+ColorPairing pair_color_files(const std::vector<NumberedFile>& depth,
+                              const std::vector<fs::path>& color) {
+  const auto key = [](const fs::path& file) {
+    const auto number = stem_number(file);
+    return number ? std::to_string(*number) : file.stem().string();
+  };
+  std::map<std::string, std::size_t> color_of_key;
+  for (std::size_t i = 0; i < color.size(); ++i) color_of_key.emplace(key(color[i]), i);
+  ColorPairing pairing;
+  std::vector<bool> used(color.size(), false);
+  for (const NumberedFile& d : depth) {
+    const auto it = color_of_key.find(key(d.file));
+    pairing.partner.push_back(it == color_of_key.end() ? fs::path() : color[it->second]);
+    if (it != color_of_key.end()) used[it->second] = true;
+  }
+  const bool none_matched = std::none_of(used.begin(), used.end(), [](bool u) { return u; });
+  if (none_matched && depth.size() == color.size()) {
+    // Name order: depth is sorted by frame, which is its name order unless the stems are
+    // numbers, and then the colour images sort by number too.
+    std::vector<fs::path> sorted = color;
+    std::stable_sort(sorted.begin(), sorted.end(), [&](const fs::path& a, const fs::path& b) {
+      const auto na = stem_number(a), nb = stem_number(b);
+      return na && nb ? *na < *nb : a < b;
+    });
+    pairing.partner = sorted;
+    return pairing;
+  }
+  for (std::size_t i = 0; i < color.size(); ++i)
+    if (!used[i]) pairing.unpaired.push_back(color[i]);
+  return pairing;
+}
+
+std::string sensor_yaml_entry(const std::string& sensor, const std::string& frame_name,
+                              const ConvertCamera& camera) {
+  std::string y = "  " + sensor + ":\n    frame: " + frame_name + "\n";
   y += "    T_base_sensor: {xyz: [" + format_number(camera.xyz[0]) + ", " +
        format_number(camera.xyz[1]) + ", " + format_number(camera.xyz[2]) + "], rpy_deg: [" +
        format_number(camera.rpy_deg[0]) + ", " + format_number(camera.rpy_deg[1]) + ", " +
@@ -190,9 +275,7 @@ void write_sensor_yaml(const fs::path& file, const std::string& sensor,
     y += "]\n";
   }
   if (camera.depth_scale) y += "    depth_scale: " + format_number(*camera.depth_scale) + "\n";
-  std::ofstream out(file);
-  out << y;
-  if (!out) throw ConvertError(file.string() + ": cannot write");
+  return y;
 }
 
 }  // namespace lintel::groundtruth

@@ -6,9 +6,8 @@
 #include "groundtruth/box_truth.hpp"
 #include "groundtruth/convert.hpp"
 #include "groundtruth/convert_common.hpp"
+#include "groundtruth/convert_writer.hpp"
 #include "groundtruth/eval.hpp"
-
-#include <fstream>
 
 namespace lintel::groundtruth {
 namespace fs = std::filesystem;
@@ -38,17 +37,15 @@ int convert_image_folder(const std::string& images_dir, const std::string& out_d
     }
   }
 
-  PartialFolder out(out_dir);
-  fs::create_directories(out.path() / "color");
+  DatasetWriter out(out_dir,
+                    "converted from " + folder.generic_string() + " by lintel convert images");
+  out.set_color_sensor(camera.frame.empty() ? "camera_color_optical" : camera.frame, camera);
   const std::optional<fs::path> classes = find_classes_file(folder);
   bool any_labels = false;
-  std::string csv = "frame,t,cloud,depth,color,left,right\n";
   try {
     for (std::size_t i = 0; i < images.size(); ++i) {
       const auto frame = static_cast<std::int64_t>(i);
-      const std::string name = frame_file_name(frame, images[i].extension().string());
-      fs::copy_file(images[i], out.path() / "color" / name);
-      csv += std::to_string(frame) + ",0,,,color/" + name + ",,\n";
+      out.add({frame, 0.0, {}, images[i], std::nullopt});
       const std::optional<fs::path> label = find_label_file(images[i]);
       if (!label) continue;
       // Check the labels now: a bad line should fail the conversion, not a later evaluation.
@@ -57,22 +54,13 @@ int convert_image_folder(const std::string& images_dir, const std::string& out_d
       any_labels = true;
       fs::copy_file(*label, out.path() / "labels" / frame_file_name(frame, ".txt"));
     }
+    if (any_labels && classes) fs::copy_file(*classes, out.path() / "labels" / "classes.txt");
   } catch (const EvalError& e) {
     throw ConvertError(e.what());
   } catch (const fs::filesystem_error& e) {
     throw ConvertError(std::string("copying into ") + out.path().string() + ": " + e.what());
   }
-  if (any_labels && classes) fs::copy_file(*classes, out.path() / "labels" / "classes.txt");
-  {
-    std::ofstream file(out.path() / "frames.csv");
-    file << csv;
-    if (!file) throw ConvertError((out.path() / "frames.csv").string() + ": cannot write");
-  }
-  write_sensor_yaml(out.path() / "sensor.yaml", "color",
-                    camera.frame.empty() ? "camera_color_optical" : camera.frame, camera,
-                    "converted from " + folder.generic_string() + " by lintel convert images");
-  out.commit();
-  return static_cast<int>(images.size());
+  return out.commit({}, folder.string()).written;
 }
 
 }  // namespace lintel::groundtruth

@@ -5,8 +5,11 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "groundtruth/eval.hpp"
@@ -81,6 +84,22 @@ inline std::string line_column(const std::string& text, std::size_t byte) {
     }
   }
   return std::to_string(line) + ":" + std::to_string(column);
+}
+
+// The JSON in `file`; EvalError "<file>: cannot open <what>" or "<file>:line:column: not valid
+// JSON: ...".
+inline nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw EvalError(file.string() + ": cannot open " + what);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw EvalError(file.string() + ":" + line_column(text, e.byte == 0 ? 0 : e.byte - 1) +
+                    ": not valid JSON: " + e.what());
+  }
 }
 
 }  // namespace lintel::groundtruth

@@ -1,9 +1,7 @@
 #include "groundtruth/truth.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "groundtruth/json_fields.hpp"
 
@@ -121,18 +119,7 @@ const TruthDoor* GroundTruth::find_door(const std::string& id) const {
 }
 
 GroundTruth read_groundtruth(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw EvalError(file.string() + ": cannot open the ground truth file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw EvalError(file.string() + ":" + line_column(text, e.byte == 0 ? 0 : e.byte - 1) +
-                    ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json root = read_json_file(file, "the ground truth file");
   const JsonFields f(file.string());
   if (!root.is_object()) f.fail("", "must hold a JSON object");
   const std::string format = f.text(f.require(root, "format", ""), "format");

@@ -53,11 +53,17 @@ struct EvalArgs {
 };
 
 struct ConvertArgs {
-  std::string kind;  // images | depth
+  std::string kind;  // images | depth | tum | record3d
   std::string input;
   std::string out;
   std::string intrinsics;
-  std::string poses;
+  std::string poses;               // depth
+  std::string color;               // depth: colour image folder
+  std::string color_intrinsics;    // depth
+  std::optional<double> max_dt_s;  // tum: association tolerance (default 0.02 s)
+  std::string sensor_pose;         // "x,y,z,roll_deg,pitch_deg,yaw_deg"
+  std::string world_up;            // "x,y,z"
+  std::optional<double> sensor_height_m;
 };
 
 struct CalibrateArgs {

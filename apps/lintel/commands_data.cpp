@@ -3,8 +3,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "apps/lintel/commands.hpp"
 #include "groundtruth/convert.hpp"
@@ -85,24 +89,127 @@ int eval(const EvalArgs& args) {
   }
 }
 
-int convert(const ConvertArgs& args) {
-  try {
-    int frames = 0;
-    std::vector<std::string> dropped;
-    if (args.kind == "images") {
-      frames = groundtruth::convert_image_folder(args.input, args.out, args.intrinsics);
-    } else {
-      auto result =
-          groundtruth::convert_depth_folder(args.input, args.intrinsics, args.poses, args.out);
-      frames = result.written;
-      dropped = std::move(result.dropped);
+namespace {
+
+// "a,b,c" -> exactly `count` numbers, or nullopt after printing what is wrong with the option.
+std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t count,
+                                                 const std::string& option,
+                                                 const std::string& meaning) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');) {
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(value)) {
+      std::cerr << "lintel convert: error: " << option << ": '" << item << "' is not a number\n";
+      return std::nullopt;
     }
-    for (const std::string& file : dropped)
-      std::cerr << "lintel convert: warning: " << file
-                << ": no valid depth value (all zero, NaN or beyond 65.535 m); frame dropped\n";
-    std::cout << "lintel convert: " << frames << " frames written to " << args.out;
-    if (!dropped.empty()) std::cout << "; " << dropped.size() << " dropped (no valid depth)";
+    values.push_back(value);
+  }
+  if (values.size() != count) {
+    std::cerr << "lintel convert: error: " << option << ": expected " << count << " numbers "
+              << meaning << ", got " << values.size() << "\n";
+    return std::nullopt;
+  }
+  return values;
+}
+
+// Which options each kind takes; an option given to a kind that ignores it is an error, so a
+// misplaced --poses does not silently do nothing.
+std::string misplaced_option(const ConvertArgs& args) {
+  const std::string& kind = args.kind;
+  const bool posed = kind == "depth" || kind == "tum" || kind == "record3d";
+  const std::vector<std::pair<bool, std::pair<const char*, bool>>> rules = {
+      {!args.poses.empty(), {"--poses", kind == "depth"}},
+      {!args.color.empty(), {"--color", kind == "depth"}},
+      {!args.color_intrinsics.empty(), {"--color-intrinsics", kind == "depth"}},
+      {args.max_dt_s.has_value(), {"--max-dt", kind == "tum"}},
+      {!args.intrinsics.empty(), {"--intrinsics", kind != "record3d"}},
+      {!args.sensor_pose.empty(), {"--sensor-pose", posed}},
+      {!args.world_up.empty(), {"--world-up", kind == "depth" || kind == "tum"}},
+      {args.sensor_height_m.has_value(), {"--sensor-height", posed}},
+  };
+  for (const auto& [given, option] : rules)
+    if (given && !option.second) return option.first;
+  return "";
+}
+
+void print_list(const std::vector<std::string>& items, const std::string& what) {
+  constexpr std::size_t kShown = 10;
+  for (std::size_t i = 0; i < std::min(items.size(), kShown); ++i)
+    std::cerr << "lintel convert: warning: " << items[i] << what << "\n";
+  if (items.size() > kShown)
+    std::cerr << "lintel convert: warning: ... and " << items.size() - kShown << " more" << what
+              << "\n";
+}
+
+}  // namespace
+
+int convert(const ConvertArgs& args) {
+  if (const std::string option = misplaced_option(args); !option.empty()) {
+    std::cerr << "lintel convert " << args.kind << ": error: " << option
+              << " does not apply to this kind (lintel convert --help)\n";
+    return kExitConfig;
+  }
+  if (args.kind == "depth" && (args.intrinsics.empty() || args.poses.empty())) {
+    std::cerr << "lintel convert depth: give --intrinsics FILE and --poses FILE\n";
+    return kExitConfig;
+  }
+  if (args.kind == "tum" && args.intrinsics.empty()) {
+    std::cerr << "lintel convert tum: give --intrinsics FILE (docs/evaluation.md lists the "
+                 "Freiburg cameras')\n";
+    return kExitConfig;
+  }
+  groundtruth::SensorPoseOptions pose;
+  if (!args.sensor_pose.empty()) {
+    const auto values =
+        parse_numbers(args.sensor_pose, 6, "--sensor-pose", "x,y,z,roll_deg,pitch_deg,yaw_deg");
+    if (!values) return kExitConfig;
+    pose.sensor_pose = std::array<double, 6>{};
+    std::copy(values->begin(), values->end(), pose.sensor_pose->begin());
+  }
+  if (!args.world_up.empty()) {
+    const auto values = parse_numbers(args.world_up, 3, "--world-up", "x,y,z");
+    if (!values) return kExitConfig;
+    if ((*values)[0] == 0 && (*values)[1] == 0 && (*values)[2] == 0) {
+      std::cerr << "lintel convert: error: --world-up must not be 0,0,0\n";
+      return kExitConfig;
+    }
+    pose.world_up = std::array<double, 3>{(*values)[0], (*values)[1], (*values)[2]};
+  }
+  pose.sensor_height_m = args.sensor_height_m.value_or(0.0);
+  try {
+    groundtruth::ConversionReport report;
+    if (args.kind == "images") {
+      report.written = groundtruth::convert_image_folder(args.input, args.out, args.intrinsics);
+    } else if (args.kind == "depth") {
+      report = groundtruth::convert_depth_folder(
+          {args.input, args.intrinsics, args.poses, args.color, args.color_intrinsics}, args.out,
+          pose);
+    } else if (args.kind == "tum") {
+      report = groundtruth::convert_tum(args.input, args.intrinsics, args.max_dt_s.value_or(0.02),
+                                        args.out, pose);
+    } else {
+      report = groundtruth::convert_record3d(args.input, args.out, pose);
+    }
+    print_list(report.dropped,
+               ": no valid depth value (all zero, NaN or beyond 65.535 m); "
+               "frame dropped");
+    print_list(report.unassociated, "; not converted");
+    print_list(report.warnings, "");
+    std::cout << "lintel convert: " << report.written << " frames written to " << args.out;
+    if (!report.dropped.empty())
+      std::cout << "; " << report.dropped.size() << " dropped (no valid depth)";
+    if (!report.unassociated.empty())
+      std::cout << "; " << report.unassociated.size() << " inputs not associated";
     std::cout << "\n";
+    if (!report.min_valid_file.empty()) {
+      const auto percent = [](double f) { return std::to_string(std::lround(100 * f)) + "%"; };
+      std::cout << "lintel convert: valid depth: mean " << percent(report.mean_valid_fraction)
+                << " of the pixels, lowest " << percent(report.min_valid_fraction) << " ("
+                << report.min_valid_file << ")\n";
+    }
+    if (args.kind != "images") std::cout << "lintel convert: " << report.sensor_pose << "\n";
     return kExitOk;
   } catch (const std::runtime_error& e) {
     std::cerr << "lintel convert: error: " << e.what() << "\n";

@@ -105,16 +105,40 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 1.0));
 
   cli::ConvertArgs convert_args;
-  CLI::App* convert = app.add_subcommand("convert", "turn recordings into a dataset folder");
-  convert->add_option("kind", convert_args.kind, "images (+ YOLO labels) or depth")
+  CLI::App* convert = app.add_subcommand(
+      "convert", "turn recordings into a dataset folder (docs/evaluation.md, \"Converting\")");
+  convert
+      ->add_option("kind", convert_args.kind,
+                   "images (+ YOLO labels), depth (+ poses, + colour), tum (TUM RGB-D layout) or "
+                   "record3d (Record3D EXR + JPG export)")
       ->required()
-      ->check(CLI::IsMember({"images", "depth"}));
-  convert->add_option("input", convert_args.input, "folder of images or depth images")->required();
+      ->check(CLI::IsMember({"images", "depth", "tum", "record3d"}));
+  convert->add_option("input", convert_args.input, "the folder to convert")->required();
   convert->add_option("--out", convert_args.out, "dataset folder to write")->required();
   convert->add_option("--intrinsics", convert_args.intrinsics,
-                      "YAML with fx, fy, cx, cy, width, height (required for depth)");
+                      "YAML with fx, fy, cx, cy, width, height (required for depth and tum)");
   convert->add_option("--poses", convert_args.poses,
-                      "CSV frame,t,x,y,z,qx,qy,qz,qw of T_world_camera (depth)");
+                      "CSV frame,t,x,y,z,qx,qy,qz,qw of T_world_camera, optical frame (depth)");
+  convert->add_option("--color", convert_args.color,
+                      "folder of colour images paired with the depth images by file stem, or by "
+                      "name order when no stem matches (depth)");
+  convert->add_option("--color-intrinsics", convert_args.color_intrinsics,
+                      "YAML of the colour camera (depth; default: the --intrinsics camera, i.e. "
+                      "depth registered to colour)");
+  convert
+      ->add_option("--max-dt", convert_args.max_dt_s,
+                   "tum: largest time difference (s) between paired colour, depth and pose "
+                   "(default 0.02)")
+      ->check(CLI::Range(1e-6, 10.0));
+  convert->add_option("--sensor-pose", convert_args.sensor_pose,
+                      "T_base_sensor x,y,z,roll_deg,pitch_deg,yaw_deg (depth, tum, record3d; "
+                      "default: levelled when the world's up is known)");
+  convert->add_option("--world-up", convert_args.world_up,
+                      "up direction x,y,z of the recording's world, to level the sensor pose "
+                      "from the first frame (depth, tum; record3d knows it from gravity)");
+  convert->add_option("--sensor-height", convert_args.sensor_height_m,
+                      "camera height (m) above the base origin for a levelled sensor pose "
+                      "(default 0)");
 
   cli::CalibrateArgs calibrate_args;
   CLI::App* calibrate = app.add_subcommand(
@@ -165,14 +189,7 @@ int main(int argc, char** argv) {
     if (*eval) return cli::eval(eval_args);
     if (*calibrate) return cli::calibrate(calibrate_args);
     if (*groundtruth) return cli::groundtruth_tags(groundtruth_args);
-    if (*convert) {
-      if (convert_args.kind == "depth" &&
-          (convert_args.intrinsics.empty() || convert_args.poses.empty())) {
-        std::cerr << "lintel convert depth: give --intrinsics FILE and --poses FILE\n";
-        return cli::kExitConfig;
-      }
-      return cli::convert(convert_args);
-    }
+    if (*convert) return cli::convert(convert_args);
   } catch (const std::exception& e) {
     std::cerr << "lintel: error: " << e.what() << "\n";
     return cli::kExitProcessing;

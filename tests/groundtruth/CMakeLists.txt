@@ -8,7 +8,11 @@ add_executable(lintel_groundtruth_tests
   test_track_eval.cpp
   test_eval_errors.cpp
   test_eval_suite.cpp
+  convert_test_support.cpp
   test_convert.cpp
+  test_convert_pose.cpp
+  test_convert_tum.cpp
+  test_convert_record3d.cpp
   test_report.cpp
   test_tag_detector.cpp
   test_tag_subpixel.cpp

@@ -11,6 +11,7 @@
 
 #include "groundtruth/convert.hpp"
 #include "nodes/io/dataset.hpp"
+#include "tests/groundtruth/convert_test_support.hpp"
 #include "tests/groundtruth/gt_test_support.hpp"
 #include "tests/helpers.hpp"
 
@@ -111,8 +112,8 @@ TEST(ConvertDepth, PngDepthAndPosesReadBackWithRebasedOdometry) {
   const auto poses_csv = dir.write("poses.csv", poses);
   const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 2.5\ncy: 1.5\n");
   const fs::path out = dir.path() / "dataset";
-  ASSERT_EQ(groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                              poses_csv.string(), out.string())
+  ASSERT_EQ(groundtruth::convert_depth_folder(depth_input(dir.path() / "depth", yaml, poses_csv),
+                                              out.string())
                 .written,
             3);
   const io::Dataset dataset = io::read_dataset(out);
@@ -150,8 +151,8 @@ TEST(ConvertDepth, ExrMetresBecomeMillimetres) {
   const auto poses_csv = dir.write("poses.csv", "frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n");
   const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 1.5\ncy: 1\n");
   const fs::path out = dir.path() / "dataset";
-  ASSERT_EQ(groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                              poses_csv.string(), out.string())
+  ASSERT_EQ(groundtruth::convert_depth_folder(depth_input(dir.path() / "depth", yaml, poses_csv),
+                                              out.string())
                 .written,
             1);
   const cv::Mat mm = cv::imread((out / "depth" / "000000.png").string(), cv::IMREAD_UNCHANGED);
@@ -160,84 +161,15 @@ TEST(ConvertDepth, ExrMetresBecomeMillimetres) {
   EXPECT_EQ(mm.at<std::uint16_t>(1, 2), 2345);
 }
 
-// A scan-line, uncompressed OpenEXR 2.0 file with one FLOAT channel named `channel`, as
-// Record3D's "EXR + JPG" export writes depth (channel R, metres), written byte by byte from the
-// OpenEXR file layout: magic and version, the required header attributes, the line offset
-// table, then per line its y, its byte count and its floats (little-endian).
-void write_one_channel_exr(const fs::path& file, const cv::Mat& metres,
-                           const std::string& channel) {
-  std::string bytes;
-  const auto put = [&](const void* data, std::size_t n) {
-    bytes.append(static_cast<const char*>(data), n);
-  };
-  const auto put_i32 = [&](std::int32_t v) { put(&v, 4); };
-  const auto put_f32 = [&](float v) { put(&v, 4); };
-  const auto attribute = [&](const std::string& name, const std::string& type, std::int32_t size) {
-    put(name.c_str(), name.size() + 1);
-    put(type.c_str(), type.size() + 1);
-    put_i32(size);
-  };
-  const std::int32_t w = metres.cols, h = metres.rows;
-  put("\x76\x2f\x31\x01", 4);
-  put_i32(2);
-  attribute("channels", "chlist", static_cast<std::int32_t>(channel.size() + 1 + 16 + 1));
-  put(channel.c_str(), channel.size() + 1);
-  put_i32(2);  // FLOAT
-  put_i32(0);  // pLinear + reserved
-  put_i32(1);  // x sampling
-  put_i32(1);  // y sampling
-  bytes.push_back('\0');
-  attribute("compression", "compression", 1);
-  bytes.push_back('\0');  // NO_COMPRESSION
-  for (const char* window : {"dataWindow", "displayWindow"}) {
-    attribute(window, "box2i", 16);
-    for (std::int32_t v : {0, 0, w - 1, h - 1}) put_i32(v);
-  }
-  attribute("lineOrder", "lineOrder", 1);
-  bytes.push_back('\0');  // INCREASING_Y
-  attribute("pixelAspectRatio", "float", 4);
-  put_f32(1.0f);
-  attribute("screenWindowCenter", "v2f", 8);
-  put_f32(0.0f);
-  put_f32(0.0f);
-  attribute("screenWindowWidth", "float", 4);
-  put_f32(1.0f);
-  bytes.push_back('\0');  // end of header
-  const std::uint64_t table_end = bytes.size() + 8 * static_cast<std::size_t>(h);
-  for (std::int32_t y = 0; y < h; ++y) {
-    const std::uint64_t offset = table_end + static_cast<std::uint64_t>(y) * (8 + 4 * w);
-    put(&offset, 8);
-  }
-  for (std::int32_t y = 0; y < h; ++y) {
-    put_i32(y);
-    put_i32(4 * w);
-    for (std::int32_t x = 0; x < w; ++x) put_f32(metres.at<float>(y, x));
-  }
-  std::ofstream(file, std::ios::binary) << bytes;
-}
-
 // The ConvertError a depth conversion gives, or "(no error)" when it succeeds.
 std::string conversion_error(const fs::path& depth_dir, const fs::path& yaml,
                              const fs::path& poses_csv, const fs::path& out) {
   try {
-    groundtruth::convert_depth_folder(depth_dir.string(), yaml.string(), poses_csv.string(),
-                                      out.string());
+    groundtruth::convert_depth_folder(depth_input(depth_dir, yaml, poses_csv), out.string());
   } catch (const ConvertError& e) {
     return e.what();
   }
   return "(no error)";
-}
-
-// Whether this OpenCV has its EXR codec (Debian's has; OPENCV_IO_ENABLE_OPENEXR switches it on).
-bool have_exr(const TempDir& dir) {
-  ::setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 1);
-  const std::string probe = (dir.path() / "probe.exr").string();
-  try {
-    return cv::imwrite(probe, cv::Mat(1, 1, CV_32FC1, cv::Scalar(1.0f))) &&
-           !cv::imread(probe, cv::IMREAD_UNCHANGED).empty();
-  } catch (const cv::Exception&) {
-    return false;
-  }
 }
 
 // Depth with a different value in every pixel (1.000 m + 1 mm per pixel) and one NaN.
@@ -279,31 +211,39 @@ TEST(ConvertDepth, OneChannelExrNamedRRoundTripsItsValues) {
   const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 2\ncy: 1.5\n");
   const fs::path out = dir.path() / "dataset";
   const auto result = groundtruth::convert_depth_folder(
-      (dir.path() / "depth").string(), yaml.string(), poses_csv.string(), out.string());
+      depth_input(dir.path() / "depth", yaml, poses_csv), out.string());
   EXPECT_EQ(result.written, 2);
   EXPECT_TRUE(result.dropped.empty());
   expect_millimetres(out / "depth" / "000000.png", metres);
   expect_millimetres(out / "depth" / "000001.png", metres + 0.5f);
 }
 
+// Writes `image` as depth/0.exr with one pose and a small camera, converts it and returns the
+// dataset folder.
+fs::path convert_exr(const TempDir& dir, const cv::Mat& image) {
+  fs::create_directories(dir.path() / "depth");
+  EXPECT_TRUE(cv::imwrite((dir.path() / "depth" / "0.exr").string(), image));
+  const auto poses_csv = dir.write("poses.csv", "frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n");
+  const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 2\ncy: 1.5\n");
+  const fs::path out = dir.path() / "dataset";
+  EXPECT_EQ(groundtruth::convert_depth_folder(depth_input(dir.path() / "depth", yaml, poses_csv),
+                                              out.string())
+                .written,
+            1);
+  return out;
+}
+
 TEST(ConvertDepth, ThreeChannelExrWithDataInOneChannelIsThatChannelAndColourIsRefused) {
   TempDir dir;
   if (!have_exr(dir)) GTEST_SKIP() << "this OpenCV cannot write and read EXR";
-  fs::create_directories(dir.path() / "depth");
   const cv::Mat metres = ramp_metres(3, 4);
   const cv::Mat zero = cv::Mat::zeros(metres.size(), CV_32FC1);
   cv::Mat bgr;
   cv::merge(std::vector<cv::Mat>{zero, metres, zero}, bgr);  // data in G only
-  ASSERT_TRUE(cv::imwrite((dir.path() / "depth" / "0.exr").string(), bgr));
-  const auto poses_csv = dir.write("poses.csv", "frame,t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0,1\n");
-  const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 2\ncy: 1.5\n");
-  const fs::path out = dir.path() / "dataset";
-  EXPECT_EQ(groundtruth::convert_depth_folder((dir.path() / "depth").string(), yaml.string(),
-                                              poses_csv.string(), out.string())
-                .written,
-            1);
-  expect_millimetres(out / "depth" / "000000.png", metres);
+  expect_millimetres(convert_exr(dir, bgr) / "depth" / "000000.png", metres);
 
+  const auto poses_csv = dir.path() / "poses.csv";
+  const auto yaml = dir.path() / "cam.yaml";
   cv::merge(std::vector<cv::Mat>{metres, metres + 1.0f, zero}, bgr);  // two channels differ
   ASSERT_TRUE(cv::imwrite((dir.path() / "depth" / "0.exr").string(), bgr));
   const std::string colour =
@@ -311,6 +251,22 @@ TEST(ConvertDepth, ThreeChannelExrWithDataInOneChannelIsThatChannelAndColourIsRe
   EXPECT_NE(colour.find("0.exr: EXR whose colour channels hold different data"), std::string::npos)
       << colour;
   EXPECT_FALSE(fs::exists(dir.path() / "colour"));
+}
+
+// A four-channel EXR (BGRA) holds depth in one colour channel; alpha is not data.
+TEST(ConvertDepth, FourChannelExrIgnoresAlpha) {
+  TempDir dir;
+  if (!have_exr(dir)) GTEST_SKIP() << "this OpenCV cannot write and read EXR";
+  const cv::Mat metres = ramp_metres(3, 4);
+  const cv::Mat zero = cv::Mat::zeros(metres.size(), CV_32FC1);
+  const cv::Mat alpha(metres.size(), CV_32FC1, cv::Scalar(1.0f));
+  cv::Mat bgra;
+  cv::merge(std::vector<cv::Mat>{zero, zero, metres, alpha}, bgra);  // data in R
+  const fs::path out = convert_exr(dir, bgra);
+  const cv::Mat decoded =
+      cv::imread((dir.path() / "depth" / "0.exr").string(), cv::IMREAD_UNCHANGED);
+  if (decoded.channels() != 4) GTEST_SKIP() << "this OpenCV drops the alpha channel";
+  expect_millimetres(out / "depth" / "000000.png", metres);
 }
 
 TEST(ConvertDepth, FramesWithoutValidDepthAreDroppedAndNamed) {
@@ -323,7 +279,7 @@ TEST(ConvertDepth, FramesWithoutValidDepthAreDroppedAndNamed) {
   const auto yaml = dir.write("cam.yaml", "fx: 5\nfy: 5\ncx: 1\ncy: 1\n");
   const fs::path out = dir.path() / "dataset";
   const auto result = groundtruth::convert_depth_folder(
-      (dir.path() / "depth").string(), yaml.string(), poses_csv.string(), out.string());
+      depth_input(dir.path() / "depth", yaml, poses_csv), out.string());
   EXPECT_EQ(result.written, 1);
   ASSERT_EQ(result.dropped.size(), 1u);
   EXPECT_NE(result.dropped[0].find("0.png"), std::string::npos);
