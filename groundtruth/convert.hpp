@@ -76,9 +76,10 @@ ConversionReport convert_depth_folder(const DepthFolderInput& input, const std::
 // TUM RGB-D layout (rgb.txt, depth.txt, groundtruth.txt: `timestamp tx ty tz qx qy qz qw` of the
 // colour camera's optical frame in the world) -> dataset folder with `depth` and `color`
 // sensors (the depth is registered to the colour camera, so both get intrinsics_yaml). Colour
-// and depth are paired when their time stamps differ by at most max_dt_s, the pose is
-// interpolated at the depth time stamp from ground-truth samples within max_dt_s; what finds
-// no partner is counted in `unassociated`. depth_scale defaults to 1/5000 m (TUM's factor).
+// and depth are paired when their time stamps differ by at most max_dt_s; the pose at the
+// depth time stamp is interpolated between the ground-truth samples on either side when both
+// are within max_dt_s, else taken from the one that is; what finds no partner is counted in
+// `unassociated`. depth_scale defaults to 1/5000 m (TUM's factor).
 ConversionReport convert_tum(const std::string& tum_dir, const std::string& intrinsics_yaml,
                              double max_dt_s, const std::string& out_dir,
                              const SensorPoseOptions& pose = {});

@@ -7,7 +7,8 @@
 // Association follows the benchmark's associate.py: every colour/depth pair closer than the
 // tolerance, taken greedily in increasing time difference, each stamp used once. The frame's
 // time is the depth stamp (the geometry comes from the depth image); its pose is interpolated
-// there between the ground-truth samples around it (translation linear, rotation slerp).
+// there between the ground-truth samples around it (translation linear, rotation slerp) when
+// both are within the tolerance, else it is the nearest sample within the tolerance.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -117,21 +118,29 @@ std::vector<int> associate(const std::vector<Stamped>& depth, const std::vector<
   return partner;
 }
 
-// The pose at t from the samples just before and after it, both within max_dt of t.
+// The pose at t: interpolated between the samples on either side when both are within max_dt
+// of t, else the one that is within max_dt (a sparse or gappy trajectory), else none.
 std::optional<CameraPose> pose_at(const std::vector<Sample>& samples, double t, double max_dt) {
   const auto after = std::lower_bound(samples.begin(), samples.end(), t,
                                       [](const Sample& s, double value) { return s.t < value; });
-  if (after != samples.end() && after->t == t) return after->T_world_camera;
-  if (after == samples.begin() || after == samples.end()) return std::nullopt;
-  const Sample& before = *(after - 1);
-  if (t - before.t > max_dt || after->t - t > max_dt) return std::nullopt;
-  const double s = (t - before.t) / (after->t - before.t);
-  const Eigen::Quaterniond q0(before.T_world_camera.linear()), q1(after->T_world_camera.linear());
-  CameraPose T = CameraPose::Identity();
-  T.linear() = q0.slerp(s, q1).toRotationMatrix();
-  T.translation() =
-      (1 - s) * before.T_world_camera.translation() + s * after->T_world_camera.translation();
-  return T;
+  const Sample* next = after == samples.end() ? nullptr : &*after;
+  const Sample* previous = after == samples.begin() ? nullptr : &*(after - 1);
+  if (next && next->t == t) return next->T_world_camera;
+  const bool previous_near = previous && t - previous->t <= max_dt;
+  const bool next_near = next && next->t - t <= max_dt;
+  if (previous_near && next_near) {
+    const double s = (t - previous->t) / (next->t - previous->t);
+    const Eigen::Quaterniond q0(previous->T_world_camera.linear());
+    const Eigen::Quaterniond q1(next->T_world_camera.linear());
+    CameraPose T = CameraPose::Identity();
+    T.linear() = q0.slerp(s, q1).toRotationMatrix();
+    T.translation() =
+        (1 - s) * previous->T_world_camera.translation() + s * next->T_world_camera.translation();
+    return T;
+  }
+  if (previous_near) return previous->T_world_camera;
+  if (next_near) return next->T_world_camera;
+  return std::nullopt;
 }
 
 std::string stamp_text(const Stamped& image, const fs::path& list) {

@@ -280,9 +280,10 @@ ConversionReport DatasetWriter::commit(const SensorPoseOptions& options,
                          " applies to PNG depth; EXR depth is in metres and is written in mm");
     depth_->camera.depth_scale = any_exr_ ? 0.001 : png_depth_scale_;
   }
-  // Written as xyz + rpy_deg and read back, so the odometry uses exactly the pose the dataset
-  // states.
-  const std::array<double, 6> pose = xyz_rpy_deg_from_pose(choose_sensor_pose(options));
+  // Written as xyz + rpy_deg (to 1e-9 m and deg) and read back, so the odometry uses exactly
+  // the pose the dataset states.
+  std::array<double, 6> pose = xyz_rpy_deg_from_pose(choose_sensor_pose(options));
+  for (double& value : pose) value = std::round(value * 1e9) / 1e9 + 0.0;  // no -0, no 1e-15 noise
   const Eigen::Isometry3d T_base_sensor =
       pose_from_xyz_rpy_deg({pose[0], pose[1], pose[2], pose[3], pose[4], pose[5]});
   std::string sensors;

@@ -156,8 +156,8 @@ int convert(const ConvertArgs& args) {
     return kExitConfig;
   }
   if (args.kind == "tum" && args.intrinsics.empty()) {
-    std::cerr << "lintel convert tum: give --intrinsics FILE (docs/evaluation.md lists the "
-                 "Freiburg cameras')\n";
+    std::cerr << "lintel convert tum: give --intrinsics FILE (docs/evaluation.md, \"TUM RGB-D\", "
+                 "has the Freiburg cameras)\n";
     return kExitConfig;
   }
   groundtruth::SensorPoseOptions pose;

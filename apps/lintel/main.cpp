@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
 
   cli::ConvertArgs convert_args;
   CLI::App* convert = app.add_subcommand(
-      "convert", "turn recordings into a dataset folder (docs/evaluation.md, \"Converting\")");
+      "convert",
+      "turn recordings into a dataset folder (docs/evaluation.md, \"Converting recordings\")");
   convert
       ->add_option("kind", convert_args.kind,
                    "images (+ YOLO labels), depth (+ poses, + colour), tum (TUM RGB-D layout) or "

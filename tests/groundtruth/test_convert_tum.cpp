@@ -36,6 +36,17 @@ Eigen::Isometry3d true_pose(double offset) {
   return T;
 }
 
+// One groundtruth.txt line: `timestamp tx ty tz qx qy qz qw` of true_pose(offset).
+std::string groundtruth_line(double offset) {
+  const Eigen::Isometry3d T = true_pose(offset);
+  const Eigen::Quaterniond q(T.linear());
+  char line[256];
+  std::snprintf(line, sizeof line, "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp(offset).c_str(),
+                T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(),
+                q.w());
+  return line;
+}
+
 // depth  0.000 0.033 0.066(no valid depth) 0.105(no pose) 0.200(no colour)
 // colour 0.010 0.040 0.070 0.110 0.300(no depth); ground truth every 10 ms over [-0.01, 0.07].
 struct TumFolder {
@@ -59,15 +70,7 @@ struct TumFolder {
       depth += stamp(t) + " " + name + "\n";
     }
     std::string groundtruth = "# ground truth trajectory\n# timestamp tx ty tz qx qy qz qw\n";
-    for (int i = -1; i <= 7; ++i) {
-      const Eigen::Isometry3d T = true_pose(0.01 * i);
-      const Eigen::Quaterniond q(T.linear());
-      char line[256];
-      std::snprintf(line, sizeof line, "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n",
-                    stamp(0.01 * i).c_str(), T.translation().x(), T.translation().y(),
-                    T.translation().z(), q.x(), q.y(), q.z(), q.w());
-      groundtruth += line;
-    }
+    for (int i = -1; i <= 7; ++i) groundtruth += groundtruth_line(0.01 * i);
     dir.write(root.filename().string() + "/rgb.txt", rgb);
     dir.write(root.filename().string() + "/depth.txt", depth);
     dir.write(root.filename().string() + "/groundtruth.txt", groundtruth);
@@ -129,6 +132,23 @@ TEST(ConvertTum, ATighterToleranceAssociatesLess) {
   const auto report = groundtruth::convert_tum(tum.root.string(), tum.yaml.string(), 0.008,
                                                (tum.dir.path() / "dataset").string());
   EXPECT_EQ(report.written, 1);  // 0.033-0.040 only; 0.000-0.010 is 10 ms apart
+}
+
+// A sparse trajectory (samples 100 ms apart): a depth stamp with only one sample within the
+// tolerance takes that sample's pose.
+TEST(ConvertTum, SparseGroundTruthGivesTheSampleWithinTheTolerance) {
+  TumFolder tum;
+  std::string groundtruth;
+  for (double t : {0.0, 0.1}) groundtruth += groundtruth_line(t);
+  tum.dir.write(tum.root.filename().string() + "/groundtruth.txt", groundtruth);
+  const fs::path out = tum.dir.path() / "dataset";
+  const auto report =
+      groundtruth::convert_tum(tum.root.string(), tum.yaml.string(), 0.035, out.string());
+  EXPECT_EQ(report.written, 3);  // 0.000 (exact), 0.033 (0.000 is 33 ms away), 0.105 (0.1)
+  const io::Dataset dataset = io::read_dataset(out);
+  ASSERT_EQ(dataset.frames.size(), 3u);
+  EXPECT_TRUE(dataset.frames[1].T_world_base->isApprox(*dataset.frames[0].T_world_base, 1e-12));
+  EXPECT_FALSE(dataset.frames[2].T_world_base->isApprox(*dataset.frames[0].T_world_base, 1e-3));
 }
 
 TEST(ConvertTum, MalformedListsNameFileAndLine) {
