@@ -74,8 +74,7 @@ class DatasetWriter {
   void add(const Frame& frame);
   void note_unassociated(std::string what) { report_.unassociated.push_back(std::move(what)); }
   void warn(std::string what) { report_.warnings.push_back(std::move(what)); }
-  // The folder for extra files (e.g. labels) and the frames.csv row count so far.
-  int written() const { return report_.written; }
+  int written() const { return report_.written; }  // frames written so far
 
   // Chooses T_base_sensor, writes frames.csv and sensor.yaml, checks the folder with the
   // dataset reader and renames it. ConvertError when no frame was written (`source` names the
