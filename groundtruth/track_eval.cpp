@@ -87,6 +87,26 @@ const TrackFrame* TrackResult::last_target() const {
   return nullptr;
 }
 
+double TrackResult::max_handle_jump(std::int64_t& frame) const {
+  double worst = std::nan("");
+  const TrackFrame* previous = nullptr;
+  for (const TrackFrame& f : frames) {
+    if (!f.has_handle) {
+      previous = nullptr;  // a frame without a handle breaks the pair
+      continue;
+    }
+    if (previous != nullptr) {
+      const double jump = (f.handle_world - previous->handle_world).norm();
+      if (!(jump <= worst)) {
+        worst = jump;
+        frame = f.frame;
+      }
+    }
+    previous = &f;
+  }
+  return worst;
+}
+
 const TrackFrame* TrackResult::last_handle() const {
   for (auto it = frames.rbegin(); it != frames.rend(); ++it)
     if (it->has_handle) return &*it;
@@ -189,6 +209,7 @@ TrackResult evaluate_tracking(const GroundTruth& truth, const std::vector<EvalFr
       f.has_handle = true;
       f.handle_error = {e.dot(lateral), e.z(), e.dot(normal)};
       f.handle_error_3d = e.norm();
+      f.handle_world = door.handle->position;
     } else if (door.handle) {
       ++handles_without_truth;
     }
@@ -253,6 +274,10 @@ nlohmann::json tracking_json(const TrackResult& r) {
   j["final_frame"] = last ? nlohmann::json(last->frame) : nlohmann::json(nullptr);
   j["final_handle_frame"] =
       last_handle ? nlohmann::json(last_handle->frame) : nlohmann::json(nullptr);
+  std::int64_t jump_frame = -1;
+  const double jump = r.max_handle_jump(jump_frame);
+  j["max_handle_jump_m"] = number_or_null(jump);
+  j["max_handle_jump_frame"] = jump_frame >= 0 ? nlohmann::json(jump_frame) : nlohmann::json();
   int recent = 0;
   const Eigen::Vector3d h = r.recent_handle_abs(recent);
   j["handle_recent_abs"] = {{"frames", recent},
@@ -293,7 +318,8 @@ nlohmann::json tracking_comparison_json(const std::vector<TrackResult>& runs) {
                        {"iou_frames", full["iou_frames"]},
                        {"target_switches", r.switches},
                        {"final", full["final"]},
-                       {"handle_recent_abs", full["handle_recent_abs"]}};
+                       {"handle_recent_abs", full["handle_recent_abs"]},
+                       {"max_handle_jump_m", full["max_handle_jump_m"]}};
     const TrackFrame* last = r.last_target();
     row["measurements"] =
         last && last->measurements ? nlohmann::json(*last->measurements) : nlohmann::json(nullptr);

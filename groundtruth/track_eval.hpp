@@ -33,6 +33,7 @@ namespace lintel::groundtruth {
 // Thesis targets (section 3.5.3 for the handle; issue targets for the door size).
 inline constexpr double kTrackHandleTargetM = 0.02;  // per axis
 inline constexpr double kTrackSizeTargetM = 0.05;    // width and height
+inline constexpr double kTrackHandleJumpM = 0.05;    // frame-to-frame handle move, static door
 
 struct TrackFrame {
   std::int64_t frame = 0;
@@ -48,6 +49,7 @@ struct TrackFrame {
   bool has_handle = false;  // predicted handle and a ground-truth handle to compare with
   Eigen::Vector3d handle_error = Eigen::Vector3d::Zero();  // lateral, vertical, normal (signed)
   double handle_error_3d = 0;
+  Eigen::Vector3d handle_world = Eigen::Vector3d::Zero();  // the predicted handle (has_handle)
 };
 
 struct TrackResult {
@@ -69,6 +71,10 @@ struct TrackResult {
   // `count` gets how many there were (0: NaN).
   Eigen::Vector3d recent_handle_abs(int& count) const;
   double mean_iou(int& count) const;  // over frames whose track gives an IoU
+  // Largest move of the predicted handle between consecutive frames that both have one (a
+  // static door's handle should not jump: the close-range target is <= 5 cm); NaN: fewer than
+  // two such frames. `frame` gets the later frame of that pair.
+  double max_handle_jump(std::int64_t& frame) const;
 };
 
 // One error column: signed value of a frame, whether it needs a handle, and the target.

@@ -143,6 +143,12 @@ std::string tracking_markdown(const TrackResult& r) {
                   meets(last_handle->handle_error[i], kTrackHandleTargetM),
                   meets(h[i], kTrackHandleTargetM)});
     out += handle.str() + "\n";
+    std::int64_t jump_frame = -1;
+    const double jump = r.max_handle_jump(jump_frame);
+    if (std::isfinite(jump))
+      out += "Largest frame-to-frame move of the handle estimate: " + fixed(jump, 3) +
+             " m (frame " + std::to_string(jump_frame) + "; target for a static door ≤ " +
+             fixed(kTrackHandleJumpM, 2) + " m: " + meets(jump, kTrackHandleJumpM) + ").\n\n";
   }
 
   out += "### Convergence (signed errors at the k-th frame with a target)\n\n";
@@ -213,8 +219,8 @@ std::string tracking_comparison_markdown(const std::vector<TrackResult>& runs) {
                        "measurements", "mean IoU", "switches", "width (m)", "height (m)",
                        "centre (m)", "normal (deg)", "handle lateral (m)", "handle vertical (m)",
                        "handle normal (m)"});
-  MarkdownTable recent(
-      {"run", "frames", "handle lateral (m)", "handle vertical (m)", "handle normal (m)"});
+  MarkdownTable recent({"run", "frames", "handle lateral (m)", "handle vertical (m)",
+                        "handle normal (m)", "max handle jump (m)"});
   for (const TrackResult& r : runs) {
     const TrackFrame* last = r.last_target();
     const TrackFrame* last_handle = r.last_handle();
@@ -243,7 +249,9 @@ std::string tracking_comparison_markdown(const std::vector<TrackResult>& runs) {
                    last_handle, [](const TrackFrame& f) { return f.handle_error.z(); }, 3)});
     int n = 0;
     const Eigen::Vector3d h = r.recent_handle_abs(n);
-    recent.row({r.label, std::to_string(n), fixed(h.x(), 3), fixed(h.y(), 3), fixed(h.z(), 3)});
+    std::int64_t jump_frame = -1;
+    recent.row({r.label, std::to_string(n), fixed(h.x(), 3), fixed(h.y(), 3), fixed(h.z(), 3),
+                fixed(r.max_handle_jump(jump_frame), 3)});
   }
   out += table.str() + "\n";
   const int last_frames = runs.empty() ? 0 : runs.front().last_frames;

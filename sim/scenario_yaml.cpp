@@ -43,21 +43,37 @@ Pinhole read_pinhole(const YamlCheck& check, const YAML::Node& sensor, const std
 
 DepthSpec read_depth(const YamlCheck& check, const YAML::Node& node) {
   const std::string what = "sensors.depth";
-  check.only_keys(node,
-                  {"model", "mount", "intrinsics", "noise", "min_range", "max_range", "lateral_px",
-                   "axial_a", "axial_b", "axial_z0", "tof_sigma", "baseline", "disparity_step_px",
-                   "grazing_deg", "specular_dropout"},
-                  what);
+  check.only_keys(
+      node, {"model",     "mount",      "intrinsics",        "noise",       "min_range",
+             "max_range", "lateral_px", "axial_a",           "axial_b",     "axial_z0",
+             "tof_sigma", "baseline",   "disparity_step_px", "grazing_deg", "specular_dropout",
+             "lidar_a",   "lidar_b",    "lidar_correlated",  "lidar_grid",  "edge_step",
+             "edge_mix"},
+      what);
   DepthSpec d;
-  d.model = check.get_choice(node, "model", "kinect", {"kinect", "tof"}, what);
+  d.model = check.get_choice(node, "model", "kinect", {"kinect", "tof", "lidar"}, what);
   if (d.model == "tof") {  // L515 class
     d.min_range = 0.25;
     d.max_range = 9.0;
     d.lateral_px = 0.3;
     d.specular_dropout = 0.5;
+  } else if (d.model == "lidar") {  // phone LiDAR: ARKit scene depth
+    d.min_range = 0.05;
+    d.max_range = 5.0;
+    d.lateral_px = 0.3;
+    d.specular_dropout = 0.3;
   }
   d.mount = read_mount(check, node["mount"], d.mount, what + ".mount");
   d.camera = read_pinhole(check, node, what);
+  if (d.model == "lidar" && !node["intrinsics"]) {
+    // ARKit's landscape depth map: 256x192, K of the 1920x1440 colour image (fx ~1590 px)
+    // scaled by 256/1920.
+    d.camera.width = 256;
+    d.camera.height = 192;
+    d.camera.fx = d.camera.fy = 212;
+    d.camera.cx = 127.5;
+    d.camera.cy = 95.5;
+  }
   d.noise = check.get_bool(node, "noise", true, what);
   d.min_range = check.get(node, "min_range", d.min_range, 0.01, 100, what);
   d.max_range = check.get(node, "max_range", d.max_range, d.min_range, 100, what);
@@ -70,6 +86,12 @@ DepthSpec read_depth(const YamlCheck& check, const YAML::Node& node) {
   d.disparity_step_px = check.get(node, "disparity_step_px", d.disparity_step_px, 1e-4, 10, what);
   d.grazing_deg = check.get(node, "grazing_deg", d.grazing_deg, 1, 90, what);
   d.specular_dropout = check.get(node, "specular_dropout", d.specular_dropout, 0, 1, what);
+  d.lidar_a = check.get(node, "lidar_a", d.lidar_a, 0, 1, what);
+  d.lidar_b = check.get(node, "lidar_b", d.lidar_b, 0, 1, what);
+  d.lidar_correlated = check.get(node, "lidar_correlated", d.lidar_correlated, 0, 1, what);
+  d.lidar_grid = check.get_int(node, "lidar_grid", d.lidar_grid, 2, 1000, what);
+  d.edge_step = check.get(node, "edge_step", d.edge_step, 0.001, 10, what);
+  d.edge_mix = check.get(node, "edge_mix", d.edge_mix, 0, 1, what);
   return d;
 }
 

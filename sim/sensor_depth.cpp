@@ -1,4 +1,5 @@
-// Depth cameras: Kinect v1 class (structured light) and time of flight (L515 class).
+// Depth cameras: Kinect v1 class (structured light), time of flight (L515 class) and phone
+// LiDAR (iPhone / iPad Pro class; sources in sensors.hpp).
 // Noise model: Nguyen, Izadi & Lovell 2012 (axial eq. 1 with the theta > 60 deg term, lateral
 // 0.8 px); disparity quantisation to 1/8 px with b = 7.5 cm (Khoshelham & Elberink 2012).
 // Nguyen et al. measured sigma(z) on real Kinect output, i.e. including quantisation, so the
@@ -30,6 +31,63 @@ double kinect_axial_sigma(const DepthSpec& spec, double z, double cos_theta) {
   return sigma;
 }
 
+double lidar_sigma(const DepthSpec& spec, double z) {
+  return spec.lidar_a + spec.lidar_b * z;
+}
+
+// The phone LiDAR's correlated error and smeared edges, applied to the exact-plus-independent-
+// noise image: a unit-variance field on a lidar_grid x lidar_grid lattice, bilinear between
+// the dots, scaled by sqrt(correlated) sigma(z); then every pixel whose 3x3 neighbourhood
+// spans more than edge_step takes that neighbourhood's mean with probability edge_mix.
+void lidar_artefacts(const DepthSpec& spec, DepthImage& image, std::uint64_t seed, int frame) {
+  const int w = image.width, h = image.height, g = spec.lidar_grid;
+  Rng rng(stream_seed(seed, static_cast<std::uint64_t>(frame), kDepthStream,
+                      static_cast<std::uint64_t>(h) + 1));
+  std::vector<double> dots(static_cast<std::size_t>((g + 1) * (g + 1)));
+  for (double& d : dots) d = rng.normal(1.0);
+  const double shared = std::sqrt(spec.lidar_correlated);
+  auto at = [&](int u, int v) -> float& {
+    return image
+        .z[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u)];
+  };
+  for (int v = 0; v < h; ++v) {
+    const double gy = (v + 0.5) / h * g;
+    const int y0 = std::min(static_cast<int>(gy), g - 1);
+    const double fy = gy - y0;
+    for (int u = 0; u < w; ++u) {
+      float& z = at(u, v);
+      if (z <= 0) continue;
+      const double gx = (u + 0.5) / w * g;
+      const int x0 = std::min(static_cast<int>(gx), g - 1);
+      const double fx = gx - x0;
+      auto dot = [&](int x, int y) { return dots[static_cast<std::size_t>(y * (g + 1) + x)]; };
+      const double field = (1 - fy) * ((1 - fx) * dot(x0, y0) + fx * dot(x0 + 1, y0)) +
+                           fy * ((1 - fx) * dot(x0, y0 + 1) + fx * dot(x0 + 1, y0 + 1));
+      z = static_cast<float>(std::max(0.001, z + shared * lidar_sigma(spec, z) * field));
+    }
+  }
+  const DepthImage before = image;
+  for (int v = 1; v + 1 < h; ++v) {
+    for (int u = 1; u + 1 < w; ++u) {
+      if (before.z[static_cast<std::size_t>(v * w + u)] <= 0) continue;
+      float lo = 1e9f, hi = 0;
+      double sum = 0;
+      int n = 0;
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const float z = before.z[static_cast<std::size_t>((v + dv) * w + u + du)];
+          if (z <= 0) continue;
+          lo = std::min(lo, z);
+          hi = std::max(hi, z);
+          sum += z;
+          ++n;
+        }
+      if (hi - lo > spec.edge_step && rng.uniform() < spec.edge_mix)
+        at(u, v) = static_cast<float>(sum / n);
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::Isometry3d Mount::T_base_sensor() const {
@@ -46,6 +104,7 @@ DepthImage render_depth(const World& world, const DepthSpec& spec,
   const Eigen::Matrix3d R = T_scene_sensor.linear();
   const Eigen::Vector3d origin = T_scene_sensor.translation();
   const bool kinect = spec.model == "kinect";
+  const bool lidar = spec.model == "lidar";
   const double cos_grazing = std::cos(spec.grazing_deg * kPi / 180.0);
   const double bf = spec.baseline * k.fx;  // disparity (px) = bf / z
 
@@ -80,6 +139,8 @@ DepthImage render_depth(const World& world, const DepthSpec& spec,
               std::round(bf / z / spec.disparity_step_px) * spec.disparity_step_px;
           if (disparity <= 0) continue;
           z = bf / disparity;
+        } else if (spec.noise && lidar) {
+          z += rng.normal(std::sqrt(1.0 - spec.lidar_correlated) * lidar_sigma(spec, z));
         } else if (spec.noise) {
           z += rng.normal(spec.tof_sigma);
         }
@@ -89,6 +150,7 @@ DepthImage render_depth(const World& world, const DepthSpec& spec,
       }
     }
   });
+  if (lidar && spec.noise) lidar_artefacts(spec, image, seed, frame);
   return image;
 }
 

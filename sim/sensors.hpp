@@ -10,6 +10,12 @@
 //     1/8 px (Khoshelham & Elberink, Sensors 2012); range 0.5-8 m.
 //   depth, time of flight (Intel RealSense L515 class): sigma 2.5 mm flat, 0.25-9 m, no
 //     quantisation (L515 datasheet: depth accuracy ~ +-5 mm to 9 m; we use 1 sigma = 2.5 mm).
+//   depth, phone LiDAR (iPhone / iPad Pro class, ARKit scene depth): 256x192, 0.05-5 m, sigma(z)
+//     = 4 mm + 6 mm z (about 1 cm at 1 m: Luetzenburg, Kroon, Bjork, Sci. Rep. 2021; Vogt, Rips,
+//     Emmelmann, Technologies 2021), half of it spatially correlated (the map is densified from
+//     a 24x24 dot grid, so neighbouring pixels share their error), and edges smeared: a pixel
+//     beside a depth step takes its neighbourhood's mean depth with probability edge_mix
+//     (flying pixels, the densification's tell-tale).
 //   laser, Hokuyo UTM-30LX class: 270 deg, 0.25 deg steps (1081 beams), 0.1-30 m, range noise
 //     sigma 1 cm (datasheet: +-3 cm below 10 m), intensity = reflectivity cos(incidence) scaled to
 //     0-4000 like the UTM-30's raw values; a tilt unit sweeps the scan plane.
@@ -39,7 +45,7 @@ struct Mount {
 };
 
 struct DepthSpec {
-  std::string model = "kinect";  // kinect | tof
+  std::string model = "kinect";  // kinect | tof | lidar
   Mount mount;
   Pinhole camera;
   bool noise = true;  // false: exact ray-cast depth (no noise, no quantisation)
@@ -49,8 +55,13 @@ struct DepthSpec {
   double tof_sigma = 0.0025;                                  // m
   double baseline = 0.075;                                    // Kinect projector-camera baseline, m
   double disparity_step_px = 0.125;                           // Kinect: 1/8 px sub-pixel disparity
-  double grazing_deg = 80;        // no return beyond this incidence angle
-  double specular_dropout = 0.7;  // probability of no return on specular surfaces
+  double lidar_a = 0.004, lidar_b = 0.006;  // lidar sigma(z) = a + b z, m and m per m
+  double lidar_correlated = 0.5;            // fraction of that variance shared on the dot grid
+  int lidar_grid = 24;                      // dots across the image (24x24 on iPhone / iPad)
+  double edge_step = 0.05;                  // m: a 3x3 neighbourhood spanning more is an edge
+  double edge_mix = 0.5;                    // probability an edge pixel is smeared
+  double grazing_deg = 80;                  // no return beyond this incidence angle
+  double specular_dropout = 0.7;            // probability of no return on specular surfaces
 };
 
 struct LaserSpec {

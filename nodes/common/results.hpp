@@ -65,6 +65,13 @@ struct Door {
   std::optional<Handle> handle;
   std::optional<DoorAttributes> attributes;  // detectors that measure them (laser.doors)
   std::optional<DoorTrack> track;            // trackers (fusion.door_tracker)
+  // Coordinates in the world frame (odometry applied) rather than the base frame; the results
+  // line says which (`frame_id`), so that `lintel eval` does not move world results again.
+  bool world_frame = false;
+  // Whether the measurement saw the door whole along its width (both side edges in view) and
+  // its height (top and bottom); none: the detector does not say. Along a dimension not seen
+  // whole the size and the centre are estimates (a prior, or the tracker's state), not data.
+  std::optional<bool> width_seen, height_seen;
 };
 
 struct Doorway {

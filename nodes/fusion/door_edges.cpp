@@ -121,7 +121,8 @@ std::optional<Eigen::Vector3d> handle_centre(const Depth& depth, const Camera& c
   const int x1 = std::clamp(static_cast<int>(std::ceil(handle_box.x1)), 0, width);
   const int y0 = std::clamp(static_cast<int>(std::floor(handle_box.y0)), 0, height);
   const int y1 = std::clamp(static_cast<int>(std::ceil(handle_box.y1)), 0, height);
-  std::vector<double> xs, ys, zs;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> offsets;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       const float z = depth_at(depth, x, y, params);
@@ -134,13 +135,25 @@ std::optional<Eigen::Vector3d> handle_centre(const Depth& depth, const Camera& c
       if (off < std::max(params.handle_min_offset, params.handle_sigmas * sigma) ||
           off > params.handle_max_offset)
         continue;
-      xs.push_back(p.x());
-      ys.push_back(p.y());
-      zs.push_back(p.z());
+      points.push_back(p);
+      offsets.push_back(off);
     }
-  if (static_cast<int>(xs.size()) < std::max(1, params.handle_min_points)) return std::nullopt;
-  // The per-axis median, not the mean: a few pixels of the leaf edge or of a hand on the lever
-  // that pass the offset test do not drag it.
+  if (static_cast<int>(points.size()) < std::max(1, params.handle_min_points)) return std::nullopt;
+  // The part a gripper closes on is the handle's front (a lever's bar, a knob's ball), not its
+  // rose or neck, which an oblique view sees more of: only the points within handle_front_band
+  // of the front (the 90th percentile of the offsets, so that a few noisy returns do not set it)
+  // count.
+  std::vector<double> sorted = offsets;
+  const std::size_t k = (sorted.size() * 9) / 10;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(k), sorted.end());
+  const double front = sorted[k];
+  std::vector<double> xs, ys, zs;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (offsets[i] < front - params.handle_front_band) continue;
+    xs.push_back(points[i].x());
+    ys.push_back(points[i].y());
+    zs.push_back(points[i].z());
+  }
   return Eigen::Vector3d(median(xs), median(ys), median(zs));
 }
 

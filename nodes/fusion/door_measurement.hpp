@@ -18,7 +18,7 @@ namespace lintel::fusion {
 
 struct MeasurementParams {
   double box_shrink = 0.0;         // fraction of the box trimmed on each side before cropping
-  double min_depth = 0.2;          // m, depth returns outside [min_depth, max_depth] are ignored
+  double min_depth = 0.05;         // m, depth returns outside [min_depth, max_depth] are ignored
   double max_depth = 6.0;          // m
   double voxel_size = 0.02;        // m
   double plane_threshold = 0.015;  // m, RANSAC inlier distance (tight, section 2.4.2)
@@ -29,6 +29,7 @@ struct MeasurementParams {
   double outlier_stddev = 1.0;
   double handle_min_offset = 0.01;  // m in front of the leaf plane for handle points
   double handle_max_offset = 0.12;  // m
+  double handle_front_band = 0.02;  // m: the handle's points this close to its front are its centre
   // Axial depth noise sigma(z) = a + b (z - z0)^2 (Nguyen et al. 2012; the thesis's 2.5.3):
   // a handle point must stand handle_sigmas sigmas off the leaf, so that noise on a bare leaf
   // is not taken for a handle, and at least handle_min_points must do so.

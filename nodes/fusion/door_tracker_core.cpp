@@ -28,6 +28,34 @@ bool has(const std::vector<Block>& blocks, Block b) {
   return std::find(blocks.begin(), blocks.end(), b) != blocks.end();
 }
 
+// The leaf edges a measurement places, as coordinates along the door frame's lateral (D.col(1))
+// and vertical (D.col(2)) axes, the lower coordinate first, and whether each is in view (its
+// image side is not cut). Image sides: 0 left, 1 right, 2 top, 3 bottom.
+struct Edges {
+  double lateral[2], vertical[2];
+  bool lateral_seen[2], vertical_seen[2];
+};
+
+Edges edges_of(const DoorMeasurement& m, const Eigen::Isometry3d& T_world_camera,
+               const Eigen::Matrix3d& D, const bool side_cut[4]) {
+  const auto& c = m.corners;  // camera frame: top-left, top-right, bottom-right, bottom-left
+  const double left = D.col(1).dot(T_world_camera * (0.5 * (c[0] + c[3])));
+  const double right = D.col(1).dot(T_world_camera * (0.5 * (c[1] + c[2])));
+  const double top = D.col(2).dot(T_world_camera * (0.5 * (c[0] + c[1])));
+  const double bottom = D.col(2).dot(T_world_camera * (0.5 * (c[2] + c[3])));
+  Edges e{};
+  const bool left_low = left <= right, bottom_low = bottom <= top;
+  e.lateral[0] = left_low ? left : right;
+  e.lateral[1] = left_low ? right : left;
+  e.lateral_seen[0] = !side_cut[left_low ? 0 : 1];
+  e.lateral_seen[1] = !side_cut[left_low ? 1 : 0];
+  e.vertical[0] = bottom_low ? bottom : top;
+  e.vertical[1] = bottom_low ? top : bottom;
+  e.vertical_seen[0] = !side_cut[bottom_low ? 3 : 2];
+  e.vertical_seen[1] = !side_cut[bottom_low ? 2 : 3];
+  return e;
+}
+
 }  // namespace
 
 DoorTracker::DoorTracker(TrackerParams params)
@@ -47,7 +75,8 @@ std::array<Eigen::Vector3d, 4> DoorTracker::corners_world() const {
 
 std::string DoorTracker::hinge() const {
   if (!filter_.initialised() || !filter_.handle_known()) return "unknown";
-  const double lateral = filter_.handle_in_door().y();
+  const Eigen::Matrix3d D = door_rotation(filter_.normal());
+  const double lateral = D.col(1).dot(filter_.handle() - filter_.centre());
   if (std::abs(lateral) < params_.hinge_min_offset) return "unknown";
   return lateral > 0 ? "left" : "right";  // the hinge is opposite the handle (thesis 3.2)
 }
@@ -72,13 +101,113 @@ Door DoorTracker::door_in_base(const Eigen::Isometry3d& T_base_world) const {
   door.score = last_score_;
   if (filter_.handle_known()) {
     Handle handle;
-    handle.position = T_base_world * (filter_.centre() + D * filter_.handle_in_door());
+    handle.position = T_base_world * filter_.handle();
     handle.axis = T_base_world.linear() * D.col(1);  // a lever along the leaf's width
     handle.score = last_score_;
     handle.cue = "geometry";
     door.handle = handle;
   }
   return door;
+}
+
+// x0 = z0 (eq. 2.11) along what the first view saw; along a dimension it cut, the size starts
+// at the prior (or the part seen, if larger) and the centre half of it from the edge in view,
+// with the prior's spread in P along the direction that keeps that edge where it was seen.
+void DoorTracker::initialise(const DoorMeasurement& m, const Eigen::Isometry3d& T_world_camera,
+                             const MeasurementSigmas& sig, const bool side_cut[4]) {
+  const Eigen::Vector3d normal = (T_world_camera.linear() * m.normal).normalized();
+  const Eigen::Matrix3d D = door_rotation(normal);
+  const Edges e = edges_of(m, T_world_camera, D, side_cut);
+  const Eigen::Vector3d measured = T_world_camera * m.center;
+  double size[2] = {m.height, m.width};                                // state rows 6, 7
+  double along[2] = {D.col(2).dot(measured), D.col(1).dot(measured)};  // up, lateral
+  DoorCovariance extra = DoorCovariance::Zero();
+  auto place = [&](int k, int axis, const double edge[2], const bool seen[2], double prior,
+                   double prior_sigma) {
+    if (seen[0] && seen[1]) return;
+    const double part = size[k];
+    size[k] = std::max(part, prior);
+    Eigen::Matrix<double, 11, 1> v = Eigen::Matrix<double, 11, 1>::Zero();
+    v(6 + k) = 1;
+    if (seen[0]) {
+      along[k] = edge[0] + 0.5 * size[k];
+      v.segment<3>(0) = 0.5 * D.col(axis);
+    } else if (seen[1]) {
+      along[k] = edge[1] - 0.5 * size[k];
+      v.segment<3>(0) = -0.5 * D.col(axis);
+    } else {  // no edge: the centre is anywhere that keeps the part seen on the leaf
+      const double free = 0.5 * (size[k] - part) + prior_sigma;
+      extra.block<3, 3>(0, 0) += free * free * D.col(axis) * D.col(axis).transpose();
+    }
+    extra += prior_sigma * prior_sigma * v * v.transpose();
+  };
+  place(0, 2, e.vertical, e.vertical_seen, params_.prior_height, params_.prior_height_sigma);
+  place(1, 1, e.lateral, e.lateral_seen, params_.prior_width, params_.prior_width_sigma);
+  StateMeasurement z;
+  z.R = covariance_of(sig, normal);
+  z.normal = normal;
+  z.centre = measured + D.col(2) * (along[0] - D.col(2).dot(measured)) +
+             D.col(1) * (along[1] - D.col(1).dot(measured));
+  z.size = Eigen::Vector2d(size[0], size[1]);
+  filter_.initialise(z);  // x0 = z0, P0 = sigma^2 I (eq. 2.11-2.12)
+  filter_.inflate(extra);
+  reference_normal_ = filter_.normal();
+}
+
+// The update of eq. 2.15-2.19 in two steps: the normal first; then, in the door frame of the
+// updated normal (the centre's uncertainty turned with it), the plane's offset (the centre
+// along the normal, always observed) and one row per leaf edge in view: lateral edges give
+// centre -+ width / 2, the top and bottom centre -+ height / 2. An edge out of view gives no
+// row, so what the view does not observe (e.g. the centre along the leaf and the width, when
+// only the latch edge is in view) keeps its estimate instead of following the part seen.
+void DoorTracker::update_door(const DoorMeasurement& m, const Eigen::Isometry3d& T_world_camera,
+                              const MeasurementSigmas& sig, const bool side_cut[4],
+                              std::vector<Block>& updated, std::vector<Block>& gated) {
+  Eigen::Vector3d normal = (T_world_camera.linear() * m.normal).normalized();
+  if (normal.dot(filter_.normal()) < 0) normal = -normal;
+  const Eigen::Matrix3d D_before = door_rotation(filter_.normal());
+  Eigen::MatrixXd Hn = Eigen::MatrixXd::Zero(3, 11);
+  Hn.block<3, 3>(0, 3).setIdentity();
+  const UpdateResult rn = filter_.update_rows(
+      Hn, normal, Eigen::MatrixXd::Identity(3, 3) * (sig.normal * sig.normal), {Block::Normal});
+  if (!rn.gated.empty()) {  // a bad normal spoils the whole door measurement
+    gated = {Block::Normal, Block::Centre, Block::Size};
+    return;
+  }
+  updated = rn.updated;
+  const Eigen::Matrix3d D = door_rotation(filter_.normal());
+  filter_.turn_centre_uncertainty(D * D_before.transpose());
+
+  const Edges e = edges_of(m, T_world_camera, D, side_cut);
+  std::vector<Eigen::Matrix<double, 1, 11>> H;
+  std::vector<double> z, sigma;
+  auto row = [&](int axis, int size_index, double half_sign, double value, double s) {
+    Eigen::Matrix<double, 1, 11> h = Eigen::Matrix<double, 1, 11>::Zero();
+    h.segment<3>(0) = D.col(axis).transpose();
+    if (size_index >= 0) h(size_index) = half_sign * 0.5;
+    H.push_back(h);
+    z.push_back(value);
+    sigma.push_back(s);
+  };
+  row(0, -1, 0, D.col(0).dot(T_world_camera * m.center), sig.centre_normal);
+  for (int k = 0; k < 2; ++k) {
+    if (e.lateral_seen[k]) row(1, 7, k == 0 ? -1 : 1, e.lateral[k], sig.edge);
+    if (e.vertical_seen[k]) row(2, 6, k == 0 ? -1 : 1, e.vertical[k], sig.edge);
+  }
+  const int n = static_cast<int>(H.size());
+  Eigen::MatrixXd Hm(n, 11);
+  Eigen::VectorXd zm(n);
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    Hm.row(i) = H[static_cast<std::size_t>(i)];
+    zm(i) = z[static_cast<std::size_t>(i)];
+    R(i, i) = sigma[static_cast<std::size_t>(i)] * sigma[static_cast<std::size_t>(i)];
+  }
+  std::vector<Block> blocks{Block::Centre};
+  if (n > 1) blocks.push_back(Block::Size);
+  const UpdateResult r = filter_.update_rows(Hm, zm, R, blocks);
+  updated.insert(updated.end(), r.updated.begin(), r.updated.end());
+  gated = r.gated;
 }
 
 TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, const Camera& camera,
@@ -111,8 +240,15 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
     MeasurementParams mp = params_.measurement;
     mp.up = T_world_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
     std::string why;
-    m = measure_door(depth, camera, *selection.door,
-                     selection.handle ? &*selection.handle : nullptr, mp, &why);
+    // A handle box at the image border holds part of the handle, whose centre would be off
+    // the grasp point: such a handle is not measured (the door still is).
+    const double margin = std::max(params_.margin_px, params_.measurement.border_margin);
+    const bool handle_whole = selection.handle && selection.handle->x0 > margin &&
+                              selection.handle->y0 > margin &&
+                              selection.handle->x1 < camera.width - margin &&
+                              selection.handle->y1 < camera.height - margin;
+    m = measure_door(depth, camera, *selection.door, handle_whole ? &*selection.handle : nullptr,
+                     mp, &why);
     if (!m) out.note = "measurement skipped: " + why;
   } else {
     out.note = was_initialised ? (validation.box ? "no detection matches the validation box"
@@ -121,9 +257,8 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
   }
 
   std::vector<Block> updated, gated;
+  std::optional<bool> width_seen, height_seen;
   if (m) {
-    const Eigen::Vector3d centre = T_world_camera * m->center;
-    Eigen::Vector3d normal = (T_world_camera.linear() * m->normal).normalized();
     // Which sides of the leaf are in view (thesis 3.5.1, refined per dimension): a side is cut
     // when the selected box or the re-projected state reaches that image border.
     const double margin = std::max(params_.margin_px, params_.measurement.border_margin);
@@ -150,77 +285,20 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
     const double extent = std::max(0.1, std::min(m->width, m->height));
     const MeasurementSigmas sig = measurement_sigmas(m->range, m->inliers, extent, params_.noise);
     if (!was_initialised) {
-      StateMeasurement z;
-      z.R = covariance_of(sig, normal);
-      z.normal = normal;
-      z.centre = centre;
-      z.size = Eigen::Vector2d(m->height, m->width);
-      filter_.initialise(z);  // x0 = z0, P0 = sigma^2 I (eq. 2.11-2.12)
-      // What the first view could not see starts as unknown.
-      const Eigen::Matrix3d D = door_rotation(filter_.normal());
-      const double big = filter_.unset_sigma() * filter_.unset_sigma();
-      DoorCovariance extra = DoorCovariance::Zero();
-      if (!lateral_ok) {
-        extra.block<3, 3>(0, 0) += big * D.col(1) * D.col(1).transpose();
-        extra(7, 7) += big;
-      }
-      if (!vertical_ok) {
-        extra.block<3, 3>(0, 0) += big * D.col(2) * D.col(2).transpose();
-        extra(6, 6) += big;
-      }
-      filter_.inflate(extra);
-      reference_normal_ = filter_.normal();
+      initialise(*m, T_world_camera, sig, side_cut);
       updated = {Block::Centre, Block::Normal, Block::Size};
     } else {
-      if (normal.dot(filter_.normal()) < 0) normal = -normal;
-      const Eigen::Matrix3d D = door_rotation(filter_.normal());
-      // Rows: normal (3), centre along the normal (always: the plane), centre across and width
-      // while both side edges are in view, centre up and height while top and bottom are.
-      std::vector<std::pair<Eigen::Matrix<double, 1, 11>, std::pair<double, double>>> rows;
-      auto row = [&](int col, double value, double sigma) {
-        Eigen::Matrix<double, 1, 11> h = Eigen::Matrix<double, 1, 11>::Zero();
-        h(col) = 1;
-        rows.push_back({h, {value, sigma}});
-      };
-      auto centre_row = [&](int axis, double sigma) {
-        Eigen::Matrix<double, 1, 11> h = Eigen::Matrix<double, 1, 11>::Zero();
-        h.segment<3>(0) = D.col(axis).transpose();
-        rows.push_back({h, {D.col(axis).dot(centre), sigma}});
-      };
-      for (int i = 0; i < 3; ++i) row(3 + i, normal(i), sig.normal);
-      centre_row(0, sig.centre_normal);
-      std::vector<Block> blocks{Block::Normal, Block::Centre};
-      if (lateral_ok) {
-        centre_row(1, sig.centre_plane);
-        row(7, m->width, sig.size);
-        blocks.push_back(Block::Size);
-      }
-      if (vertical_ok) {
-        centre_row(2, sig.centre_plane);
-        row(6, m->height, sig.size);
-        if (blocks.back() != Block::Size) blocks.push_back(Block::Size);
-      }
-      const int n = static_cast<int>(rows.size());
-      Eigen::MatrixXd H(n, 11);
-      Eigen::VectorXd z(n);
-      Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
-      for (int i = 0; i < n; ++i) {
-        H.row(i) = rows[i].first;
-        z(i) = rows[i].second.first;
-        R(i, i) = rows[i].second.second * rows[i].second.second;
-      }
-      const UpdateResult r = filter_.update_rows(H, z, R, blocks);
-      updated = r.updated;
-      gated = r.gated;
+      update_door(*m, T_world_camera, sig, side_cut, updated, gated);
     }
-    // The handle, in the door frame of the updated state (docs/fusion.md: departure); it needs
-    // the leaf's side edges in view (its lateral offset is from the centre line).
+    width_seen = lateral_ok;
+    height_seen = vertical_ok;
+    // The handle, a world point (kalman.hpp); it needs the leaf's plane measured (its points
+    // are those standing off the plane), and the whole width in view only when asked to.
     const bool door_ok = filter_.initialised() && !has(gated, Block::Normal);
     if (door_ok && m->handle && (lateral_ok || !params_.handle_needs_complete_door)) {
-      const Eigen::Matrix3d D = door_rotation(filter_.normal());
       StateMeasurement zh;
-      zh.handle = D.transpose() * (T_world_camera * *m->handle - filter_.centre());
-      zh.R = covariance_of(sig, normal);
+      zh.handle = T_world_camera * *m->handle;
+      zh.R = covariance_of(sig, filter_.normal());
       const UpdateResult r = filter_.update(zh);
       updated.insert(updated.end(), r.updated.begin(), r.updated.end());
       gated.insert(gated.end(), r.gated.begin(), r.gated.end());
@@ -252,9 +330,12 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
   track.measurements = measurements_;
   track.hinge = hinge();
   track.handle_known = filter_.handle_known();
-  track.handle_in_door = filter_.handle_in_door();
+  track.handle_in_door =
+      door_rotation(filter_.normal()).transpose() * (filter_.handle() - filter_.centre());
 
   Door door = door_in_base(T_world_base.inverse());
+  door.width_seen = width_seen;
+  door.height_seen = height_seen;
   door.track = track;
   out.door = std::move(door);
   if (selection.door) {

@@ -27,7 +27,14 @@ struct TrackerParams {
   double near_m = 0.05;    // near plane of the re-projection
   double margin_px = 2.0;  // corners this close to the border count as leaving the image
   int lost_after = 30;     // frames without an update after which the target is "lost"
-  bool handle_needs_complete_door = true;  // thesis 3.5.1
+  // Thesis 3.5.1 updates the handle only while the whole door is in view, because its handle
+  // is stored relative to the door centre; ours is a world point (kalman.hpp), so the default
+  // lets a handle through whenever the leaf's plane is measured (a camera at the handle).
+  bool handle_needs_complete_door = false;
+  // A door the first view does not see whole starts with these sizes along the dimensions it
+  // cut (sigma: the spread of real doors), its centre placed from the edge that is in view.
+  double prior_width = 0.9, prior_width_sigma = 0.15;    // m (0.7-1.1 m leaves)
+  double prior_height = 2.03, prior_height_sigma = 0.1;  // m (1.98-2.13 m leaves)
   double hinge_min_offset = 0.1;  // m of handle offset from the centre line to call the hinge side
   std::string door_class = "door", handle_class = "handle";
 };
@@ -52,6 +59,12 @@ class DoorTracker {
  private:
   std::array<Eigen::Vector3d, 4> corners_world()
       const;  // gt order: hinge-bottom, latch-bottom, ...
+  void initialise(const DoorMeasurement& m, const Eigen::Isometry3d& T_world_camera,
+                  const MeasurementSigmas& sig, const bool side_cut[4]);
+  // Block-wise update from one measurement; fills updated / gated.
+  void update_door(const DoorMeasurement& m, const Eigen::Isometry3d& T_world_camera,
+                   const MeasurementSigmas& sig, const bool side_cut[4],
+                   std::vector<Block>& updated, std::vector<Block>& gated);
   std::string hinge() const;
   Door door_in_base(const Eigen::Isometry3d& T_base_world) const;
 

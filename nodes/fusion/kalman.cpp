@@ -198,6 +198,13 @@ UpdateResult DoorKalman::update_rows(const Eigen::MatrixXd& H, const Eigen::Vect
   return result;
 }
 
+void DoorKalman::turn_centre_uncertainty(const Eigen::Matrix3d& R) {
+  Eigen::Matrix<double, 11, 11> T = Eigen::Matrix<double, 11, 11>::Identity();
+  T.block<3, 3>(0, 0) = R;
+  P_ = T * P_ * T.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+}
+
 Eigen::Matrix3d door_rotation(const Eigen::Vector3d& normal_in) {
   Eigen::Vector3d n = normal_in.normalized();
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - n.dot(Eigen::Vector3d::UnitZ()) * n;
@@ -232,6 +239,9 @@ MeasurementSigmas measurement_sigmas(double range_m, int points, double extent_m
   // of two edge positions, plus what the box and outlier removal add (the floors).
   s.centre_plane = std::hypot(s_edge / std::sqrt(2.0), params.centre_floor);
   s.size = std::hypot(s_edge * std::sqrt(2.0), params.size_floor);
+  // One edge: the centre is the mean of two edges and the width their difference, so one
+  // edge's sigma is sqrt(2) times the centre's (and 1/sqrt(2) times the width's).
+  s.edge = std::hypot(s_edge, std::sqrt(2.0) * params.centre_floor);
   // Tilt of a least-squares plane over an extent L: sigma ~ sqrt(12 / N) sigma_z / L.
   s.normal = std::hypot(std::sqrt(12.0 / n_eff) * s_axial / extent, params.normal_floor);
   s.handle = std::hypot(std::hypot(s_axial, s_lateral), params.handle_floor);

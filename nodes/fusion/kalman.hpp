@@ -1,6 +1,6 @@
 // The door Kalman filter of the Kalman thesis (section 2.5): an 11-D state
 //   x = [door centre (world, 3), door normal (world, 3), height, width,
-//        handle position in the door frame (3)]
+//        handle position (world, 3)]
 // with F = H = I (a static door, eq. 2.6-2.8), x0 = z0 and P0 = sigma^2 I (eq. 2.11-2.12),
 // predict (2.13-2.14) and update (2.15-2.19). Additions to the thesis, all documented in
 // docs/fusion.md ("Tracker"):
@@ -10,7 +10,13 @@
 //   not used (a person in front, a wrong box);
 // - the normal is renormalised after each update, and a measured normal is flipped to agree
 //   with the state before the update (a plane fit's normal has no sign);
-// - R from the sensor's axial/lateral noise model (measurement_noise below).
+// - R from the sensor's axial/lateral noise model (measurement_noise below);
+// - the handle is a world point, not a point in the door frame: the thesis's door-frame handle
+//   moves whenever the door centre does, and with the door only partly in view (a hand-held
+//   camera at the handle) the centre along the leaf is not observed and wanders;
+// - the centre's covariance is turned with the door frame when the normal changes
+//   (turn_centre_uncertainty), so that a large uncertainty along the leaf does not leak into
+//   the direction of the normal, where the plane measures the centre to millimetres.
 //
 // Door frame {D}: origin at the door centre; x = the door normal (towards the side it was first
 // seen from), z = world up made orthogonal to the normal, y = z x x (to the right of a viewer
@@ -37,7 +43,7 @@ struct BlockRange {
 BlockRange range_of(Block block);
 const char* name_of(Block block);  // "centre", "normal", "size", "handle"
 
-// One measurement in the state's form (world frame; handle in the door frame), with its
+// One measurement in the state's form (world frame), with its
 // covariance. Blocks that are absent are not measured.
 struct StateMeasurement {
   std::optional<Eigen::Vector3d> centre, normal;
@@ -82,8 +88,11 @@ class DoorKalman {
   // `blocks` are the state blocks the rows touch (reported in the result).
   UpdateResult update_rows(const Eigen::MatrixXd& H, const Eigen::VectorXd& z,
                            const Eigen::MatrixXd& R, const std::vector<Block>& blocks);
-  // Adds to P (e.g. unset_sigma^2 along a dimension the first measurement could not see).
+  // Adds to P (e.g. a prior along a dimension the first measurement could not see).
   void inflate(const DoorCovariance& extra) { P_ += extra; }
+  // Turns the centre block's uncertainty (its rows and columns of P) by `R`, e.g. the rotation
+  // from the door frame before a normal update to the one after it.
+  void turn_centre_uncertainty(const Eigen::Matrix3d& R);
   double unset_sigma() const { return params_.unset_sigma; }
 
   const DoorState& x() const { return x_; }
@@ -94,7 +103,7 @@ class DoorKalman {
   Eigen::Vector3d normal() const { return x_.segment<3>(3); }
   double height() const { return x_(6); }
   double width() const { return x_(7); }
-  Eigen::Vector3d handle_in_door() const { return x_.segment<3>(8); }
+  Eigen::Vector3d handle() const { return x_.segment<3>(8); }  // world
 
  private:
   KalmanParams params_;
@@ -124,6 +133,7 @@ struct NoiseModelParams {
 struct MeasurementSigmas {
   double centre_normal = 0;  // along the normal
   double centre_plane = 0;   // in the leaf plane
+  double edge = 0;           // one leaf edge's position in the leaf plane
   double normal = 0;         // per normal component
   double size = 0;           // width and height
   double handle = 0;         // per axis (door frame)

@@ -6,7 +6,9 @@
 // Departures: no box selection against a tracked door (that is the tracker's, 2.3); world up
 // for the box axes is the base's +z (through T_world_base when given). The door's state and
 // angle are not measured here (one frame gives no wall to compare with): state closed, angle 0.
-// Skipped frames (too few plane inliers, no usable depth) give no door.
+// Skipped frames (too few plane inliers, no usable depth) give no door. `width_seen` and
+// `height_seen` say whether the box left both side edges (top and bottom) in view; with
+// T_world_base the door is in the world frame and says so (`frame_id: world` in the results).
 // Inputs:  depth         Depth   registered to `camera` (io.rgbd_source)
 //          camera        Camera  known intrinsics and T_base_camera
 //          boxes         Boxes   2D detections (door, handle classes)
@@ -71,8 +73,14 @@ class MeasureDoorNode final : public graph::Node {
       MeasurementParams params = params_;
       params.up =
           T.linear().transpose() * Eigen::Vector3d::UnitZ();  // world (or base) up, camera frame
-      if (const auto m = measure_door(*depth, *camera, *door_box, handle_box, params))
-        doors.push_back(to_door(*m, T, door_box->score));
+      if (const auto m = measure_door(*depth, *camera, *door_box, handle_box, params)) {
+        Door door = to_door(*m, T, door_box->score);
+        door.world_frame = pose != nullptr;
+        const double margin = params.border_margin;
+        door.width_seen = door_box->x0 > margin && door_box->x1 < camera->width - margin;
+        door.height_seen = door_box->y0 > margin && door_box->y1 < camera->height - margin;
+        doors.push_back(std::move(door));
+      }
     }
     ctx.emplace(kDoors, std::move(doors));
   }

@@ -22,6 +22,9 @@ void add_measurement_params(graph::SpecBuilder& spec) {
       .param_double("handle_min_offset_m", d.handle_min_offset, "m", 0, 1,
                     "handle points stand at least this far in front of the leaf")
       .param_double("handle_max_offset_m", d.handle_max_offset, "m", 0, 1, "and at most this far")
+      .param_double("handle_front_band_m", d.handle_front_band, "m", 0.001, 1,
+                    "the handle's centre is the median of its points this close to its front "
+                    "(the bar or ball a gripper closes on)")
       .param_bool("refine_edges", d.refine_edges,
                   "place the sides on the leaf's depth steps (casing, wall, gap) instead of the "
                   "plane points' extent")
@@ -45,6 +48,7 @@ MeasurementParams read_measurement_params(const graph::Params& p) {
   m.outlier_stddev = p.get_double("outlier_stddev");
   m.handle_min_offset = p.get_double("handle_min_offset_m");
   m.handle_max_offset = p.get_double("handle_max_offset_m");
+  m.handle_front_band = p.get_double("handle_front_band_m");
   m.refine_edges = p.get_bool("refine_edges");
   m.edge_step = p.get_double("edge_step_m");
   m.edge_search = p.get_double("edge_search");

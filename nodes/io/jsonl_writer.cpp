@@ -75,6 +75,8 @@ ordered_json door_json(const Door& door, const std::string& field) {
   out["angle_deg"] = finite(door.angle_deg, field + ".angle_deg");
   out["score"] = finite(door.score, field + ".score");
   out["handle"] = door.handle ? handle_json(*door.handle, field + ".handle") : ordered_json();
+  if (door.width_seen) out["width_seen"] = *door.width_seen;
+  if (door.height_seen) out["height_seen"] = *door.height_seen;
   if (door.attributes) {
     const DoorAttributes& a = *door.attributes;
     const std::string where = field + ".attributes";
@@ -163,6 +165,16 @@ CloudSummary summarize_cloud(const graph::Packet& packet) {
 std::string result_line(const graph::FrameInfo& frame, const Doors* doors, const Doorways* doorways,
                         const Handles* handles, const Boxes* boxes, const CloudSummary* cloud) {
   ordered_json line = frame_header(frame);
+  // The frame the coordinates are in (docs/formats.md, `frame_id`): world when the doors say
+  // so, which they must all say alike.
+  bool world = false;
+  if (doors != nullptr && !doors->empty()) {
+    world = doors->front().world_frame;
+    for (const Door& d : *doors)
+      if (d.world_frame != world)
+        throw graph::NodeError("jsonl_sink: doors mix base-frame and world-frame coordinates");
+  }
+  line["frame_id"] = world ? "world" : "base";
   line["doors"] = array_json(doors, "doors", door_json);
   line["doorways"] = array_json(doorways, "doorways", doorway_json);
   line["handles"] = array_json(handles, "handles", handle_json);

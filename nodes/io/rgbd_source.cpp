@@ -3,9 +3,12 @@
 // colour camera and the odometry. Depth PNGs are uint16, metres = value * depth_scale.
 // Registration (Kalman thesis 2.4: "the depth image has to be perfectly synchronized and
 // aligned with the RGB image"): when the depth and colour sensors share intrinsics and pose
-// the depth passes through; otherwise every depth pixel is moved into the colour camera
-// (back-project, T_color_depth, project to the nearest pixel) with a z-buffer, the nearest
-// return winning, and colour pixels no depth pixel lands on stay 0 (no hole filling).
+// the depth passes through; when they share only the pose (a phone's LiDAR depth at 256x192
+// beside its 1920x1440 colour) each colour pixel takes the depth of the depth pixel its ray
+// falls in (nearest neighbour: no depth is interpolated across an edge); otherwise every
+// depth pixel is moved into the colour camera (back-project, T_color_depth, project to the
+// nearest pixel) with a z-buffer, the nearest return winning, and colour pixels no depth
+// pixel lands on stay 0 (no hole filling).
 // Datasets with lens distortion are refused (the sensors must be undistorted). A missing,
 // corrupt or mis-sized file fails only its frame, naming the file.
 // Inputs:  none (source)
@@ -76,6 +79,8 @@ class RgbdSource final : public graph::Source {
     depth_camera_ = input_.cameras[kDepthIndex];
     pass_through_ = same_camera(color_, depth_camera_);
     T_color_depth_ = color_.T_base_camera.inverse() * depth_camera_.T_base_camera;
+    if (!pass_through_ && T_color_depth_.isApprox(Eigen::Isometry3d::Identity(), 1e-9))
+      build_resample_map();
     Camera emitted = color_;
     const std::vector<double> sensor_pose = params.get_list("sensor_pose");
     if (!sensor_pose.empty()) emitted.T_base_camera = pose_from_xyz_rpy_deg(sensor_pose);
@@ -93,6 +98,8 @@ class RgbdSource final : public graph::Source {
     cv::Mat metres;
     if (pass_through_) {
       raw.convertTo(metres, CV_32F, depth_scale_);
+    } else if (!resample_.empty()) {
+      metres = resample_to_color(raw);
     } else {
       metres = register_to_color(raw);
     }
@@ -109,6 +116,30 @@ class RgbdSource final : public graph::Source {
     if (raw.type() != CV_16UC1)
       throw graph::NodeError(file.string() + ": depth images must be single-channel uint16 PNGs");
     return raw;
+  }
+
+  // Same pose: the depth pixel (row-major index, -1 = outside) each colour pixel's ray meets.
+  void build_resample_map() {
+    resample_.assign(static_cast<std::size_t>(color_.width) * color_.height, -1);
+    for (int v = 0; v < color_.height; ++v)
+      for (int u = 0; u < color_.width; ++u) {
+        const double x = (u - color_.cx) / color_.fx, y = (v - color_.cy) / color_.fy;
+        const long du = std::lround(depth_camera_.fx * x + depth_camera_.cx);
+        const long dv = std::lround(depth_camera_.fy * y + depth_camera_.cy);
+        if (du < 0 || dv < 0 || du >= depth_camera_.width || dv >= depth_camera_.height) continue;
+        resample_[static_cast<std::size_t>(v) * color_.width + u] =
+            static_cast<int>(dv * depth_camera_.width + du);
+      }
+  }
+
+  cv::Mat resample_to_color(const cv::Mat& raw_in) const {
+    const cv::Mat raw = raw_in.isContinuous() ? raw_in : raw_in.clone();
+    cv::Mat out(color_.height, color_.width, CV_32FC1, cv::Scalar(0));
+    const auto* in = raw.ptr<std::uint16_t>(0);
+    auto* z = out.ptr<float>(0);
+    for (std::size_t i = 0; i < resample_.size(); ++i)
+      if (resample_[i] >= 0) z[i] = static_cast<float>(in[resample_[i]] * depth_scale_);
+    return out;
   }
 
   // Each depth pixel into the colour camera; the nearest return per colour pixel wins.
@@ -137,6 +168,7 @@ class RgbdSource final : public graph::Source {
   double depth_scale_ = 0.001;
   Camera color_, depth_camera_;
   bool pass_through_ = true;
+  std::vector<int> resample_;  // colour pixel -> depth pixel, when the poses coincide
   Eigen::Isometry3d T_color_depth_ = Eigen::Isometry3d::Identity();
   std::shared_ptr<const Camera> camera_;
   ImageFrameReader reader_{input_};

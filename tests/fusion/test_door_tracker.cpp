@@ -184,15 +184,19 @@ struct Final {
   Eigen::Vector3d handle_error = Eigen::Vector3d::Constant(1e9);  // door frame: normal, lateral, up
   bool handle = false;
   double worst_centre_jump = 0;  // largest distance of the output target from the true target
+  int updated = 0;               // frames whose track status is init or updated
+  double worst_handle_jump = 0;  // largest frame-to-frame move of the handle (world)
 };
 
 // Simulates `scenario`, runs the pipeline, and scores the target of every frame against
 // groundtruth.json (results are in the base frame: moved into the world with the true pose).
-Final track(const std::string& scenario, const std::string& extra = "") {
+Final track(const std::string& scenario, const std::string& extra = "",
+            const std::string& sim_extra = "") {
   lintel::testing::TempDir dir;
   const auto data = dir.path() / "data";
   Final out;
-  if (run("sim sim/scenarios/" + scenario + ".yaml --out " + data.string() + " --quiet") != 0) {
+  if (run("sim sim/scenarios/" + scenario + ".yaml --out " + data.string() + " --quiet " +
+          sim_extra) != 0) {
     ADD_FAILURE() << "lintel sim " << scenario << " failed";
     return out;
   }
@@ -233,10 +237,18 @@ Final track(const std::string& scenario, const std::string& extra = "") {
     out.horizontal_centre_error = (c - centre).head<2>().norm();
     out.normal_error_deg = std::acos(std::min(1.0, std::abs(n.dot(normal)))) * 180 / M_PI;
     out.measurements = door["track"]["measurements"].get<int>();
+    const std::string status = door["track"]["status"].get<std::string>();
+    out.updated += status == "init" || status == "updated" ? 1 : 0;
+    const bool had_handle = out.handle;
+    const Eigen::Vector3d previous_error = out.handle_error;
     out.handle = !door["handle"].is_null() && !(*target)["handle"].is_null();
-    if (out.handle)
+    if (out.handle) {
       out.handle_error = D.transpose() * (T * vec3(door["handle"]["position"]) -
                                           vec3((*target)["handle"]["position"]));
+      if (had_handle)
+        out.worst_handle_jump =
+            std::max(out.worst_handle_jump, (out.handle_error - previous_error).norm());
+    }
   }
   std::cout << scenario << " " << extra << ": frames " << out.frames << ", with target "
             << out.frames_with_target << ", measurements " << out.measurements << ", width error "
@@ -282,6 +294,22 @@ TEST(DoorTrackerScenario, DiagonalView) {
 TEST(DoorTrackerScenario, TurnAwayAndBack) {
   expect_targets(track("thesis_turn_away_and_back"), /*top_seen=*/false);
 }
+// Close range, hand-held phone LiDAR (docs/fusion.md, "Close range"): the door is never whole
+// in view, the camera passes from 1 m to 0.15 m (the first 60 of 120 frames: 1 m to 0.58 m,
+// where the lever's box is still whole). With the pipeline's defaults the track must take a
+// measurement in >= 90% of the frames, end with the handle within 2 cm of the grasp point on
+// each axis (thesis 3.5.3) and never move it by more than 5 cm between frames: the door is
+// static, the sensor's noise (about 1 cm at 1 m) averaged over the handle's points is a few
+// millimetres, so a larger move is the filter following an unobserved dimension.
+TEST(DoorTrackerScenario, HandHeldPassAtALeverHandle) {
+  const Final f = track("handheld_lever_pass", "", "--frames 60");
+  EXPECT_GE(f.updated, 0.9 * f.frames);
+  ASSERT_TRUE(f.handle);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(f.handle_error(i)), 0.02) << "axis " << i;
+  EXPECT_LE(f.worst_handle_jump, 0.05);
+  EXPECT_LE(f.normal_error_deg, 3.0);
+}
+
 TEST(DoorTrackerScenario, InterferingDoorsNeverTakeOver) {
   expect_targets(track("thesis_interfering_doors"));
 }

@@ -154,7 +154,7 @@ TEST(DoorKalman, FirstHandleMeasurementStartsTheHandleBlock) {
   z.R = DoorCovariance::Identity() * 0.01 * 0.01;
   filter.update(z);
   EXPECT_TRUE(filter.handle_known());
-  EXPECT_TRUE(filter.handle_in_door().isApprox(truth.handle));
+  EXPECT_TRUE(filter.handle().isApprox(truth.handle));
   EXPECT_NEAR(filter.P()(8, 8), 0.01 * 0.01, 1e-12);
 }
 
