@@ -16,6 +16,27 @@ namespace lintel::image {
 // `what` names the input in error messages.
 cv::Mat to_grey(const cv::Mat& image, const std::string& what);
 
+// --- image.resize (working resolution) and image.map_to_input ----------------------------
+struct ResizeParams {
+  int long_side_px = 640;  // working size of the longer side; 0 = keep the input size
+  bool upscale = true;     // enlarge smaller images to the working size too
+};
+// The size the chain runs at: `input` scaled (aspect kept, sides rounded) so its longer side is
+// long_side_px; `input` itself when long_side_px is 0, or when it is smaller and !upscale.
+cv::Size working_size(cv::Size input, const ResizeParams& params);
+// `image` at `size`: cv::INTER_AREA when shrinking (every input pixel contributes, no aliasing),
+// cv::INTER_LINEAR when enlarging, the same matrix when the size is already right.
+cv::Mat resize_to(const cv::Mat& image, cv::Size size);
+// `camera` (intrinsics for an image of `from` pixels) for the image resized to `to`, with
+// OpenCV's pixel-centre convention: fx' = fx to/from, cx' = (cx + 0.5) to/from - 0.5 (per axis).
+// Distortion coefficients act on normalised coordinates and stay; the pose stays.
+Camera scale_camera(const Camera& camera, cv::Size from, cv::Size to);
+// A pixel position in an image of `from` pixels, in an image of `to` pixels (same convention).
+Eigen::Vector2d map_point(const Eigen::Vector2d& p, cv::Size from, cv::Size to);
+Segment2D map_segment(const Segment2D& s, cv::Size from, cv::Size to);
+// Corners mapped, then clamped to the `to` image [0, width] x [0, height]; class and score kept.
+Box map_box(const Box& box, cv::Size from, cv::Size to);
+
 // --- image.equalize -----------------------------------------------------------------------
 enum class EqualizeMethod { Global, Clahe, None };
 struct EqualizeParams {

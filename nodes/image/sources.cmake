@@ -1,4 +1,5 @@
 list(APPEND LINTEL_NODE_SOURCES
+  image/resize.cpp
   image/equalize.cpp
   image/bilateral.cpp
   image/canny.cpp
@@ -7,4 +8,5 @@ list(APPEND LINTEL_NODE_SOURCES
   image/handle_region.cpp
   image/handle_grow.cpp
   image/merge_boxes.cpp
+  image/map_to_input.cpp
   image/register.cpp)

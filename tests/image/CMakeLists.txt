@@ -6,7 +6,9 @@ add_executable(lintel_image_tests
   test_filters.cpp
   test_lines.cpp
   test_door_pairs.cpp
-  test_image_pipeline.cpp)
+  test_image_pipeline.cpp
+  test_working_size.cpp
+  test_scale_agreement.cpp)
 target_compile_definitions(lintel_image_tests PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       LINTEL_BINARY="$<TARGET_FILE:lintel>")
 add_dependencies(lintel_image_tests lintel)

@@ -23,6 +23,11 @@ cv::Mat texture(int width, int height, double sigma, double grain_px, cv::RNG& r
 }  // namespace
 
 DoorScene door_scene(int width, int height, double door_left_frac, unsigned seed) {
+  return door_scene(width, height, door_left_frac, seed, SceneLook{});
+}
+
+DoorScene door_scene(int width, int height, double door_left_frac, unsigned seed,
+                     const SceneLook& look) {
   cv::RNG rng(seed);
   cv::Mat grey(height, width, CV_32F, cv::Scalar(170));
   const int floor_y = static_cast<int>(0.85 * height);
@@ -32,16 +37,33 @@ DoorScene door_scene(int width, int height, double door_left_frac, unsigned seed
   const cv::Rect leaf(
       cv::Point(static_cast<int>(std::lround(door.x)), static_cast<int>(std::lround(door.y))),
       cv::Point(static_cast<int>(std::lround(door.x + door.width)), floor_y));
-  grey(leaf).setTo(95);
-  grey += texture(width, height, 6.0, 2.0, rng);
+  grey(leaf).setTo(look.leaf_level);
+  for (const double x : look.line_x_frac) {
+    const cv::Rect line(static_cast<int>(std::lround(x * width)), static_cast<int>(0.2 * height),
+                        std::max(1, static_cast<int>(std::lround(look.line_px))),
+                        static_cast<int>(0.6 * height));
+    grey(line & cv::Rect(0, 0, width, height)) -= look.line_depth;
+  }
+  grey += texture(width, height, look.grain_sigma, look.grain_px, rng);
   cv::Mat noise(height, width, CV_32F);
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, 3.0);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, look.noise_sigma);
   grey += noise;
   cv::Mat grey8, bgr;
   grey.convertTo(grey8, CV_8U);
   cv::Mat channels[] = {grey8 * 0.9, grey8, grey8 * 1.1};  // a slightly warm tint
   cv::merge(channels, 3, bgr);
   return {bgr, cv::Rect2d(leaf.x, leaf.y, leaf.width, leaf.height)};
+}
+
+DoorScene resized(const DoorScene& scene, cv::Size size) {
+  const bool shrinking = size.area() < scene.bgr.size().area();
+  DoorScene out;
+  cv::resize(scene.bgr, out.bgr, size, 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+  const double sx = static_cast<double>(size.width) / scene.bgr.cols;
+  const double sy = static_cast<double>(size.height) / scene.bgr.rows;
+  out.door = cv::Rect2d(scene.door.x * sx, scene.door.y * sy, scene.door.width * sx,
+                        scene.door.height * sy);
+  return out;
 }
 
 cv::Mat blank_image(int width, int height, int level) {
