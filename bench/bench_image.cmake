@@ -5,3 +5,11 @@ target_compile_definitions(bench_image PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOUR
 target_link_libraries(bench_image PRIVATE lintel_nodes lintel_sim lintel_graph lintel_warnings
                                           benchmark::benchmark)
 set_target_properties(bench_image PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# pipelines/image_doors.yaml on a 1920x1440 photo: the whole pipeline through the executor (with
+# and without the working resolution), the chain's functions, and the OpenCV baseline.
+add_executable(bench_image_doors bench_image_doors.cpp)
+target_compile_definitions(bench_image_doors PRIVATE LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_image_doors PRIVATE lintel_nodes lintel_sim
+                                                lintel_graph lintel_warnings benchmark::benchmark)
+set_target_properties(bench_image_doors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -20,6 +20,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench/image_baseline.hpp"
 #include "graph/testing.hpp"
 #include "nodes/image/image_ops.hpp"
 #include "nodes/register_all.hpp"
@@ -65,38 +66,6 @@ Boxes lintel_stage(const cv::Mat& bgr) {
   return image::door_pairs(lines.vertical, lines.horizontal, bgr.cols, bgr.rows, {}).boxes;
 }
 
-// The same steps written the obvious way, with the same filter parameters as the nodes'
-// defaults: vertical = within 10 deg of vertical and >= 0.2 x height, pairs >= 0.08 x width
-// apart that overlap in y, box = their union, no top edge, scores, merging or NMS.
-std::vector<cv::Rect> opencv_baseline(const cv::Mat& bgr) {
-  cv::Mat grey, equalized, smooth, edges;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  cv::equalizeHist(grey, equalized);
-  cv::bilateralFilter(equalized, smooth, 5, 40, 3);
-  cv::Canny(smooth, edges, 50, 150);
-  std::vector<cv::Vec4i> lines;
-  cv::HoughLinesP(edges, lines, 1, CV_PI / 180, 30, 15, 5);
-  std::vector<cv::Vec4i> vertical;
-  for (const cv::Vec4i& l : lines) {
-    const double dx = std::abs(l[2] - l[0]), dy = std::abs(l[3] - l[1]);
-    if (std::atan2(dx, dy) <= 10 * CV_PI / 180 && std::hypot(dx, dy) >= 0.2 * bgr.rows)
-      vertical.push_back(l);
-  }
-  std::vector<cv::Rect> doors;
-  for (std::size_t i = 0; i < vertical.size(); ++i) {
-    for (std::size_t j = 0; j < vertical.size(); ++j) {
-      const cv::Vec4i &l = vertical[i], &r = vertical[j];
-      if ((r[0] + r[2]) - (l[0] + l[2]) < 2 * 0.08 * bgr.cols) continue;
-      const int top = std::max(std::min(l[1], l[3]), std::min(r[1], r[3]));
-      const int bottom = std::min(std::max(l[1], l[3]), std::max(r[1], r[3]));
-      if (bottom <= top) continue;
-      doors.emplace_back(cv::Point(std::min(l[0], l[2]), std::min({l[1], l[3], r[1], r[3]})),
-                         cv::Point(std::max(r[0], r[2]), std::max({l[1], l[3], r[1], r[3]})));
-    }
-  }
-  return doors;
-}
-
 void report(benchmark::State& state) {
   state.counters["Hz"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
@@ -133,7 +102,7 @@ BENCHMARK(BM_ImageStageNodes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_OpenCvBaseline(benchmark::State& state) {
   const cv::Mat& bgr = input();
-  for (auto _ : state) benchmark::DoNotOptimize(opencv_baseline(bgr));
+  for (auto _ : state) benchmark::DoNotOptimize(bench::opencv_baseline(bgr));
   report(state);
 }
 BENCHMARK(BM_OpenCvBaseline)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -155,7 +124,7 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   const cv::Mat& bgr = input();
   std::fprintf(stderr, "image %d x %d; lintel stage: %zu door boxes, OpenCV baseline: %zu pairs\n",
-               bgr.cols, bgr.rows, lintel_stage(bgr).size(), opencv_baseline(bgr).size());
+               bgr.cols, bgr.rows, lintel_stage(bgr).size(), bench::opencv_baseline(bgr).size());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

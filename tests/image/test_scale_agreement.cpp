@@ -5,9 +5,9 @@
 //   - synthetic door scenes (tests/image/synthetic_images.hpp) at 0.4x, 0.5x, 1x, 2x, 3x of
 //     640x480 (and portrait), drawn once at the largest size and shrunk with INTER_AREA;
 //   - real photos of DoorDetect dev (../shared/data/doordetect-dev/images; skipped when not
-//     there) at 0.5x (INTER_AREA) and 2x (INTER_CUBIC) of their own size; the fraction that
-//     agrees is printed (docs/image.md). LINTEL_SCALE_PHOTOS=all runs every photo, a number N
-//     every N-th (default 4: 30 of the 120).
+//     there) at 0.5x (INTER_AREA) and 2x (INTER_CUBIC) of their own size, and with sigma-1
+//     noise; the fractions that agree are printed (docs/image.md). LINTEL_SCALE_PHOTOS=all runs
+//     every photo, a number N every N-th (default 4: 30 of the 120).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -236,12 +236,14 @@ TEST(ScaleAgreement, WithoutTheWorkingResolutionTheBoxesDependOnTheSize) {
   EXPECT_GT(disagreeing, 0);
 }
 
-// Real photos: a fraction, not every photo, agrees (a door edge near a threshold -- the
-// vertical tolerance, the minimum length, min_score -- can fall either side after resampling,
-// and a 256 px version of a 1024 px photo has lost the fine edges). The bound is the measured
-// agreement minus a margin (docs/image.md): it fails when a change makes the pipeline depend on
-// the photo's size again (with long_side_px 0, the size-dependent chain, door boxes agree on
-// far fewer photos).
+// Real photos: only a fraction of the boxes agree, and not because of the resolution: the
+// same photo with invisible noise (sigma 1 grey level, "noise") disagrees as often. In clutter
+// many line pairs score within a few hundredths of each other, so which three survive NMS and
+// max_candidates, and where Hough ends a segment, change with any change of the pixels
+// (docs/image.md). Measured on all 120 photos: door boxes agreeing at IoU >= 0.9 half 0.24,
+// double 0.29, noise 0.26 (the chain at each photo's own size, long_side_px 0: 0.09, 0.05,
+// 0.18). The bound 0.2 for half and double sits below the first and well above the second, so
+// the test fails when boxes depend on the photo's size again.
 TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
   const fs::path source =
       fs::path(LINTEL_SOURCE_DIR) / ".." / "shared" / "data" / "doordetect-dev" / "images";
@@ -254,7 +256,9 @@ TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
   if (const char* env = std::getenv("LINTEL_SCALE_PHOTOS"))
     every = std::string(env) == "all" ? 1 : std::max<std::size_t>(1, std::stoul(env));
   lintel::testing::TempDir dir;
-  const char* scales[] = {"half", "one", "double"};
+  // "noise": the 1x photo with Gaussian noise of sigma 1 grey level (fixed seed), invisible,
+  // as a floor: how much the boxes change when nothing but the last bit of the pixels does.
+  const char* scales[] = {"half", "one", "double", "noise"};
   for (const char* s : scales) fs::create_directories(dir.path() / s);
   std::vector<std::string> names;
   std::map<std::string, std::map<std::string, cv::Size>> sizes;  // scale -> file -> size
@@ -269,6 +273,14 @@ TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
     ASSERT_TRUE(cv::imwrite((dir.path() / "half" / name).string(), half));
     ASSERT_TRUE(cv::imwrite((dir.path() / "one" / name).string(), photo));
     ASSERT_TRUE(cv::imwrite((dir.path() / "double" / name).string(), twice));
+    cv::Mat noise(photo.size(), CV_32FC3), noisy;
+    cv::RNG rng(static_cast<std::uint64_t>(i) + 1);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+    photo.convertTo(noisy, CV_32FC3);
+    noisy += noise;
+    noisy.convertTo(noisy, CV_8UC3);
+    ASSERT_TRUE(cv::imwrite((dir.path() / "noise" / name).string(), noisy));
+    sizes["noise"][name] = photo.size();
     sizes["half"][name] = half.size(), sizes["one"][name] = photo.size();
     sizes["double"][name] = twice.size();
   }
@@ -292,7 +304,7 @@ TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
     ASSERT_EQ(results[s].size(), names.size()) << s;
   }
   for (const char* cls : {"door", "handle"}) {
-    for (const char* other : {"half", "double"}) {
+    for (const char* other : {"half", "double", "noise"}) {
       int photos_agreeing = 0, photos_with_boxes = 0, boxes_total = 0, boxes_matched = 0;
       int top_photos = 0, top_agreeing = 0;  // the best-scoring box of the class
       for (const std::string& name : names) {
@@ -327,7 +339,7 @@ TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
           top_photos ? static_cast<double>(top_agreeing) / top_photos : 1.0);
       RecordProperty(std::string(cls) + "_" + other + "_photo_fraction",
                      std::to_string(photo_fraction));
-      if (std::string(cls) == "door") {
+      if (std::string(cls) == "door" && std::string(other) != "noise") {
         EXPECT_GE(box_fraction, 0.2) << cls << " " << other;
       }
     }
