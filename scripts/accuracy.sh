@@ -2,7 +2,7 @@
 # Regenerates docs/accuracy.md: for each suite (a pipeline and the simulator scenarios that
 # replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
 # score all runs as one set of the paper's tables with `lintel eval`.
-#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_doors kalman (default: all)
+#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_doors kalman closerange (default: all)
 # Work files go to results/accuracy/SUITE/ (datasets, results) and results/accuracy/report_SUITE/. Needs a built tree
 # (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
 # are reproducible.
@@ -89,6 +89,24 @@ if selected kalman; then
         --report "$WORK/report_kalman_$strategy" | sed 's/^## /### /'; echo; } >>"$WORK/kalman.md"
   done
   sections+=("kalman|pipelines/anymal_rgbd_kalman.yaml --set tracker.strategy=S, S = conservative, bold, aggressive, dummy|RGB-D Kalman door tracking (Kalman thesis 3.5, 3.7.2: the five scenarios, four strategies)")
+fi
+
+# Close range (docs/fusion.md, "Close range"): the hand-held phone-LiDAR scenarios, the RGB-D
+# pipeline with its defaults (nothing set), scored with the tracking metric.
+if selected closerange; then
+  eval_args=()
+  for scenario in sim/scenarios/handheld_*.yaml; do
+    name=$(basename "$scenario" .yaml)
+    dir="$WORK/closerange/$name"
+    mkdir -p "$WORK/closerange"
+    echo "accuracy: closerange: $name" >&2
+    "$LINTEL" sim "$scenario" --out "$dir" --seed "$SEED" --quiet >/dev/null
+    "$LINTEL" run pipelines/anymal_rgbd_kalman.yaml --input "$dir" --output "$dir.jsonl" --quiet
+    eval_args+=(--gt "$dir" --pred "$dir.jsonl")
+  done
+  "$LINTEL" eval "${eval_args[@]}" --metrics tracking --target door_target \
+    --report "$WORK/report_closerange" >"$WORK/closerange.md"
+  sections+=("closerange|pipelines/anymal_rgbd_kalman.yaml, defaults|Close-range hand-held RGB-D tracking (phone LiDAR; the door never whole in view)")
 fi
 
 # docs/accuracy.md keeps one section per suite; a run of some suites replaces only theirs.

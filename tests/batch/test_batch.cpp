@@ -193,8 +193,9 @@ TEST(Batch, JobsOneAndTwoGiveIdenticalFiles) {
   for (const auto& line : read_lines(dir.path() / "j1" / "seq_0" / "results.jsonl")) {
     const auto record = nlohmann::json::parse(line);
     for (const auto& [key, value] : record.items())
-      EXPECT_TRUE(key == "frame" || key == "t" || key == "source" || key == "doors" ||
-                  key == "doorways" || key == "handles" || key == "boxes" || key == "cloud")
+      EXPECT_TRUE(key == "frame" || key == "t" || key == "source" || key == "frame_id" ||
+                  key == "doors" || key == "doorways" || key == "handles" || key == "boxes" ||
+                  key == "cloud")
           << key;
   }
 }

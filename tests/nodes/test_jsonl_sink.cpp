@@ -220,8 +220,27 @@ TEST(JsonlWriter, DoorAttributesAndHandleCueAreWrittenWhenGiven) {
 TEST(JsonlWriter, ResultLineOfNothingHasTheFourArrays) {
   const json line = json::parse(
       io::result_line(frame_info(1, 0.1, "x.pcd"), nullptr, nullptr, nullptr, nullptr, nullptr));
-  EXPECT_EQ(line, json::parse(R"({"frame": 1, "t": 0.1, "source": "x.pcd", "doors": [],
-                                  "doorways": [], "handles": [], "boxes": []})"));
+  EXPECT_EQ(line, json::parse(R"({"frame": 1, "t": 0.1, "source": "x.pcd", "frame_id": "base",
+                                  "doors": [], "doorways": [], "handles": [], "boxes": []})"));
+}
+
+// Every line says which frame its coordinates are in; world-frame doors (a node that applied
+// the odometry) make it "world", and doors that disagree are refused rather than mislabelled.
+TEST(JsonlWriter, FrameIdFollowsTheDoorsAndRefusesAMix) {
+  Doors doors(2);
+  doors[0].world_frame = doors[1].world_frame = true;
+  doors[0].width_seen = false;
+  doors[0].height_seen = true;
+  const json line = json::parse(
+      io::result_line(frame_info(1, 0.1, "x.png"), &doors, nullptr, nullptr, nullptr, nullptr));
+  EXPECT_EQ(line["frame_id"], "world");
+  EXPECT_FALSE(line["doors"][0]["width_seen"].get<bool>());
+  EXPECT_TRUE(line["doors"][0]["height_seen"].get<bool>());
+  EXPECT_FALSE(line["doors"][1].contains("width_seen"));
+  doors[1].world_frame = false;
+  EXPECT_THROW(
+      io::result_line(frame_info(1, 0.1, "x.png"), &doors, nullptr, nullptr, nullptr, nullptr),
+      graph::NodeError);
 }
 
 }  // namespace
