@@ -23,7 +23,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 #include <vector>
 
 #include "nodes/fusion/door_plane.hpp"
@@ -54,6 +53,8 @@ bool check_inputs(const Depth& depth, const Camera& camera, const Box& box, std:
 }
 
 // Back-projected depth of the (shrunk) box, voxelised into per-voxel centroids (2.4.1).
+constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // no voxel key has all 64 bits set
+
 Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
                        const MeasurementParams& p, int* valid) {
   const double sx = p.box_shrink * (box.x1 - box.x0), sy = p.box_shrink * (box.y1 - box.y0);
@@ -62,11 +63,33 @@ Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
   const int y0 = std::clamp(static_cast<int>(std::floor(box.y0 + sy)), 0, depth.metres.rows);
   const int y1 = std::clamp(static_cast<int>(std::ceil(box.y1 - sy)), 0, depth.metres.rows);
   struct Sum {
-    double x = 0, y = 0, z = 0;
+    std::uint64_t key = kEmpty;
+    float x = 0, y = 0, z = 0;  // sums of a few dozen returns: float keeps well under a micron
     int n = 0;
   };
-  std::unordered_map<std::uint64_t, Sum> voxels;
-  voxels.reserve(8192);
+  // Open addressing with linear probing, kept at most half full (doubled when it gets there),
+  // so probes stay short; std::unordered_map's node per voxel was a fifth of the measurement's
+  // time. The table is the thread's, kept between frames (a fresh one per frame cost page
+  // faults), and only the slots a frame used are cleared after it.
+  thread_local std::vector<Sum> table(4096);
+  thread_local std::vector<std::size_t> used_slots;
+  const std::size_t pixels = static_cast<std::size_t>(std::max(0, x1 - x0)) *
+                             static_cast<std::size_t>(std::max(0, y1 - y0));
+  if (table.size() < pixels / 8) {
+    std::size_t capacity = table.size();
+    while (capacity < pixels / 8) capacity *= 2;
+    table.assign(capacity, Sum{});
+  }
+  used_slots.clear();
+  std::size_t mask = table.size() - 1;
+  int shift = 64;
+  for (std::size_t c = table.size(); c > 1; c /= 2) --shift;
+  // Fibonacci hashing: the top bits of k * 2^64 / phi (the low bits cluster neighbours).
+  const auto slot_of = [&](std::uint64_t k) {
+    std::size_t slot = static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> shift);
+    while (table[slot].key != kEmpty && table[slot].key != k) slot = (slot + 1) & mask;
+    return slot;
+  };
   const double inv = 1.0 / p.voxel_size;
   const double ifx = 1.0 / camera.fx, ify = 1.0 / camera.fy;
   *valid = 0;
@@ -78,23 +101,44 @@ Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
       if (!std::isfinite(z) || z < p.min_depth || z > p.max_depth) continue;
       ++*valid;
       const double px = (x - camera.cx) * ifx * z, py = ry * z;
-      // 21 bits per axis, offset so that +-10 km of voxels stay positive.
+      // 21 bits per axis, offset so that +-10 km of voxels stay positive (so the conversion
+      // truncates like floor).
       const auto key = [](double c) {
-        return static_cast<std::uint64_t>(std::floor(c) + 1048576.0) & 0x1FFFFF;
+        return static_cast<std::uint64_t>(c + 1048576.0) & 0x1FFFFF;
       };
       const std::uint64_t k = key(px * inv) << 42 | key(py * inv) << 21 | key(z * inv);
-      Sum& s = voxels[k];
-      s.x += px;
-      s.y += py;
-      s.z += z;
+      std::size_t slot = slot_of(k);
+      if (table[slot].key == kEmpty) {
+        if (2 * (used_slots.size() + 1) > table.size()) {
+          std::vector<Sum> old(table.size() * 2);
+          old.swap(table);
+          mask = table.size() - 1;
+          --shift;
+          for (std::size_t& u : used_slots) {
+            const std::size_t to = slot_of(old[u].key);
+            table[to] = old[u];
+            u = to;
+          }
+          slot = slot_of(k);
+        }
+        table[slot].key = k;
+        used_slots.push_back(slot);
+      }
+      Sum& s = table[slot];
+      s.x += static_cast<float>(px);
+      s.y += static_cast<float>(py);
+      s.z += static_cast<float>(z);
       ++s.n;
     }
   }
   auto cloud = std::make_shared<Cloud>();
-  cloud->reserve(voxels.size());
-  for (const auto& [key, s] : voxels)
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(s.x / s.n), static_cast<float>(s.y / s.n),
-                                   static_cast<float>(s.z / s.n)));
+  cloud->reserve(used_slots.size());
+  for (const std::size_t u : used_slots) {
+    Sum& s = table[u];
+    const float n = static_cast<float>(s.n);
+    cloud->push_back(pcl::PointXYZ(s.x / n, s.y / n, s.z / n));
+    s = Sum{};
+  }
   return cloud;
 }
 
@@ -135,27 +179,39 @@ Cloud statistical_outlier_removal(const Cloud& points, const Eigen::Vector3d& no
   for (std::size_t i = 0; i < n; ++i)
     order[static_cast<std::size_t>(fill[cell_of(i)]++)] = static_cast<int>(i);
 
-  std::vector<double> mean_distance(n), squared;
+  // The points in cell order, contiguous: the five cells s-2..s+2 of one row t are then one
+  // run of this array, so each point's 5 x 5 neighbourhood is five runs.
+  std::vector<Eigen::Vector3f> sorted(n);
+  for (std::size_t j = 0; j < n; ++j)
+    sorted[j] = points[static_cast<std::size_t>(order[j])].getVector3fMap();
+  std::vector<double> mean_distance(n);
+  std::vector<float> squared;
+  squared.reserve(64);
   constexpr int kReach = 2;
   for (std::size_t i = 0; i < n; ++i) {
     squared.clear();
     const Eigen::Vector3f p = points[i].getVector3fMap();
-    for (int t = std::max(ct[i] - kReach, t_min); t <= std::min(ct[i] + kReach, t_max); ++t)
-      for (int s = std::max(cs[i] - kReach, s_min); s <= std::min(cs[i] + kReach, s_max); ++s) {
-        const std::size_t c = static_cast<std::size_t>(t - t_min) * static_cast<std::size_t>(cols) +
-                              static_cast<std::size_t>(s - s_min);
-        for (int j = start[c]; j < start[c + 1]; ++j)
-          if (static_cast<std::size_t>(order[static_cast<std::size_t>(j)]) != i)
-            squared.push_back((points[static_cast<std::size_t>(order[static_cast<std::size_t>(j)])]
-                                   .getVector3fMap() -
-                               p)
-                                  .squaredNorm());
-      }
+    const int s_lo = std::max(cs[i] - kReach, s_min), s_hi = std::min(cs[i] + kReach, s_max);
+    for (int t = std::max(ct[i] - kReach, t_min); t <= std::min(ct[i] + kReach, t_max); ++t) {
+      const std::size_t row = static_cast<std::size_t>(t - t_min) * static_cast<std::size_t>(cols);
+      const int from = start[row + static_cast<std::size_t>(s_lo - s_min)];
+      const int to = start[row + static_cast<std::size_t>(s_hi - s_min) + 1];
+      for (int j = from; j < to; ++j)
+        squared.push_back((sorted[static_cast<std::size_t>(j)] - p).squaredNorm());
+    }
+    // The point itself is among them (distance 0): drop one zero.
+    const auto self = std::find(squared.begin(), squared.end(), 0.0f);
+    if (self != squared.end()) {
+      *self = squared.back();
+      squared.pop_back();
+    }
     // Neighbours beyond the 5 x 5 cells are at least kReach cells away: the missing ones count
     // with that distance, so an isolated point gets the large mean a k-d tree would give it.
+    // Only the sum of the k nearest matters, not their order: nth_element, not a sort.
     const std::size_t take = std::min(squared.size(), static_cast<std::size_t>(k));
-    std::partial_sort(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(take),
-                      squared.end());
+    if (take > 0 && take < squared.size())
+      std::nth_element(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(take - 1),
+                       squared.end());
     double sum = static_cast<double>(static_cast<std::size_t>(k) - take) * kReach * cell;
     for (std::size_t j = 0; j < take; ++j) sum += std::sqrt(squared[j]);
     mean_distance[i] = sum / static_cast<double>(k);
@@ -231,16 +287,59 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
                                                   (z_median - params.axial_sigma_z0) *
                                                   (z_median - params.axial_sigma_z0);
   const double threshold = std::max(params.plane_threshold, params.plane_sigmas * sigma);
+  // The hypotheses are scored on an evenly spread subset of at most ransac_sample voxels (the
+  // support of a plane holding half of 16,000 voxels is as clear in 2,000 of them), then the
+  // inliers are taken from all voxels: the cost of RANSAC no longer grows with the crop.
+  Cloud::Ptr sample = voxels;
+  if (params.ransac_sample > 0 && static_cast<int>(voxels->size()) > params.ransac_sample) {
+    sample = std::make_shared<Cloud>();
+    const double step = static_cast<double>(voxels->size()) / params.ransac_sample;
+    sample->reserve(static_cast<std::size_t>(params.ransac_sample));
+    for (int i = 0; i < params.ransac_sample; ++i)
+      sample->push_back((*voxels)[static_cast<std::size_t>(i * step)]);
+  }
   pcl::SACSegmentation<pcl::PointXYZ> sac;
   sac.setModelType(pcl::SACMODEL_PLANE);
   sac.setMethodType(pcl::SAC_RANSAC);
   sac.setDistanceThreshold(threshold);
   sac.setMaxIterations(params.ransac_iterations);
   sac.setOptimizeCoefficients(false);
-  sac.setInputCloud(voxels);
+  sac.setInputCloud(sample);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coefficients;
   sac.segment(inliers, coefficients);
+  if (sample != voxels && coefficients.values.size() == 4) {
+    // Inliers among all voxels, then two least-squares refits to them (local optimisation, as
+    // LO-RANSAC does): a hypothesis from the subset is a little off the best one over all.
+    Eigen::Vector3d n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+    double d = coefficients.values[3];
+    for (int pass = 0; pass < 2; ++pass) {
+      const double norm = n.norm();
+      if (!(norm > 0)) break;
+      n /= norm;
+      d /= norm;
+      inliers.indices.clear();
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < voxels->size(); ++i) {
+        const Eigen::Vector3d q = (*voxels)[i].getVector3fMap().cast<double>();
+        if (std::abs(n.dot(q) + d) > threshold) continue;
+        inliers.indices.push_back(static_cast<int>(i));
+        mean += q;
+      }
+      if (pass == 1 || inliers.indices.size() < 3) break;
+      mean /= static_cast<double>(inliers.indices.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const int i : inliers.indices) {
+        const Eigen::Vector3d r =
+            (*voxels)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>() - mean;
+        cov += r * r.transpose();
+      }
+      n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+      d = -n.dot(mean);
+    }
+    for (int k = 0; k < 3; ++k) coefficients.values[static_cast<std::size_t>(k)] = n(k);
+    coefficients.values[3] = static_cast<float>(d);
+  }
   const int count = static_cast<int>(inliers.indices.size());
   const double fraction = static_cast<double>(count) / static_cast<double>(voxels->size());
   if (count < params.min_inliers || fraction < params.min_inlier_fraction) {

@@ -23,6 +23,7 @@ struct MeasurementParams {
   double voxel_size = 0.02;        // m
   double plane_threshold = 0.015;  // m, RANSAC inlier distance (tight, section 2.4.2)
   int ransac_iterations = 200;
+  int ransac_sample = 2000;          // voxels the hypotheses are scored on (0: all)
   double min_inlier_fraction = 0.5;  // of the voxelised points; fewer -> frame skipped
   int min_inliers = 50;
   int outlier_neighbours = 20;  // statistical outlier removal (section 2.4.3)

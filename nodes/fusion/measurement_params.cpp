@@ -12,6 +12,9 @@ void add_measurement_params(graph::SpecBuilder& spec) {
       .param_double("plane_threshold_m", d.plane_threshold, "m", 0.001, 0.5,
                     "RANSAC plane inlier distance (2.4.2)")
       .param_int("ransac_iterations", d.ransac_iterations, "", 1, 100000, "RANSAC iterations")
+      .param_int("ransac_sample", d.ransac_sample, "", 0, 10000000,
+                 "voxels RANSAC scores its hypotheses on, evenly spread (0: all); the inliers "
+                 "are then taken from all voxels")
       .param_double("min_inlier_fraction", d.min_inlier_fraction, "", 0, 1,
                     "fewer plane inliers (of the voxels) skip the frame, e.g. a person in front")
       .param_int("min_inliers", d.min_inliers, "", 3, 1000000, "fewer plane inliers skip the frame")
@@ -42,6 +45,7 @@ MeasurementParams read_measurement_params(const graph::Params& p) {
   m.voxel_size = p.get_double("voxel_size_m");
   m.plane_threshold = p.get_double("plane_threshold_m");
   m.ransac_iterations = static_cast<int>(p.get_int("ransac_iterations"));
+  m.ransac_sample = static_cast<int>(p.get_int("ransac_sample"));
   m.min_inlier_fraction = p.get_double("min_inlier_fraction");
   m.min_inliers = static_cast<int>(p.get_int("min_inliers"));
   m.outlier_neighbours = static_cast<int>(p.get_int("outlier_neighbours"));
