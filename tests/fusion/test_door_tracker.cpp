@@ -265,7 +265,8 @@ Final track(const std::string& scenario, const std::string& extra = "",
 // `top_seen` false: the scenario's camera never sees the leaf's top edge (passer-by and turn:
 // the robot stands 2.5-3 m from the door with the camera 0.8 m up), so the height and the
 // centre's height are never measured (suspended, docs/fusion.md) and are not checked.
-// `handle_tolerance`: 2 cm (thesis); the diagonal view misses it (docs/fusion.md, "Accuracy").
+// `handle_tolerance`: 2 cm (thesis), which the diagonal view also meets since the handle is
+// taken from the front of its points (1.7 cm across; docs/fusion.md, "Accuracy").
 void expect_targets(const Final& f, bool top_seen = true, double handle_tolerance = 0.02) {
   EXPECT_GT(f.frames_with_target, f.frames / 2);
   EXPECT_GE(f.measurements, 5);
@@ -289,7 +290,7 @@ TEST(DoorTrackerScenario, PasserBy) {
   expect_targets(track("thesis_passer_by"), /*top_seen=*/false);
 }
 TEST(DoorTrackerScenario, DiagonalView) {
-  expect_targets(track("thesis_diagonal_view"), true, 0.03);
+  expect_targets(track("thesis_diagonal_view"));
 }
 TEST(DoorTrackerScenario, TurnAwayAndBack) {
   expect_targets(track("thesis_turn_away_and_back"), /*top_seen=*/false);
