@@ -188,22 +188,21 @@ Cloud statistical_outlier_removal(const Cloud& points, const Eigen::Vector3d& no
   std::vector<float> squared;
   squared.reserve(64);
   constexpr int kReach = 2;
-  for (std::size_t i = 0; i < n; ++i) {
+  // In cell order, so that consecutive points share their neighbourhood in the cache; the point
+  // itself is skipped by its position in that order.
+  for (std::size_t at = 0; at < n; ++at) {
+    const std::size_t i = static_cast<std::size_t>(order[at]);
     squared.clear();
-    const Eigen::Vector3f p = points[i].getVector3fMap();
+    const Eigen::Vector3f p = sorted[at];
     const int s_lo = std::max(cs[i] - kReach, s_min), s_hi = std::min(cs[i] + kReach, s_max);
     for (int t = std::max(ct[i] - kReach, t_min); t <= std::min(ct[i] + kReach, t_max); ++t) {
       const std::size_t row = static_cast<std::size_t>(t - t_min) * static_cast<std::size_t>(cols);
-      const int from = start[row + static_cast<std::size_t>(s_lo - s_min)];
-      const int to = start[row + static_cast<std::size_t>(s_hi - s_min) + 1];
-      for (int j = from; j < to; ++j)
-        squared.push_back((sorted[static_cast<std::size_t>(j)] - p).squaredNorm());
-    }
-    // The point itself is among them (distance 0): drop one zero.
-    const auto self = std::find(squared.begin(), squared.end(), 0.0f);
-    if (self != squared.end()) {
-      *self = squared.back();
-      squared.pop_back();
+      const std::size_t from =
+          static_cast<std::size_t>(start[row + static_cast<std::size_t>(s_lo - s_min)]);
+      const std::size_t to =
+          static_cast<std::size_t>(start[row + static_cast<std::size_t>(s_hi - s_min) + 1]);
+      for (std::size_t j = from; j < to; ++j)
+        if (j != at) squared.push_back((sorted[j] - p).squaredNorm());
     }
     // Neighbours beyond the 5 x 5 cells are at least kReach cells away: the missing ones count
     // with that distance, so an isolated point gets the large mean a k-d tree would give it.
