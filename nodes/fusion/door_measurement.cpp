@@ -92,6 +92,8 @@ Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
   };
   const double inv = 1.0 / p.voxel_size;
   const double ifx = 1.0 / camera.fx, ify = 1.0 / camera.fy;
+  std::uint64_t last_key = kEmpty;
+  std::size_t last_slot = 0;
   *valid = 0;
   for (int y = y0; y < y1; ++y) {
     const float* row = depth.metres.ptr<float>(y);
@@ -107,22 +109,29 @@ Cloud::Ptr voxel_cloud(const Depth& depth, const Camera& camera, const Box& box,
         return static_cast<std::uint64_t>(c + 1048576.0) & 0x1FFFFF;
       };
       const std::uint64_t k = key(px * inv) << 42 | key(py * inv) << 21 | key(z * inv);
-      std::size_t slot = slot_of(k);
-      if (table[slot].key == kEmpty) {
-        if (2 * (used_slots.size() + 1) > table.size()) {
-          std::vector<Sum> old(table.size() * 2);
-          old.swap(table);
-          mask = table.size() - 1;
-          --shift;
-          for (std::size_t& u : used_slots) {
-            const std::size_t to = slot_of(old[u].key);
-            table[to] = old[u];
-            u = to;
+      // Neighbouring pixels mostly fall in the same voxel (a 2 cm voxel spans 4 pixels at
+      // 2.5 m, hundreds on a phone's depth upsampled to its colour camera): no lookup then.
+      std::size_t slot = last_slot;
+      if (k != last_key) {
+        slot = slot_of(k);
+        if (table[slot].key == kEmpty) {
+          if (2 * (used_slots.size() + 1) > table.size()) {
+            std::vector<Sum> old(table.size() * 2);
+            old.swap(table);
+            mask = table.size() - 1;
+            --shift;
+            for (std::size_t& u : used_slots) {
+              const std::size_t to = slot_of(old[u].key);
+              table[to] = old[u];
+              u = to;
+            }
+            slot = slot_of(k);
           }
-          slot = slot_of(k);
+          table[slot].key = k;
+          used_slots.push_back(slot);
         }
-        table[slot].key = k;
-        used_slots.push_back(slot);
+        last_key = k;
+        last_slot = slot;
       }
       Sum& s = table[slot];
       s.x += static_cast<float>(px);
