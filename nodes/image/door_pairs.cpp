@@ -12,6 +12,14 @@
 // (Gaussian in log(aspect / door_aspect), sigma 0.5) + 0.2 size (box height / half the image
 // height, capped at 1: at the poster's 0.3-2 m range a 2 m door fills most of the view).
 // Then non-maximum suppression (IoU > nms_iou), min_score and max_candidates.
+// Stability (departure, docs/image.md "Stable candidates"): in clutter dozens of pairs score
+// within a few hundredths of each other, and which is the maximum flips with any change of
+// the pixels. With fuse_iou < 1 each kept candidate is the weighted mean of the pairs
+// overlapping it more than fuse_iou (weight: overlap above fuse_iou times score above
+// min_score, both rising from 0, so a pair entering the group moves the mean continuously);
+// with rank_by_support pairs are ranked by the summed weight of their group, not by their own
+// score. The poster merges duplicate line pairs in 3D (section B, "club the door line pairs
+// that are the same"); this is the 2D counterpart.
 // Inputs:  vertical    Segments2D  near-vertical edges, a = upper end (image.hough_lines)
 //          horizontal  Segments2D  near-horizontal edges (optional: no top edges)
 //          image       Image       the image the edges come from (optional, for its size;
@@ -20,7 +28,7 @@
 //          boxes       Boxes             class "door", xyxy in pixels, score in [0, 1]
 // Params:  min_gap_px 20, min_gap_frac 0.08, min_overlap_frac 0.5, min_aspect 0.15,
 //          max_aspect 1.2, door_aspect 0.45, top_tolerance_frac 0.06, min_top_coverage 0.5,
-//          nms_iou 0.4, min_score 0.5, max_candidates 3
+//          nms_iou 0.4, min_score 0.5, max_candidates 3, fuse_iou 1 (off), rank_by_support false
 // Example:
 //   - id: pairs
 //     type: image.door_pairs
@@ -80,6 +88,41 @@ std::optional<Segment2D> top_edge(const Segment2D& left, const Segment2D& right,
   return Segment2D{Eigen::Vector2d(xl, wy_l / w), Eigen::Vector2d(xr, wy_r / w)};
 }
 
+// How much pair `j` speaks for the door of pair `i`: 0 below fuse_iou overlap, rising to 1
+// for the same box, times j's score above min_score (0 at min_score), so a pair entering or
+// leaving the neighbourhood (a segment a pixel longer, a score crossing min_score) changes
+// sums and means over it continuously, from weight 0.
+double weight(const Scored& i, const Scored& j, const DoorPairParams& params) {
+  const double overlap = iou(i.box, j.box);
+  if (overlap <= params.fuse_iou) return 0.0;
+  const double quality = (j.candidate.score - params.min_score) / (1.0 - params.min_score);
+  return (overlap - params.fuse_iou) / (1.0 - params.fuse_iou) * std::max(0.0, quality);
+}
+
+// The candidate `head` as the weighted mean of the pairs that describe the same door.
+Scored consensus(const Scored& head, const std::vector<Scored>& scored,
+                 const DoorPairParams& params) {
+  double w_sum = 0, score = 0;
+  Eigen::Vector2d la(0, 0), lb(0, 0), ra(0, 0), rb(0, 0);
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  for (const Scored& s : scored) {
+    const double w = weight(head, s, params);
+    if (w <= 0) continue;
+    w_sum += w, score += w * s.candidate.score;
+    la += w * s.candidate.left.a, lb += w * s.candidate.left.b;
+    ra += w * s.candidate.right.a, rb += w * s.candidate.right.b;
+    x0 += w * s.box.x0, y0 += w * s.box.y0, x1 += w * s.box.x1, y1 += w * s.box.y1;
+  }
+  if (w_sum <= 0) return head;
+  Scored out = head;
+  out.candidate.left = {la / w_sum, lb / w_sum};
+  out.candidate.right = {ra / w_sum, rb / w_sum};
+  out.candidate.score = out.box.score = score / w_sum;
+  out.box.x0 = x0 / w_sum, out.box.y0 = y0 / w_sum, out.box.x1 = x1 / w_sum,
+  out.box.y1 = y1 / w_sum;
+  return out;
+}
+
 }  // namespace
 
 DoorPairResult door_pairs(const Segments2D& vertical, const Segments2D& horizontal, int width,
@@ -136,14 +179,35 @@ DoorPairResult door_pairs(const Segments2D& vertical, const Segments2D& horizont
   std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
     return a.candidate.score > b.candidate.score;
   });
-  for (const Scored& s : scored) {
-    if (static_cast<int>(out.boxes.size()) >= params.max_candidates) break;
-    const bool suppressed = std::any_of(out.boxes.begin(), out.boxes.end(), [&](const Box& kept) {
-      return iou(kept, s.box) > params.nms_iou;
+  // Rank by support (the summed weight of the pairs describing the same door: a door is seen
+  // as many near-identical pairs, leaf, frame and trim edges, and their sum moves less than
+  // any one score), or by the own score.
+  std::vector<double> support(scored.size(), 0.0);
+  if (params.fuse_iou < 1 && params.rank_by_support) {
+    for (std::size_t i = 0; i < scored.size(); ++i) {
+      for (std::size_t j = 0; j < scored.size(); ++j)
+        support[i] += weight(scored[i], scored[j], params);
+    }
+  } else {
+    for (std::size_t i = 0; i < scored.size(); ++i) support[i] = scored[i].candidate.score;
+  }
+  std::vector<std::size_t> order(scored.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return support[a] > support[b]; });
+  std::vector<const Scored*> heads;
+  for (const std::size_t i : order) {
+    const Scored& s = scored[i];
+    if (static_cast<int>(heads.size()) >= params.max_candidates) break;
+    const bool suppressed = std::any_of(heads.begin(), heads.end(), [&](const Scored* kept) {
+      return iou(kept->box, s.box) > params.nms_iou;
     });
-    if (suppressed) continue;
-    out.candidates.push_back(s.candidate);
-    out.boxes.push_back(s.box);
+    if (!suppressed) heads.push_back(&s);
+  }
+  for (const Scored* head : heads) {
+    const Scored fused = params.fuse_iou < 1 ? consensus(*head, scored, params) : *head;
+    out.candidates.push_back(fused.candidate);
+    out.boxes.push_back(fused.box);
   }
   return out;
 }
@@ -180,7 +244,9 @@ class DoorPairs final : public graph::Node {
                 .min_top_coverage = p.get_double("min_top_coverage"),
                 .nms_iou = p.get_double("nms_iou"),
                 .min_score = p.get_double("min_score"),
-                .max_candidates = static_cast<int>(p.get_int("max_candidates"))} {
+                .max_candidates = static_cast<int>(p.get_int("max_candidates")),
+                .fuse_iou = p.get_double("fuse_iou"),
+                .rank_by_support = p.get_bool("rank_by_support")} {
     if (params_.min_aspect > params_.max_aspect)
       throw graph::NodeError("min_aspect must not exceed max_aspect");
   }
@@ -242,6 +308,12 @@ graph::NodeSpec door_pairs_spec() {
                     "a candidate overlapping a better one more is dropped")
       .param_double("min_score", 0.5, "", 0, 1, "candidates scoring less are dropped")
       .param_int("max_candidates", 3, "", 0, 1000, "most candidates kept per image")
+      .param_double("fuse_iou", 1, "", 0, 1,
+                    "pairs overlapping a kept candidate more than this are averaged into it "
+                    "(1: no averaging)")
+      .param_bool("rank_by_support", false,
+                  "rank pairs by the summed weight of the pairs "
+                  "describing the same door, not by their own score")
       .example(kExample)
       .make<DoorPairs>();
 }

@@ -8,12 +8,20 @@
 // are merged before the length test: the poster merges duplicate lines later, in 3D (section
 // B); merging them in 2D already gives the pairing one long edge instead of several short ones;
 // (4) the ends of vertical and horizontal segments are then extended along their line on the
-// edge map (`extend`), since HoughLinesP cuts edges whose Canny trace wiggles by a pixel short.
+// edge map (`extend`), since HoughLinesP cuts edges whose Canny trace wiggles by a pixel short;
+// (5) `method: lsd` finds the segments with the LSD line segment detector on the smoothed
+// image (input `image`) instead of cv::HoughLinesP on the edge map: HoughLinesP takes edge
+// pixels in a pseudo-random order (a fixed seed inside OpenCV, so repeatable) and each line it
+// accepts removes its pixels, so one changed edge pixel anywhere changes which segments come
+// out everywhere; LSD's segments depend only on the pixels around them. On DoorDetect photos
+// with sigma-1 noise 0.86 of LSD's vertical segments come back on the same line (0.58 with
+// HoughLinesP; docs/image.md "Stable candidates").
 // Inputs:  edges       Image       CV_8UC1 edge map (image.canny)
+//          image       Image       the smoothed image the edges come from (optional; method lsd)
 // Outputs: segments    Segments2D  every Hough segment, unmerged
 //          vertical    Segments2D  near-vertical, merged, long enough; a = upper end
 //          horizontal  Segments2D  near-horizontal, merged; a = left end
-// Params:  rho_px 1, theta_deg 1, votes 20, max_gap_px 5, min_length_px 15,
+// Params:  method hough (or lsd), rho_px 1, theta_deg 1, votes 20, max_gap_px 5, min_length_px 15,
 //          min_length_frac 0.03, vertical_tolerance_deg 10, min_vertical_length_px 20,
 //          min_vertical_length_frac 0.2, horizontal_tolerance_deg 20, merge true,
 //          merge_distance_px 3, merge_gap_frac 0.1, extend true
@@ -145,7 +153,30 @@ Segments2D merge_collinear(const Segments2D& segments, bool vertical, double dis
   return current;
 }
 
-HoughResult hough_lines(const cv::Mat& edges, const HoughParams& params) {
+namespace {
+
+// Line segments of `grey` by the LSD line segment detector (cv::LineSegmentDetector, von Gioi
+// et al.): regions of pixels with the same gradient orientation, grown from the strongest
+// gradients first, each fitted by a rectangle and kept when it is unlikely to be chance. Each
+// segment depends only on the pixels around it, and nothing is random.
+std::vector<cv::Vec4i> lsd_segments(const cv::Mat& grey, double min_length) {
+  const cv::Ptr<cv::LineSegmentDetector> detector =
+      cv::createLineSegmentDetector(cv::LSD_REFINE_STD);
+  std::vector<cv::Vec4f> found;
+  detector->detect(grey, found);
+  std::vector<cv::Vec4i> lines;
+  lines.reserve(found.size());
+  for (const cv::Vec4f& l : found) {
+    if (std::hypot(l[2] - l[0], l[3] - l[1]) < min_length) continue;
+    lines.emplace_back(static_cast<int>(std::lround(l[0])), static_cast<int>(std::lround(l[1])),
+                       static_cast<int>(std::lround(l[2])), static_cast<int>(std::lround(l[3])));
+  }
+  return lines;
+}
+
+}  // namespace
+
+HoughResult hough_lines(const cv::Mat& edges, const HoughParams& params, const cv::Mat& grey) {
   if (edges.empty())
     throw graph::NodeError("input 'edges' is empty (0 x 0 pixels): no edge map to search");
   if (edges.type() != CV_8UC1) {
@@ -154,10 +185,21 @@ HoughResult hough_lines(const cv::Mat& edges, const HoughParams& params) {
                            std::to_string(edges.depth()));
   }
   const double height = edges.rows;
+  const double min_length = std::max(params.min_length_px, params.min_length_frac * height);
   std::vector<cv::Vec4i> lines;
-  cv::HoughLinesP(edges, lines, params.rho_px, params.theta_deg * M_PI / 180.0, params.votes,
-                  std::max(params.min_length_px, params.min_length_frac * height),
-                  params.max_gap_px);
+  if (params.method == LineMethod::Lsd) {
+    if (grey.empty())
+      throw graph::NodeError("method lsd needs input 'image' (the grey image the edges come from)");
+    if (grey.size() != edges.size()) {
+      throw graph::NodeError("input 'image' (" + std::to_string(grey.cols) + " x " +
+                             std::to_string(grey.rows) + ") is not the size of 'edges' (" +
+                             std::to_string(edges.cols) + " x " + std::to_string(edges.rows) + ")");
+    }
+    lines = lsd_segments(to_grey(grey, "image"), min_length);
+  } else {
+    cv::HoughLinesP(edges, lines, params.rho_px, params.theta_deg * M_PI / 180.0, params.votes,
+                    min_length, params.max_gap_px);
+  }
   HoughResult out;
   Segments2D vertical, horizontal;
   out.segments.reserve(lines.size());
@@ -197,6 +239,8 @@ HoughResult hough_lines(const cv::Mat& edges, const HoughParams& params) {
 namespace {
 
 constexpr graph::Input<Image> kIn{"edges", "edge map, CV_8UC1 (image.canny)"};
+constexpr graph::Input<Image> kGrey{"image",
+                                    "the (smoothed) image the edges come from, for method lsd"};
 constexpr graph::Output<Segments2D> kSegments{"segments", "every Hough segment, unmerged"};
 constexpr graph::Output<Segments2D> kVertical{
     "vertical", "near-vertical segments, merged, at least the minimum length; a = upper end"};
@@ -212,7 +256,8 @@ constexpr const char* kExample = R"(- id: lines
 class HoughLines final : public graph::Node {
  public:
   explicit HoughLines(const graph::Params& p)
-      : params_{.rho_px = p.get_double("rho_px"),
+      : params_{.method = p.get_string("method") == "lsd" ? LineMethod::Lsd : LineMethod::Hough,
+                .rho_px = p.get_double("rho_px"),
                 .theta_deg = p.get_double("theta_deg"),
                 .votes = static_cast<int>(p.get_int("votes")),
                 .max_gap_px = p.get_double("max_gap_px"),
@@ -230,7 +275,8 @@ class HoughLines final : public graph::Node {
   void process(graph::ProcessContext& ctx) override {
     const auto in = ctx.get(kIn);
     if (!in) throw graph::NodeError("input 'edges' is missing");
-    HoughResult r = hough_lines(in->mat, params_);
+    const auto grey = ctx.get(kGrey);
+    HoughResult r = hough_lines(in->mat, params_, grey ? grey->mat : cv::Mat());
     ctx.emplace(kSegments, std::move(r.segments));
     ctx.emplace(kVertical, std::move(r.vertical));
     ctx.emplace(kHorizontal, std::move(r.horizontal));
@@ -247,9 +293,13 @@ graph::NodeSpec hough_lines_spec() {
              "image.hough_lines",
              "Probabilistic Hough segments, split into near-vertical and near-horizontal.")
       .input(kIn)
+      .input(kGrey, /*optional=*/true)
       .output(kSegments)
       .output(kVertical)
       .output(kHorizontal)
+      .param_enum("method", "hough", {"hough", "lsd"},
+                  "hough: cv::HoughLinesP on the edge map (the poster's); lsd: the LSD line "
+                  "segment detector on input `image` (local and deterministic)")
       .param_double("rho_px", 1, "px", 0.1, 100, "distance resolution of the accumulator")
       .param_double("theta_deg", 1, "deg", 0.05, 45, "angle resolution of the accumulator")
       .param_int("votes", 20, "edge pixels", 1, 100000, "accumulator threshold (cv::HoughLinesP)")

@@ -74,7 +74,9 @@ CannyThresholds canny_thresholds(const cv::Mat& grey, const CannyParams& params)
 cv::Mat canny(const cv::Mat& image, const CannyParams& params);
 
 // --- image.hough_lines --------------------------------------------------------------------
+enum class LineMethod { Hough, Lsd };
 struct HoughParams {
+  LineMethod method = LineMethod::Hough;  // cv::HoughLinesP on the edges, or LSD on the image
   double rho_px = 1;
   double theta_deg = 1;
   int votes = 20;
@@ -95,7 +97,9 @@ struct HoughResult {
   Segments2D vertical;    // near-vertical, merged, long enough; a = upper end
   Segments2D horizontal;  // near-horizontal, merged; a = left end
 };
-HoughResult hough_lines(const cv::Mat& edges, const HoughParams& params);
+// `grey`: the image the edges come from (any type to_grey takes); needed by LineMethod::Lsd only.
+HoughResult hough_lines(const cv::Mat& edges, const HoughParams& params,
+                        const cv::Mat& grey = cv::Mat());
 
 // Merges fragments of the same straight edge among near-vertical segments (`vertical` true,
 // a = upper end on return) or near-horizontal ones (a = left end): fragments within
@@ -116,6 +120,9 @@ struct DoorPairParams {
   double nms_iou = 0.4;
   double min_score = 0.5;
   int max_candidates = 3;
+  double fuse_iou = 1;           // < 1: a kept candidate is the mean of the pairs overlapping it
+                                 // more than this (weighted by overlap and score; 1: no mean)
+  bool rank_by_support = false;  // rank by the summed weight of those pairs, not the own score
 };
 struct DoorPairResult {
   DoorCandidates2D candidates;  // best first

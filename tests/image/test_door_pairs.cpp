@@ -104,6 +104,38 @@ TEST(DoorPairs, SuppressesOverlapsAndCapsTheCount) {
   }
 }
 
+// fuse_iou: a kept candidate is the weighted mean of the near-identical pairs, so it does not
+// jump between them when their scores swap.
+TEST(DoorPairs, NearIdenticalPairsAreAveraged) {
+  const Segments2D vertical{seg(200, 100, 200, 400), seg(204, 100, 204, 400),
+                            seg(300, 100, 300, 400)};
+  const Pairs alone = run_pairs(vertical, std::nullopt, kFrame);
+  const Pairs fused = run_pairs(vertical, std::nullopt, kFrame, "{fuse_iou: 0.6}");
+  ASSERT_EQ(alone.boxes.size(), 1u);
+  ASSERT_EQ(fused.boxes.size(), 1u);
+  EXPECT_TRUE(alone.boxes[0].x0 == 200 || alone.boxes[0].x0 == 204);
+  EXPECT_GT(fused.boxes[0].x0, 200.5);
+  EXPECT_LT(fused.boxes[0].x0, 203.5);
+  EXPECT_GT(fused.candidates[0].left.a.x(), 200.5);
+  EXPECT_LT(fused.candidates[0].left.a.x(), 203.5);
+  EXPECT_NEAR(fused.boxes[0].x1, 300, 1e-9);
+}
+
+// rank_by_support: a door seen as three near-identical pairs outranks a lone pair scoring a
+// little higher (max_candidates 1 keeps one of them).
+TEST(DoorPairs, RankBySupportPrefersTheDoorSeenByMorePairs) {
+  const Segments2D vertical{seg(40, 110, 40, 350),   seg(43, 110, 43, 350),
+                            seg(46, 110, 46, 350),   seg(140, 100, 140, 350),
+                            seg(460, 100, 460, 350), seg(560, 100, 560, 350)};
+  const Pairs by_score = run_pairs(vertical, std::nullopt, kFrame, "{max_candidates: 1}");
+  const Pairs by_support = run_pairs(vertical, std::nullopt, kFrame,
+                                     "{max_candidates: 1, fuse_iou: 0.6, rank_by_support: true}");
+  ASSERT_EQ(by_score.boxes.size(), 1u);
+  ASSERT_EQ(by_support.boxes.size(), 1u);
+  EXPECT_NEAR(by_score.boxes[0].x0, 460, 1e-9);
+  EXPECT_LT(by_support.boxes[0].x0, 50);
+}
+
 TEST(DoorPairs, EmptyImageIsANodeError) {
   // An empty image fed is not the same as no image: it cannot give the size.
   graph::NodeHarness node(node_registry(), "image.door_pairs");

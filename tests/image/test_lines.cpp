@@ -124,5 +124,58 @@ TEST(HoughLines, EmptyOrColourEdgeMapIsANodeError) {
   EXPECT_THROW(run_hough(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0))), graph::NodeError);
 }
 
+// method lsd: the LSD line segment detector on the image the edges come from. A dark door on
+// a lighter wall gives its two side edges (and the top edge), and the same segments when the
+// image gets invisible noise (sigma 1 grey level): LSD's segments depend on the pixels around
+// them only.
+Lines run_lsd(const cv::Mat& grey) {
+  graph::NodeHarness node(node_registry(), "image.hough_lines", "{method: lsd}");
+  node.feed("edges", share(canny(grey, {})));
+  node.feed("image", share(grey));
+  node.run();
+  return {*node.output<Segments2D>("segments"), *node.output<Segments2D>("vertical"),
+          *node.output<Segments2D>("horizontal")};
+}
+cv::Mat drawn_door() {
+  cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(170));
+  cv::rectangle(grey, cv::Rect(250, 90, 140, 360), cv::Scalar(90), cv::FILLED);
+  cv::GaussianBlur(grey, grey, cv::Size(5, 5), 1.0);
+  return grey;
+}
+TEST(HoughLines, LsdFindsTheDoorEdgesOnTheImage) {
+  const Lines lines = run_lsd(drawn_door());
+  ASSERT_GE(lines.vertical.size(), 2u);
+  bool left = false, right = false;
+  for (const Segment2D& s : lines.vertical) {
+    EXPECT_LT(s.a.y(), s.b.y());  // a = upper end
+    left = left || (std::abs(s.a.x() - 249.5) < 2 && s.length() > 300);
+    right = right || (std::abs(s.a.x() - 389.5) < 2 && s.length() > 300);
+  }
+  EXPECT_TRUE(left && right);
+  EXPECT_FALSE(lines.horizontal.empty());
+}
+TEST(HoughLines, LsdGivesTheSameSegmentsUnderInvisibleNoise) {
+  const cv::Mat clean = drawn_door();
+  cv::Mat noise(clean.size(), CV_32F), noisy;
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+  clean.convertTo(noisy, CV_32F);
+  noisy += noise;
+  noisy.convertTo(noisy, CV_8U);
+  const Lines a = run_lsd(clean), b = run_lsd(noisy);
+  ASSERT_EQ(a.vertical.size(), b.vertical.size());
+  for (std::size_t i = 0; i < a.vertical.size(); ++i) {
+    double best = 1e9;
+    for (const Segment2D& t : b.vertical)
+      best = std::min(best, (a.vertical[i].a - t.a).norm() + (a.vertical[i].b - t.b).norm());
+    EXPECT_LT(best, 3.0) << "segment " << i;
+  }
+}
+TEST(HoughLines, LsdWithoutTheImageIsANodeError) {
+  graph::NodeHarness node(node_registry(), "image.hough_lines", "{method: lsd}");
+  node.feed("edges", share(cv::Mat(48, 64, CV_8UC1, cv::Scalar(0))));
+  EXPECT_THROW(node.run(), graph::NodeError);
+}
+
 }  // namespace
 }  // namespace lintel::image
