@@ -8,7 +8,8 @@
 //                          T = worker threads (0: all cores). Counter fps = photos per second.
 //   BM_Stage               the functions behind the nodes on the decoded photo, one thread:
 //                          resize (INTER_AREA) -> equalize -> bilateral -> canny -> hough_lines
-//                          -> door_pairs -> box mapping back to the photo
+//                          (LSD) -> door_pairs (near-identical pairs averaged) -> box mapping
+//                          back to the photo, as in pipelines/image_doors.yaml
 //   BM_StageFullSize       the same chain without the resize (the chain at 1920x1440)
 //   BM_OpenCvBaseline      the straightforward OpenCV script (bench/image_baseline.hpp) on
 //                          the 1920x1440 photo, one thread
@@ -150,8 +151,12 @@ Boxes stage(const cv::Mat& bgr, int long_side_px) {
   const cv::Mat grey = image::equalize(work, {});
   const cv::Mat smooth = image::bilateral(grey, {});
   const cv::Mat edges = image::canny(smooth, {});
-  const image::HoughResult lines = image::hough_lines(edges, {});
-  Boxes boxes = image::door_pairs(lines.vertical, lines.horizontal, work.cols, work.rows, {}).boxes;
+  // The settings of pipelines/image_doors.yaml: LSD segments, near-identical pairs averaged.
+  const image::HoughResult lines =
+      image::hough_lines(edges, {.method = image::LineMethod::Lsd}, smooth);
+  Boxes boxes =
+      image::door_pairs(lines.vertical, lines.horizontal, work.cols, work.rows, {.fuse_iou = 0.6})
+          .boxes;
   for (Box& b : boxes) b = image::map_box(b, work.size(), bgr.size());
   return boxes;
 }

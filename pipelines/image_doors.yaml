@@ -1,6 +1,6 @@
 # Door boxes in any photo, 2D only (DRC Atlas poster, section A; docs/image.md):
 # image -> working resolution (longer side 640 px) -> histogram equalisation -> bilateral
-# filter -> Canny -> probabilistic Hough -> pairs of near-vertical edges with a top edge
+# filter -> Canny -> line segments (LSD on the filtered image) -> pairs of near-vertical edges with a top edge
 # -> `boxes` (class door), and in each door the handle by colour growth (poster D) -> `boxes`
 # of class handle -> mapped back into the photo's own pixels.
 #   lintel run pipelines/image_doors.yaml --input photo.jpg --output results.jsonl
@@ -53,14 +53,16 @@ nodes:
   - id: lines
     type: image.hough_lines
     params:
+      method: lsd                  # local and deterministic segments (docs/image.md)
       vertical_tolerance_deg: ${vertical_tolerance_deg}
       min_vertical_length_frac: ${min_vertical_length_frac}
-    inputs: {edges: edges.edges}
+    inputs: {edges: edges.edges, image: smooth.image}
   - id: pairs
     type: image.door_pairs
     params:
       min_gap_frac: ${min_gap_frac}
       max_candidates: ${max_candidates}
+      fuse_iou: 0.6                # each door = the mean of the pairs overlapping it (docs/image.md)
     inputs: {vertical: lines.vertical, horizontal: lines.horizontal, image: work.image}
   - id: handle
     type: image.handle_grow

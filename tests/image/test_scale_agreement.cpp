@@ -6,7 +6,8 @@
 //     640x480 (and portrait), drawn once at the largest size and shrunk with INTER_AREA;
 //   - real photos of DoorDetect dev (../shared/data/doordetect-dev/images; skipped when not
 //     there) at 0.5x (INTER_AREA) and 2x (INTER_CUBIC) of their own size, and with sigma-1
-//     noise; the fractions that agree are printed (docs/image.md). LINTEL_SCALE_PHOTOS=all runs
+//     noise; the fractions that agree are printed (docs/image.md), and at least 0.4 of the
+//     door boxes must agree at half and double size. LINTEL_SCALE_PHOTOS=all runs
 //     every photo, a number N every N-th (default 4: 30 of the 120).
 #include <gtest/gtest.h>
 
@@ -236,14 +237,17 @@ TEST(ScaleAgreement, WithoutTheWorkingResolutionTheBoxesDependOnTheSize) {
   EXPECT_GT(disagreeing, 0);
 }
 
-// Real photos: only a fraction of the boxes agree, and not because of the resolution: the
-// same photo with invisible noise (sigma 1 grey level, "noise") disagrees as often. In clutter
-// many line pairs score within a few hundredths of each other, so which three survive NMS and
-// max_candidates, and where Hough ends a segment, change with any change of the pixels
-// (docs/image.md). Measured on all 120 photos: door boxes agreeing at IoU >= 0.9 half 0.24,
-// double 0.29, noise 0.26 (the chain at each photo's own size, long_side_px 0: 0.09, 0.05,
-// 0.18). The bound 0.2 for half and double sits below the first and well above the second, so
-// the test fails when boxes depend on the photo's size again.
+// Real photos: about half of the door boxes agree. In clutter many line pairs score within a
+// few hundredths of each other, so which three survive NMS and max_candidates changes with any
+// change of the pixels: the same photo with invisible noise (sigma 1 grey level, "noise") is
+// the floor (docs/image.md, "Stable candidates"). Measured on all 120 photos, door boxes
+// agreeing at IoU >= 0.9, half / double / noise:
+//   each photo at its own size (long_side_px 0)                    0.09 0.05 0.18
+//   working resolution 640, cv::HoughLinesP                        0.24 0.29 0.26
+//   + LSD segments and the mean of near-identical pairs (now)      0.46 0.57 0.61
+// and on the default 30 photos (every 4th) now 0.46 / 0.59 / 0.67. The bound 0.4 for half and
+// double sits below those and well above the HoughLinesP figures, so the test fails when the
+// segments become order-dependent again (or boxes depend on the photo's size).
 TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
   const fs::path source =
       fs::path(LINTEL_SOURCE_DIR) / ".." / "shared" / "data" / "doordetect-dev" / "images";
@@ -340,7 +344,7 @@ TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
       RecordProperty(std::string(cls) + "_" + other + "_photo_fraction",
                      std::to_string(photo_fraction));
       if (std::string(cls) == "door" && std::string(other) != "noise") {
-        EXPECT_GE(box_fraction, 0.2) << cls << " " << other;
+        EXPECT_GE(box_fraction, 0.4) << cls << " " << other;
       }
     }
   }
