@@ -109,6 +109,45 @@ TEST(RgbdSource, OffsetDepthCameraIsReprojectedWithAZBuffer) {
   EXPECT_EQ(out.at<float>(25, 33), 0.0f);
 }
 
+// A phone's depth beside its colour camera: the same pose, a quarter of the resolution (20 x
+// 15 px, K scaled). Each colour pixel takes the depth pixel its ray falls in: colour pixel u
+// maps to depth pixel round(25 (u - 39.5) / 100 + 9.5) = round((u - 1.5) / 4), so colour
+// columns 0..5 read depth columns 0..1 and the value steps where that rounding does.
+TEST(RgbdSource, CoLocatedLowResolutionDepthIsResampledToTheColourCamera) {
+  TempDir dir;
+  std::string yaml = "format: lintel-dataset\nversion: 1\nsensors:\n";
+  yaml +=
+      "  depth:\n    frame: camera_depth_optical\n    T_base_sensor: {xyz: [0, 0, 0], "
+      "rpy_deg: [0, 0, 0]}\n";
+  yaml += "    intrinsics: {fx: 25, fy: 25, cx: 9.5, cy: 7, width: 20, height: 15}\n";
+  yaml += "    depth_scale: 0.001\n";
+  yaml +=
+      "  color:\n    frame: camera_color_optical\n    T_base_sensor: {xyz: [0, 0, 0], "
+      "rpy_deg: [0, 0, 0]}\n";
+  yaml += "    intrinsics: {fx: 100, fy: 100, cx: 39.5, cy: 29.5, width: 80, height: 60}\n";
+  cv::Mat depth(15, 20, CV_16UC1);
+  for (int v = 0; v < 15; ++v)
+    for (int u = 0; u < 20; ++u) depth.at<std::uint16_t>(v, u) = 1000 + 10 * u + v;
+  write_dataset(dir, yaml, {depth});
+  SourceHarness source(node_registry(), "io.rgbd_source", params_for(dir));
+  ASSERT_TRUE(source.next());
+  const cv::Mat& out = source.output<Depth>("depth")->metres;
+  ASSERT_EQ(out.size(), cv::Size(kWidth, kHeight));
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u) {
+      const long du = std::lround(25.0 * (u - 39.5) / 100.0 + 9.5);
+      const long dv = std::lround(25.0 * (v - 29.5) / 100.0 + 7.0);
+      ASSERT_GE(du, 0);
+      ASSERT_LT(du, 20);
+      ASSERT_GE(dv, 0);
+      ASSERT_LT(dv, 15);
+      ASSERT_FLOAT_EQ(out.at<float>(v, u), 0.001f * static_cast<float>(1000 + 10 * du + dv))
+          << u << "," << v;
+    }
+  // Every colour pixel has depth: no holes, unlike the reprojection of separate cameras.
+  EXPECT_EQ(cv::countNonZero(out), kWidth * kHeight);
+}
+
 TEST(RgbdSource, CorruptOrMisSizedDepthFailsOnlyItsFrame) {
   TempDir dir;
   write_dataset(dir, sensor_yaml("[0, 0, 0]"),

@@ -114,6 +114,39 @@ TEST(SimDepth, TimeOfFlightNoiseIsFlat) {
   EXPECT_EQ(b.scenario.depth->max_range, 9.0);
 }
 
+// Phone LiDAR: sigma(z) = 4 mm + 6 mm z, half of the variance on a 24x24 dot grid and bilinear
+// between the dots. Over a 120 x 120 px patch the smooth half keeps about 4/9 of its variance
+// (bilinear interpolation of independent dots), so the spread is sqrt(0.5 + 0.5 * 4/9) = 0.85
+// sigma(z): checked within 15% of that at 1 and 3 m (one frame: ~130 dots in the patch, so the
+// smooth half's own sample spread is ~10%). Neighbouring pixels share the smooth part: their errors
+// correlate (independent noise alone would give a correlation of 0 +- 0.01 over these 14,000
+// pairs).
+TEST(SimDepth, PhoneLidarNoiseGrowsWithRangeAndIsSpatiallyCorrelated) {
+  const std::string lidar =
+      "  depth: {model: lidar, mount: {xyz: [0, 0, 1], rpy_deg: [-90, 0, -90]}}\n";
+  for (const double z : {1.0, 3.0}) {
+    const auto b = build(frontal_wall_yaml(z, lidar));
+    ASSERT_EQ(b.scenario.depth->camera.width, 256);
+    ASSERT_EQ(b.scenario.depth->camera.height, 192);
+    const DepthImage depth = render(b);
+    const std::vector<double> values = centre_patch(depth, 60);
+    ASSERT_GT(values.size(), 10000u);
+    const double sigma = 0.004 + 0.006 * z;
+    EXPECT_NEAR(testing::stddev(values), 0.85 * sigma, 0.15 * 0.85 * sigma) << "at " << z << " m";
+    EXPECT_NEAR(testing::mean(values), z, sigma) << "bias at " << z << " m";
+    const double m = testing::mean(values);
+    double cross = 0, square = 0;
+    for (int v = depth.height / 2 - 60; v < depth.height / 2 + 60; ++v)
+      for (int u = depth.width / 2 - 60; u < depth.width / 2 + 59; ++u) {
+        const double a = depth.z[static_cast<std::size_t>(v * depth.width + u)] - m;
+        const double c = depth.z[static_cast<std::size_t>(v * depth.width + u + 1)] - m;
+        cross += a * c;
+        square += a * a;
+      }
+    EXPECT_GT(cross / square, 0.1) << "at " << z << " m";
+  }
+}
+
 TEST(SimDepth, SameSeedSameNoiseOtherSeedOtherNoise) {
   const auto b = build(frontal_wall_yaml(2.0, kKinect));
   EXPECT_EQ(render(b, 7).z, render(b, 7).z);
