@@ -3,14 +3,17 @@
 // image (2.6) as the validation box; select the detection matching it by IoU with the chosen
 // strategy (2.3, Algorithm 1; 3.7.2 conservative / bold / aggressive / dummy); measure the door
 // in the selected box's depth (2.4, measure_door); move the measurement into the world with the
-// odometry; update the filter block-wise (2.5): the door size and centre only while the whole
-// leaf is in view and the re-projected corners stay inside the image, the handle only while the
-// door is complete (3.5.1); innovation gating refuses outliers. Outputs the target (doors[0])
+// odometry; update the filter block-wise (2.5): the normal, then the plane's offset and one
+// row per leaf edge in view, so a partial view updates only what it observes (a refinement of
+// 3.5.1's suspension of incomplete doors); the handle whenever the leaf's plane is measured and
+// the handle box is whole; innovation gating refuses outliers. Outputs the target (doors[0])
 // in the current base frame with the results extension `track` (docs/formats.md).
 // Departures (docs/fusion.md, "Tracker"): the first target is the region of interest
-// `initial_roi` or the best-scoring detection (the thesis clicked it in a window); the handle
-// is measured in the door frame of the updated state rather than the measured door; R comes
-// from the axial/lateral noise model scaled to the plane fit; innovation gating is added.
+// `initial_roi` or the best-scoring detection (the thesis clicked it in a window); a dimension
+// the first view cuts starts from a prior size; the handle is a world point taken at the front
+// of its points rather than a door-frame point; the centre's uncertainty turns with the door
+// frame; R comes from the axial/lateral noise model scaled to the plane fit; innovation gating
+// is added.
 // Inputs:  boxes     Boxes   2D door and handle detections (detect.box_file, detect.onnx)
 //          depth     Depth   depth registered to the colour camera (metres)
 //          camera    Camera  intrinsics and T_base_camera (must be known)
@@ -89,6 +92,10 @@ TrackerParams tracker_params(const graph::Params& p) {
     t.measurement.voxel_size = old_voxel;
   t.lost_after = static_cast<int>(p.get_int("lost_after"));
   t.handle_needs_complete_door = p.get_bool("handle_needs_complete_door");
+  t.prior_width = p.get_double("prior_width_m");
+  t.prior_width_sigma = p.get_double("prior_width_sigma_m");
+  t.prior_height = p.get_double("prior_height_m");
+  t.prior_height_sigma = p.get_double("prior_height_sigma_m");
   return t;
 }
 
@@ -172,7 +179,16 @@ graph::NodeSpec door_tracker_spec() {
       .param_int("lost_after", d.lost_after, "frames", 1, 100000,
                  "frames without an update after which the status is `lost`")
       .param_bool("handle_needs_complete_door", d.handle_needs_complete_door,
-                  "update the handle only while the whole leaf is in view (thesis 3.5.1)")
+                  "update the handle only while the whole width of the leaf is in view (thesis "
+                  "3.5.1; off by default: the handle is a world point, which needs only the plane)")
+      .param_double("prior_width_m", d.prior_width, "m", 0.1, 5,
+                    "width a door starts with when the first view does not see both side edges")
+      .param_double("prior_width_sigma_m", d.prior_width_sigma, "m", 0.001, 5,
+                    "spread of that prior (of the doors the robot meets)")
+      .param_double("prior_height_m", d.prior_height, "m", 0.1, 5,
+                    "height a door starts with when the first view does not see top and bottom")
+      .param_double("prior_height_sigma_m", d.prior_height_sigma, "m", 0.001, 5,
+                    "spread of that prior")
       .serial();
   add_measurement_params(spec);
   return spec.example(kExample).make<DoorTrackerNode>();
