@@ -266,6 +266,15 @@ LeafPlane fit_leaf_plane(const Cloud& cloud, const MeasurementParams& p) {
   return plane;
 }
 
+// Indices of the voxels within `threshold` of `plane`.
+pcl::Indices band_of(const Cloud& voxels, const LeafPlane& plane, double threshold) {
+  pcl::Indices band;
+  for (std::size_t i = 0; i < voxels.size(); ++i)
+    if (std::abs(plane.offset(voxels[i].getVector3fMap().cast<double>())) <= threshold)
+      band.push_back(static_cast<int>(i));
+  return band;
+}
+
 }  // namespace
 
 std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& camera,
@@ -317,36 +326,24 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
   pcl::ModelCoefficients coefficients;
   sac.segment(inliers, coefficients);
   if (sample != voxels && coefficients.values.size() == 4) {
-    // Inliers among all voxels, then two least-squares refits to them (local optimisation, as
-    // LO-RANSAC does): a hypothesis from the subset is a little off the best one over all.
-    Eigen::Vector3d n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-    double d = coefficients.values[3];
-    for (int pass = 0; pass < 2; ++pass) {
-      const double norm = n.norm();
-      if (!(norm > 0)) break;
-      n /= norm;
-      d /= norm;
-      inliers.indices.clear();
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (std::size_t i = 0; i < voxels->size(); ++i) {
-        const Eigen::Vector3d q = (*voxels)[i].getVector3fMap().cast<double>();
-        if (std::abs(n.dot(q) + d) > threshold) continue;
-        inliers.indices.push_back(static_cast<int>(i));
-        mean += q;
+    // Inliers among all voxels, one least-squares refit to them and the inliers again (local
+    // optimisation, as LO-RANSAC does): a hypothesis from the subset is a little off the best
+    // one over all.
+    LeafPlane hypothesis;
+    const Eigen::Vector3d n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+    inliers.indices.clear();
+    if (n.norm() > 0) {
+      hypothesis.n = n / n.norm();
+      hypothesis.d = coefficients.values[3] / n.norm();
+      inliers.indices = band_of(*voxels, hypothesis, threshold);
+      if (inliers.indices.size() >= 3) {
+        hypothesis = fit_leaf_plane(Cloud(*voxels, inliers.indices), params);
+        inliers.indices = band_of(*voxels, hypothesis, threshold);
       }
-      if (pass == 1 || inliers.indices.size() < 3) break;
-      mean /= static_cast<double>(inliers.indices.size());
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (const int i : inliers.indices) {
-        const Eigen::Vector3d r =
-            (*voxels)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>() - mean;
-        cov += r * r.transpose();
-      }
-      n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
-      d = -n.dot(mean);
     }
-    for (int k = 0; k < 3; ++k) coefficients.values[static_cast<std::size_t>(k)] = n(k);
-    coefficients.values[3] = static_cast<float>(d);
+    for (int k = 0; k < 3; ++k)
+      coefficients.values[static_cast<std::size_t>(k)] = static_cast<float>(hypothesis.n(k));
+    coefficients.values[3] = static_cast<float>(hypothesis.d);
   }
   const int count = static_cast<int>(inliers.indices.size());
   const double fraction = static_cast<double>(count) / static_cast<double>(voxels->size());
@@ -382,9 +379,7 @@ std::optional<DoorMeasurement> measure_door(const Depth& depth, const Camera& ca
   // band truncates the noise unevenly where the two planes part): refit to the voxels near the
   // current plane a few times, which settles on the plane the points are symmetric about.
   for (int iteration = 0; iteration < 3; ++iteration) {
-    Cloud band;
-    for (const auto& q : *voxels)
-      if (std::abs(plane.offset(Eigen::Vector3d(q.x, q.y, q.z))) <= threshold) band.push_back(q);
+    const Cloud band(*voxels, band_of(*voxels, plane, threshold));
     if (band.size() < 3) break;
     plane = fit_leaf_plane(band, params);
   }

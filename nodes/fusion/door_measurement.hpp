@@ -75,6 +75,21 @@ struct DoorMeasurement {
   bool handle_on_plane = false;
 };
 
+// Whether `box` reaches the border of a `width` x `height` image on `side` (0 left, 1 right,
+// 2 top, 3 bottom), i.e. comes within `margin` px of it: what it holds may go on beyond.
+inline bool box_cut(const Box& box, int side, int width, int height, double margin) {
+  switch (side) {
+    case 0:
+      return box.x0 <= margin;
+    case 1:
+      return box.x1 >= width - margin;
+    case 2:
+      return box.y0 <= margin;
+    default:
+      return box.y1 >= height - margin;
+  }
+}
+
 // `depth` registered to `camera` (same size). `handle_box` may be null. Returns nullopt and
 // fills `why` (e.g. "142 of 600 points on the plane, below 0.5") when the frame must be
 // skipped. Never throws on empty or NaN depth.

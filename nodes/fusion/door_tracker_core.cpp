@@ -179,33 +179,26 @@ void DoorTracker::update_door(const DoorMeasurement& m, const Eigen::Isometry3d&
   filter_.turn_centre_uncertainty(D * D_before.transpose());
 
   const Edges e = edges_of(m, T_world_camera, D, side_cut);
-  std::vector<Eigen::Matrix<double, 1, 11>> H;
-  std::vector<double> z, sigma;
+  // At most 5 rows: the plane's offset and 4 edges.
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(5, 11);
+  Eigen::VectorXd z(5), sigma(5);
+  int n = 0;
   auto row = [&](int axis, int size_index, double half_sign, double value, double s) {
-    Eigen::Matrix<double, 1, 11> h = Eigen::Matrix<double, 1, 11>::Zero();
-    h.segment<3>(0) = D.col(axis).transpose();
-    if (size_index >= 0) h(size_index) = half_sign * 0.5;
-    H.push_back(h);
-    z.push_back(value);
-    sigma.push_back(s);
+    H.block<1, 3>(n, 0) = D.col(axis).transpose();
+    if (size_index >= 0) H(n, size_index) = half_sign * 0.5;
+    z(n) = value;
+    sigma(n) = s;
+    ++n;
   };
   row(0, -1, 0, D.col(0).dot(T_world_camera * m.center), sig.centre_normal);
   for (int k = 0; k < 2; ++k) {
     if (e.lateral_seen[k]) row(1, 7, k == 0 ? -1 : 1, e.lateral[k], sig.edge);
     if (e.vertical_seen[k]) row(2, 6, k == 0 ? -1 : 1, e.vertical[k], sig.edge);
   }
-  const int n = static_cast<int>(H.size());
-  Eigen::MatrixXd Hm(n, 11);
-  Eigen::VectorXd zm(n);
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    Hm.row(i) = H[static_cast<std::size_t>(i)];
-    zm(i) = z[static_cast<std::size_t>(i)];
-    R(i, i) = sigma[static_cast<std::size_t>(i)] * sigma[static_cast<std::size_t>(i)];
-  }
+  const Eigen::MatrixXd R = sigma.head(n).array().square().matrix().asDiagonal();
   std::vector<Block> blocks{Block::Centre};
   if (n > 1) blocks.push_back(Block::Size);
-  const UpdateResult r = filter_.update_rows(Hm, zm, R, blocks);
+  const UpdateResult r = filter_.update_rows(H.topRows(n), z.head(n), R, blocks);
   updated.insert(updated.end(), r.updated.begin(), r.updated.end());
   gated = r.gated;
 }
@@ -217,6 +210,10 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
   track.strategy = name_of(params_.strategy);
   const Eigen::Isometry3d T_world_camera = T_world_base * camera.T_base_camera;
   const bool was_initialised = filter_.initialised();
+  const double margin = std::max(params_.margin_px, params_.measurement.border_margin);
+  auto cut = [&](const std::optional<Box>& b, int side) {
+    return b && box_cut(*b, side, camera.width, camera.height, margin);
+  };
 
   // Predict (eq. 2.13-2.14) and re-project the prior (section 2.6).
   Reprojection validation;
@@ -242,11 +239,9 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
     std::string why;
     // A handle box at the image border holds part of the handle, whose centre would be off
     // the grasp point: such a handle is not measured (the door still is).
-    const double margin = std::max(params_.margin_px, params_.measurement.border_margin);
-    const bool handle_whole = selection.handle && selection.handle->x0 > margin &&
-                              selection.handle->y0 > margin &&
-                              selection.handle->x1 < camera.width - margin &&
-                              selection.handle->y1 < camera.height - margin;
+    bool handle_whole = selection.handle.has_value();
+    for (int side = 0; side < 4 && handle_whole; ++side)
+      handle_whole = !cut(selection.handle, side);
     m = measure_door(depth, camera, *selection.door, handle_whole ? &*selection.handle : nullptr,
                      mp, &why);
     if (!m) out.note = "measurement skipped: " + why;
@@ -261,20 +256,6 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
   if (m) {
     // Which sides of the leaf are in view (thesis 3.5.1, refined per dimension): a side is cut
     // when the selected box or the re-projected state reaches that image border.
-    const double margin = std::max(params_.margin_px, params_.measurement.border_margin);
-    auto cut = [&](const std::optional<Box>& b, int side) {
-      if (!b) return false;
-      switch (side) {
-        case 0:
-          return b->x0 <= margin;
-        case 1:
-          return b->x1 >= camera.width - margin;
-        case 2:
-          return b->y0 <= margin;
-        default:
-          return b->y1 >= camera.height - margin;
-      }
-    };
     bool side_cut[4];
     for (int k = 0; k < 4; ++k) side_cut[k] = cut(selection.door, k) || cut(validation.box, k);
     const bool lateral_ok = !side_cut[0] && !side_cut[1];

@@ -93,7 +93,6 @@ class DoorKalman {
   // Turns the centre block's uncertainty (its rows and columns of P) by `R`, e.g. the rotation
   // from the door frame before a normal update to the one after it.
   void turn_centre_uncertainty(const Eigen::Matrix3d& R);
-  double unset_sigma() const { return params_.unset_sigma; }
 
   const DoorState& x() const { return x_; }
   const DoorCovariance& P() const { return P_; }

@@ -76,9 +76,11 @@ class MeasureDoorNode final : public graph::Node {
       if (const auto m = measure_door(*depth, *camera, *door_box, handle_box, params)) {
         Door door = to_door(*m, T, door_box->score);
         door.world_frame = pose != nullptr;
-        const double margin = params.border_margin;
-        door.width_seen = door_box->x0 > margin && door_box->x1 < camera->width - margin;
-        door.height_seen = door_box->y0 > margin && door_box->y1 < camera->height - margin;
+        const auto cut = [&](int side) {
+          return box_cut(*door_box, side, camera->width, camera->height, params.border_margin);
+        };
+        door.width_seen = !cut(0) && !cut(1);
+        door.height_seen = !cut(2) && !cut(3);
         doors.push_back(std::move(door));
       }
     }
