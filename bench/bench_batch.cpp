@@ -62,15 +62,6 @@ const fs::path& datasets() {
   return dir;
 }
 
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
-
 void BM_Batch(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
   batch::Options options;
@@ -88,7 +79,7 @@ void BM_Batch(benchmark::State& state) {
     options.out = out_root.string();
     state.ResumeTiming();
     const double cpu_before = process_cpu_s();
-    const batch::Summary summary = batch::run_batch(registry(), options, batch::Hooks{});
+    const batch::Summary summary = batch::run_batch(all_nodes(), options, batch::Hooks{});
     cpu_s += process_cpu_s() - cpu_before;
     if (!summary.all_ok() || summary.ok != kItems) {
       state.SkipWithError("a batch item failed");

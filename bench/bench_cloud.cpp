@@ -30,15 +30,6 @@ namespace {
 
 using namespace lintel;
 
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
-
 constexpr double kWallX = 2.0;
 double kinect_sigma(double z) {
   return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
@@ -76,7 +67,7 @@ const double kThreshold = 3 * kinect_sigma(kWallX);
 void BM_FitPlane(benchmark::State& state) {
   const std::string estimator = kEstimators[state.range(0)];
   state.SetLabel(estimator);
-  graph::NodeHarness fit(registry(), "cloud.fit_plane",
+  graph::NodeHarness fit(all_nodes(), "cloud.fit_plane",
                          "{estimator: " + estimator + ", distance_threshold_m: " +
                              std::to_string(kThreshold) + ", max_iterations: 1000}");
   fit.feed("cloud", wall_with_outliers());
@@ -135,7 +126,7 @@ const char* const kNormalMethods[] = {"{method: radius, radius_m: 0.05}", "{meth
 
 void BM_Normals(benchmark::State& state) {
   state.SetLabel(kNormalMethods[state.range(0)]);
-  graph::NodeHarness normals(registry(), "cloud.normals", kNormalMethods[state.range(0)]);
+  graph::NodeHarness normals(all_nodes(), "cloud.normals", kNormalMethods[state.range(0)]);
   normals.feed("cloud", organised_wall())
       .feed("sensor_pose", std::make_shared<const Pose>(camera_pose()));
   for (auto _ : state) normals.run();
@@ -177,7 +168,7 @@ std::shared_ptr<const CloudXYZ> tiles() {
 }
 
 void BM_Clusters(benchmark::State& state) {
-  graph::NodeHarness clusters(registry(), "cloud.euclidean_clusters",
+  graph::NodeHarness clusters(all_nodes(), "cloud.euclidean_clusters",
                               "{tolerance_m: 0.04, min_points: 50}");
   clusters.feed("cloud", tiles());
   for (auto _ : state) clusters.run();

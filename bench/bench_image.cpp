@@ -49,15 +49,6 @@ const cv::Mat& input() {
   return image;
 }
 
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
-
 Boxes lintel_stage(const cv::Mat& bgr) {
   const cv::Mat grey = image::equalize(bgr, {});
   const cv::Mat smooth = image::bilateral(grey, {});
@@ -79,11 +70,11 @@ void BM_ImageStage(benchmark::State& state) {
 BENCHMARK(BM_ImageStage)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ImageStageNodes(benchmark::State& state) {
-  graph::NodeHarness equalize(registry(), "image.equalize");
-  graph::NodeHarness smooth(registry(), "image.bilateral");
-  graph::NodeHarness edges(registry(), "image.canny");
-  graph::NodeHarness lines(registry(), "image.hough_lines");
-  graph::NodeHarness pairs(registry(), "image.door_pairs");
+  graph::NodeHarness equalize(all_nodes(), "image.equalize");
+  graph::NodeHarness smooth(all_nodes(), "image.bilateral");
+  graph::NodeHarness edges(all_nodes(), "image.canny");
+  graph::NodeHarness lines(all_nodes(), "image.hough_lines");
+  graph::NodeHarness pairs(all_nodes(), "image.door_pairs");
   const auto image = std::make_shared<const Image>(Image{input()});
   for (auto _ : state) {
     equalize.feed("image", image).run();

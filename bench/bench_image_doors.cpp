@@ -92,15 +92,6 @@ const fs::path& photo_folder() {
   return folder;
 }
 
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
-
 graph::Plan image_doors_plan(int long_side_px) {
   graph::LoadOptions options;
   options.vars["working_long_side_px"] = std::to_string(long_side_px);
@@ -112,7 +103,7 @@ graph::Plan image_doors_plan(int long_side_px) {
   graph::Diagnostics diagnostics;
   const auto doc = graph::load_pipeline(
       std::string(LINTEL_SOURCE_DIR) + "/pipelines/image_doors.yaml", options, diagnostics);
-  auto plan = graph::validate(doc, registry(), diagnostics);
+  auto plan = graph::validate(doc, all_nodes(), diagnostics);
   if (!plan || diagnostics.has_errors()) {
     std::fprintf(stderr, "%s", diagnostics.format().c_str());
     std::abort();

@@ -69,28 +69,19 @@ const Pair& input() {
   return pair;
 }
 
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
-
 template <class T>
 std::shared_ptr<const T> share(T value) {
   return std::make_shared<const T>(std::move(value));
 }
 
 struct Chain {
-  graph::NodeHarness equalize{registry(), "image.equalize", "{method: global}"};
-  graph::NodeHarness smooth{registry(), "image.bilateral"};
-  graph::NodeHarness edges{registry(), "image.canny"};
-  graph::NodeHarness lines{registry(), "image.hough_lines"};
-  graph::NodeHarness disparity{registry(), "stereo.disparity",
+  graph::NodeHarness equalize{all_nodes(), "image.equalize", "{method: global}"};
+  graph::NodeHarness smooth{all_nodes(), "image.bilateral"};
+  graph::NodeHarness edges{all_nodes(), "image.canny"};
+  graph::NodeHarness lines{all_nodes(), "image.hough_lines"};
+  graph::NodeHarness disparity{all_nodes(), "stereo.disparity",
                                "{num_disparities: 96, downscale: 2}"};
-  graph::NodeHarness door_lines{registry(), "stereo.door_lines"};
+  graph::NodeHarness door_lines{all_nodes(), "stereo.door_lines"};
 
   std::size_t run(const Pair& p) {
     const auto left = share(p.left);

@@ -14,4 +14,13 @@ void register_all(graph::Registry& registry) {
   register_detect(registry);
 }
 
+const graph::Registry& all_nodes() {
+  static const graph::Registry registry = [] {
+    graph::Registry r;
+    register_all(r);
+    return r;
+  }();
+  return registry;
+}
+
 }  // namespace lintel

@@ -17,4 +17,8 @@ void register_detect(graph::Registry& registry);   // nodes/detect/register.cpp
 // Every family, plus the framework's probe nodes.
 void register_all(graph::Registry& registry);
 
+// A registry of every family and the probe nodes, built on first use and shared (it is only
+// read once built), for programs that need no other: tests and benchmarks.
+const graph::Registry& all_nodes();
+
 }  // namespace lintel

@@ -14,15 +14,6 @@
 namespace lintel::doorway {
 namespace {
 
-const graph::Registry& registry() {
-  static const graph::Registry r = [] {
-    graph::Registry reg;
-    register_all(reg);
-    return reg;
-  }();
-  return r;
-}
-
 std::shared_ptr<const CloudXYZ> doorway_scene() {
   auto boxes = testing::wall_with_opening(3.0, -0.45, 0.45);
   boxes.push_back({{6.5, 0, 1.3}, {0.06, 6, 1.3}});
@@ -32,7 +23,7 @@ std::shared_ptr<const CloudXYZ> doorway_scene() {
 }
 
 TEST(DetectNode, FindsTheDoorwayAndFacesTheSensor) {
-  graph::NodeHarness node(registry(), "doorway.detect");
+  graph::NodeHarness node(all_nodes(), "doorway.detect");
   node.feed("cloud", doorway_scene());
   node.run();
   const auto doorways = node.output<Doorways>("doorways");
@@ -59,14 +50,14 @@ TEST(DetectNode, AcceptsIntensityClouds) {
     q.x = p.x, q.y = p.y, q.z = p.z, q.intensity = 1;
     xyzi->push_back(q);
   }
-  graph::NodeHarness node(registry(), "doorway.detect");
+  graph::NodeHarness node(all_nodes(), "doorway.detect");
   node.feed("cloud", std::shared_ptr<const CloudXYZI>(xyzi));
   node.run();
   EXPECT_EQ(node.output<Doorways>("doorways")->size(), 1u);
 }
 
 TEST(DetectNode, EmptyAndNaNCloudsGiveAnEmptyList) {
-  graph::NodeHarness node(registry(), "doorway.detect");
+  graph::NodeHarness node(all_nodes(), "doorway.detect");
   node.feed("cloud", std::make_shared<const CloudXYZ>());
   node.run();
   EXPECT_TRUE(node.output<Doorways>("doorways")->empty());
@@ -79,18 +70,18 @@ TEST(DetectNode, EmptyAndNaNCloudsGiveAnEmptyList) {
 
 TEST(DetectNode, InconsistentParamsAreReported) {
   try {
-    graph::NodeHarness node(registry(), "doorway.detect", "{min_width_m: 1.5, max_width_m: 1.0}");
+    graph::NodeHarness node(all_nodes(), "doorway.detect", "{min_width_m: 1.5, max_width_m: 1.0}");
     FAIL() << "expected an error";
   } catch (const graph::NodeError& e) {
     EXPECT_NE(std::string(e.what()).find("min_width_m"), std::string::npos);
   }
-  EXPECT_THROW(graph::NodeHarness(registry(), "doorway.detect", "{stripe_height_m: 2.5}"),
+  EXPECT_THROW(graph::NodeHarness(all_nodes(), "doorway.detect", "{stripe_height_m: 2.5}"),
                graph::NodeError);
-  EXPECT_ANY_THROW(graph::NodeHarness(registry(), "doorway.detect", "{delta_m: -1}"));
+  EXPECT_ANY_THROW(graph::NodeHarness(all_nodes(), "doorway.detect", "{delta_m: -1}"));
 }
 
 TEST(DetectNode, SpecHasAnExampleAndDocumentsEveryParam) {
-  const graph::NodeSpec* spec = registry().find("doorway.detect");
+  const graph::NodeSpec* spec = all_nodes().find("doorway.detect");
   ASSERT_NE(spec, nullptr);
   EXPECT_NE(spec->example.find("doorway.detect"), std::string::npos);
   for (const auto& param : spec->params) EXPECT_FALSE(param.doc.empty()) << param.name;

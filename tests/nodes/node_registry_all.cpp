@@ -5,12 +5,7 @@
 namespace lintel::testing {
 
 const graph::Registry& node_registry() {
-  static const graph::Registry registry = [] {
-    graph::Registry r;
-    register_all(r);
-    return r;
-  }();
-  return registry;
+  return all_nodes();
 }
 
 }  // namespace lintel::testing
