@@ -89,6 +89,12 @@ class Loader {
     read_header(root, path);
 
     VarScope builtins;
+    // ${pipeline_dir}: the folder of this pipeline file, so a pipeline can name files shipped
+    // beside it (models/) whatever the working folder.
+    builtins["pipeline_dir"] = YAML::Node(std::filesystem::absolute(std::filesystem::path(path))
+                                              .parent_path()
+                                              .lexically_normal()
+                                              .string());
     for (const auto& [name, text] : options_.builtin_vars) builtins[name] = YAML::Node(text);
     VarScope vars = read_vars(root["vars"], path, builtins);
     for (auto& [name, value] : profile_vars) vars[name] = value;

@@ -26,6 +26,27 @@ struct Prediction {
 
 }  // namespace
 
+double average_precision(const std::vector<bool>& hits, int truths) {
+  if (truths <= 0) return std::nan("");
+  // Precision at each rank, made non-increasing from the right, summed over the recall steps.
+  std::vector<double> precision(hits.size()), recall(hits.size());
+  int tp = 0;
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    tp += hits[k] ? 1 : 0;
+    precision[k] = static_cast<double>(tp) / static_cast<double>(k + 1);
+    recall[k] = static_cast<double>(tp) / truths;
+  }
+  for (std::size_t k = hits.size(); k-- > 1;)
+    precision[k - 1] = std::max(precision[k - 1], precision[k]);
+  double ap = 0, previous_recall = 0;
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    if (!hits[k]) continue;  // recall only steps up at a hit
+    ap += (recall[k] - previous_recall) * precision[k];
+    previous_recall = recall[k];
+  }
+  return ap;
+}
+
 Box to_pixels(const YoloBox& box, int width, int height) {
   return {"",
           (box.cx - box.w / 2) * width,
@@ -96,8 +117,11 @@ BoxResult evaluate_boxes(const BoxTruth& truth, const std::vector<ScoredImage>& 
       return a.box->score > b.box->score;
     });
     std::vector<bool> converted(images.size(), false);
+    std::vector<bool> hits;  // in decreasing score order, every prediction (for AP)
+    hits.reserve(ordered.size());
     for (const Prediction& p : ordered) {
-      ++row.predictions;
+      const bool counted = p.box->score >= options.box_min_score;
+      if (counted) ++row.predictions;
       const std::size_t i = p.image;
       if (!truth_boxes[i].empty() && !converted[i]) {
         const auto [width, height] = size_of(i);
@@ -118,14 +142,13 @@ BoxResult evaluate_boxes(const BoxTruth& truth, const std::vector<ScoredImage>& 
         }
       }
       // IoU is a ratio of pixel areas: the same slack keeps an exact 0.5 at 0.5.
-      if (best >= 0 && best_iou >= options.iou_threshold - kToleranceSlack) {
-        taken[i][best] = true;
-        ++row.true_positives;
-      } else {
-        ++row.false_positives;
-      }
+      const bool hit = best >= 0 && best_iou >= options.iou_threshold - kToleranceSlack;
+      if (hit) taken[i][best] = true;
+      hits.push_back(hit);
+      if (counted) ++(hit ? row.true_positives : row.false_positives);
     }
     row.false_negatives = row.truths - row.true_positives;
+    row.average_precision = average_precision(hits, row.truths);
     result.total.truths += row.truths;
     result.total.predictions += row.predictions;
     result.total.true_positives += row.true_positives;
@@ -134,6 +157,14 @@ BoxResult evaluate_boxes(const BoxTruth& truth, const std::vector<ScoredImage>& 
     result.rows.push_back(row);
   }
   result.total.name = "all";
+  double ap_sum = 0;
+  int ap_classes = 0;
+  for (const BoxClassRow& row : result.rows)
+    if (std::isfinite(row.average_precision)) {
+      ap_sum += row.average_precision;
+      ++ap_classes;
+    }
+  if (ap_classes > 0) result.total.average_precision = ap_sum / ap_classes;
   return result;
 }
 
@@ -147,9 +178,12 @@ nlohmann::json boxes_json(const BoxResult& result, const EvalOptions& options) {
                           {"false_negatives", r.false_negatives},
                           {"precision", number_or_null(r.precision())},
                           {"recall", number_or_null(r.recall())},
-                          {"f1", number_or_null(r.f1())}};
+                          {"f1", number_or_null(r.f1())},
+                          {"average_precision", number_or_null(r.average_precision)}};
   };
-  nlohmann::json j{{"iou_threshold", options.iou_threshold}, {"images", result.images}};
+  nlohmann::json j{{"iou_threshold", options.iou_threshold},
+                   {"min_score", options.box_min_score},
+                   {"images", result.images}};
   j["classes"] = nlohmann::json::array();
   for (const auto& row : result.rows) j["classes"].push_back(row_json(row));
   j["all"] = row_json(result.total);
@@ -157,18 +191,23 @@ nlohmann::json boxes_json(const BoxResult& result, const EvalOptions& options) {
 }
 
 std::string boxes_markdown(const BoxResult& result, const EvalOptions& options) {
-  std::string out = "## Boxes (precision, recall, F1 at IoU >= " + fixed(options.iou_threshold, 2);
-  out += ")\n\n";
+  const std::string at = fixed(options.iou_threshold, 2);
+  std::string out = "## Boxes (precision, recall, F1 and AP at IoU >= " + at + ")\n\n";
   out += std::to_string(result.images) +
          " images; predictions matched greedily by decreasing score to the unmatched "
-         "ground-truth box of their class with the highest IoU.\n\n";
-  MarkdownTable table(
-      {"Class", "Ground truth", "Predictions", "TP", "FP", "FN", "Precision", "Recall", "F1"});
+         "ground-truth box of their class with the highest IoU";
+  if (options.box_min_score > 0)
+    out += "; counts, precision, recall and F1 use the boxes scoring >= " +
+           fixed(options.box_min_score, 2) + ", AP uses all";
+  out += ". AP@" + at + ": all-point interpolated; the row **all** gives the mean over " +
+         "ground-truth classes (mAP).\n\n";
+  MarkdownTable table({"Class", "Ground truth", "Predictions", "TP", "FP", "FN", "Precision",
+                       "Recall", "F1", "AP@" + at});
   auto add = [&](const BoxClassRow& r, const std::string& name) {
     table.row({name, std::to_string(r.truths), std::to_string(r.predictions),
                std::to_string(r.true_positives), std::to_string(r.false_positives),
                std::to_string(r.false_negatives), fixed(r.precision(), 3), fixed(r.recall(), 3),
-               fixed(r.f1(), 3)});
+               fixed(r.f1(), 3), fixed(r.average_precision, 3)});
   };
   for (const auto& row : result.rows) add(row, row.name);
   add(result.total, "**all**");

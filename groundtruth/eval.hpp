@@ -26,6 +26,7 @@ class EvalError : public std::runtime_error {
 struct EvalOptions {
   std::string report_dir;      // empty: no files; else report.md, report.json and *.svg there
   double iou_threshold = 0.5;  // 2D boxes (thesis 3.3.2, mAP@0.5)
+  double box_min_score = 0;    // boxes below it count for AP only, not for P / R / F1
 
   // Doorways (wheelchair paper, section IV: "centre roughly midway between the two vertical
   // edges"): floor-plane distance of the centres, and angle between the normals (sign ignored).

@@ -9,4 +9,7 @@ bash scripts/setup.sh all
 # python3-onnx (~2 MB; the detect tests write their small ONNX models with it,
 # tests/detect/make_onnx_models.py).
 bash scripts/install_packages.sh visp-images-data python3-onnx
+# learn/ (docs/learn.md): Debian's CPU PyTorch, torchvision and OpenCV for Python (~340 MB
+# installed, about a minute) for its unit tests and the training smoke test.
+bash scripts/install_packages.sh python3-torch python3-torchvision python3-opencv
 ctest --test-dir build --output-on-failure -j"${LINTEL_JOBS:-2}" --timeout 600

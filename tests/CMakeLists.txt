@@ -45,6 +45,8 @@ add_subdirectory(batch)
 add_subdirectory(groundtruth)
 # Bad input, faults and fuzz-finding regressions (docs/robustness.md).
 add_subdirectory(robustness)
+# learn/ (Python): unit tests and the training smoke test.
+add_subdirectory(learn)
 # Hand-eye calibration tests (tests/calibration/), when the calibration library is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibration/CMakeLists.txt AND TARGET lintel_calibration)
   add_subdirectory(calibration)

@@ -262,6 +262,22 @@ nodes:
   EXPECT_EQ(node(*overridden.plan, "collect").params.get_string("name"), "elsewhere");
 }
 
+// ${pipeline_dir} is the pipeline file's own folder, absolute, whatever the working folder.
+TEST(Loader, PipelineDirIsTheAbsoluteFolderOfThePipelineFile) {
+  TempDir dir;
+  auto loaded = load_text(dir, R"(source: {type: probe.counter}
+nodes:
+  - id: collect
+    type: probe.collect
+    params: {name: "${pipeline_dir}/../models/m.onnx"}
+    inputs: {value: source.value}
+)");
+  ASSERT_TRUE(loaded.plan) << loaded.diagnostics.format();
+  const std::string expected =
+      std::filesystem::absolute(dir.path()).lexically_normal().string() + "/../models/m.onnx";
+  EXPECT_EQ(node(*loaded.plan, "collect").params.get_string("name"), expected);
+}
+
 TEST(Loader, OutputsBecomeASinkNode) {
   TempDir dir;
   LoadOptions options;

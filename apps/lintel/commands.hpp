@@ -50,6 +50,7 @@ struct EvalArgs {
   int last_frames = 10;
   std::string report_dir;
   double iou = 0.5;
+  double box_min_score = 0;
 };
 
 struct ConvertArgs {

@@ -47,6 +47,7 @@ int eval(const EvalArgs& args) {
   groundtruth::EvalOptions options;
   options.report_dir = args.report_dir;
   options.iou_threshold = args.iou;
+  options.box_min_score = args.box_min_score;
   options.metrics = args.metrics;
   options.track_target = args.target;
   options.track_last_frames = args.last_frames;

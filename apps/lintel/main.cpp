@@ -103,6 +103,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   eval->add_option("--iou", eval_args.iou, "IoU threshold for image boxes")
       ->check(CLI::Range(0.05, 1.0));
+  eval->add_option("--box-min-score", eval_args.box_min_score,
+                   "boxes: count boxes scoring >= this for precision / recall / F1 (AP uses "
+                   "every box; run the detector with a low threshold to get the full curve)")
+      ->check(CLI::Range(0.0, 1.0));
 
   cli::ConvertArgs convert_args;
   CLI::App* convert = app.add_subcommand(

@@ -1,6 +1,7 @@
 // 2D box precision / recall / F1 at IoU 0.5 on hand-made labels and on real DoorDetect images.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -54,6 +55,45 @@ TEST(BoxEval, IouOfExactlyOneHalfMatchesJustBelowDoesNot) {
   EXPECT_EQ(result.json["boxes"]["all"]["false_positives"], 1);
   EXPECT_EQ(result.json["boxes"]["all"]["false_negatives"], 1);
   EXPECT_DOUBLE_EQ(result.json["boxes"]["all"]["f1"].get<double>(), 0.0);
+}
+
+// Hand-worked rankings: hit, miss, hit over 2 truths -> recall 0.5 at precision 1, recall 1 at
+// precision 2/3 -> AP = 0.5 * 1 + 0.5 * 2/3. Misses after the last hit change nothing; a truth
+// never found caps AP at the recall reached; a miss ranked first lowers every later precision.
+TEST(BoxEval, AveragePrecisionIsTheAreaUnderTheMonotonePrecisionRecallCurve) {
+  using groundtruth::average_precision;
+  EXPECT_NEAR(average_precision({true, false, true}, 2), 0.5 + 0.5 * 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(average_precision({true, false, true, false, false}, 2), 0.5 + 0.5 * 2.0 / 3.0,
+              1e-12);
+  EXPECT_NEAR(average_precision({true}, 4), 0.25, 1e-12);
+  EXPECT_NEAR(average_precision({false, true}, 1), 0.5, 1e-12);
+  // A later, higher precision lifts the earlier recall step (interpolation): miss, hit, hit, hit
+  // over 3 truths -> each third of recall at precision max(1/2, 2/3, 3/4) = 3/4.
+  EXPECT_NEAR(average_precision({false, true, true, true}, 3), 0.75, 1e-12);
+  EXPECT_DOUBLE_EQ(average_precision({}, 3), 0.0);
+  EXPECT_TRUE(std::isnan(average_precision({true}, 0)));
+}
+
+// Low-scoring boxes count for AP only when a minimum score is given: one true door at 0.9 and
+// one false door at 0.1; with min score 0.5 precision is 1 and the false box is not counted,
+// while AP (hit first) is 1 either way.
+TEST(BoxEval, MinimumScoreLimitsTheCountsButNotAveragePrecision) {
+  TempDir dir;
+  const auto images = one_image_folder(dir.path() / "images");
+  auto line = result_line(0, "a.png");
+  line["boxes"].push_back(box("door", 0, 0, 100, 100, 0.9));
+  line["boxes"].push_back(box("door", 120, 0, 200, 100, 0.1));
+  const auto results = write_results(dir.path(), {line}).string();
+  auto all = evaluate(images.string(), results, {});
+  EXPECT_DOUBLE_EQ(all.json["boxes"]["all"]["precision"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(all.json["boxes"]["classes"][0]["average_precision"].get<double>(), 1.0);
+  groundtruth::EvalOptions options;
+  options.box_min_score = 0.5;
+  auto strict = evaluate(images.string(), results, options);
+  EXPECT_DOUBLE_EQ(strict.json["boxes"]["all"]["precision"].get<double>(), 1.0);
+  EXPECT_EQ(strict.json["boxes"]["all"]["false_positives"], 0);
+  EXPECT_DOUBLE_EQ(strict.json["boxes"]["classes"][0]["average_precision"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(strict.json["boxes"]["all"]["average_precision"].get<double>(), 1.0);
 }
 
 TEST(BoxEval, GreedyByScoreAndClassesKeptApart) {

@@ -1,0 +1,120 @@
+"""Scoring boxes: per-class AP@0.5 (all-point interpolation of the precision/recall curve,
+PASCAL VOC 2010+ style), and precision / recall / F1 at a score threshold. Used during
+training for model selection; the figures in docs/accuracy.md come from `lintel eval`."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torchvision
+
+from learn import data as D
+from learn.model import anchor_points, decode_xyxy
+
+
+def iou_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    if len(a) == 0 or len(b) == 0:
+        return np.zeros((len(a), len(b)))
+    x0 = np.maximum(a[:, None, 0], b[None, :, 0])
+    y0 = np.maximum(a[:, None, 1], b[None, :, 1])
+    x1 = np.minimum(a[:, None, 2], b[None, :, 2])
+    y1 = np.minimum(a[:, None, 3], b[None, :, 3])
+    inter = np.clip(x1 - x0, 0, None) * np.clip(y1 - y0, 0, None)
+    area_a = (a[:, 2] - a[:, 0]) * (a[:, 3] - a[:, 1])
+    area_b = (b[:, 2] - b[:, 0]) * (b[:, 3] - b[:, 1])
+    return inter / (area_a[:, None] + area_b[None, :] - inter + 1e-9)
+
+
+@torch.no_grad()
+def predict(model, samples, size: int, score_threshold=0.001, nms_iou=0.45, batch=16,
+            max_detections=100):
+    """Boxes per sample, [K, 6] x0 y0 x1 y1 score class in the sample's pixels."""
+    model.eval()
+    points, strides = anchor_points(size, size)
+    results = []
+    for start in range(0, len(samples), batch):
+        chunk = samples[start:start + batch]
+        boxed = [D.letterbox(s.image, size) for s in chunk]
+        x = np.stack([b[0][:, :, ::-1].transpose(2, 0, 1) for b in boxed])
+        x = torch.from_numpy(np.ascontiguousarray(x)).float() / 255
+        distances, logits = model(x)
+        boxes = decode_xyxy(distances, points, strides)
+        scores = logits.sigmoid()
+        for i, (_, rx, ry, left, top) in enumerate(boxed):
+            s, c = scores[i].max(-1)
+            keep = s > score_threshold
+            b, s, c = boxes[i][keep], s[keep], c[keep]
+            kept = torchvision.ops.batched_nms(b, s, c, nms_iou)[:max_detections]
+            b, s, c = b[kept].numpy(), s[kept].numpy(), c[kept].numpy()
+            b[:, [0, 2]] = (b[:, [0, 2]] - left) / rx
+            b[:, [1, 3]] = (b[:, [1, 3]] - top) / ry
+            h, w = chunk[i].image.shape[:2]
+            b[:, [0, 2]] = b[:, [0, 2]].clip(0, w)
+            b[:, [1, 3]] = b[:, [1, 3]].clip(0, h)
+            results.append(np.concatenate([b, s[:, None], c[:, None]], 1))
+    return results
+
+
+def score(samples, predictions, num_classes=len(D.CLASSES), iou=0.5, f1_threshold=0.25):
+    """Returns {'ap': [C], 'map': float, 'f1': [C], 'precision': [C], 'recall': [C]}."""
+    aps, f1s, precisions, recalls = [], [], [], []
+    for c in range(num_classes):
+        records = []  # (score, is_tp)
+        total = 0
+        tp_at, fp_at = 0, 0
+        for sample, pred in zip(samples, predictions):
+            gt = sample.boxes[sample.boxes[:, 0] == c][:, 1:]
+            total += len(gt)
+            p = pred[pred[:, 5] == c]
+            p = p[np.argsort(-p[:, 4])]
+            used = np.zeros(len(gt), bool)
+            m = iou_matrix(p[:, :4], gt)
+            for j in range(len(p)):
+                hit = False
+                if len(gt):
+                    candidates = np.where(~used & (m[j] >= iou))[0]
+                    if len(candidates):
+                        best = candidates[np.argmax(m[j, candidates])]
+                        used[best] = True
+                        hit = True
+                records.append((p[j, 4], hit))
+                if p[j, 4] >= f1_threshold:
+                    tp_at += hit
+                    fp_at += not hit
+        if total == 0:
+            aps.append(float("nan"))
+            f1s.append(float("nan"))
+            precisions.append(float("nan"))
+            recalls.append(float("nan"))
+            continue
+        records.sort(key=lambda r: -r[0])
+        hits = np.array([r[1] for r in records], float)
+        tp = np.cumsum(hits)
+        fp = np.cumsum(1 - hits)
+        recall = tp / total
+        precision = tp / np.maximum(tp + fp, 1e-9)
+        mrec = np.concatenate([[0], recall, [1]])
+        mpre = np.concatenate([[1], precision, [0]])
+        mpre = np.maximum.accumulate(mpre[::-1])[::-1]
+        steps = np.where(mrec[1:] != mrec[:-1])[0]
+        aps.append(float(np.sum((mrec[steps + 1] - mrec[steps]) * mpre[steps + 1])))
+        p_at = tp_at / max(tp_at + fp_at, 1)
+        r_at = tp_at / total
+        precisions.append(p_at)
+        recalls.append(r_at)
+        f1s.append(2 * p_at * r_at / max(p_at + r_at, 1e-9))
+    valid = [a for a in aps if a == a]
+    return {"ap": aps, "map": float(np.mean(valid)) if valid else float("nan"), "f1": f1s,
+            "precision": precisions, "recall": recalls}
+
+
+def best_f1_thresholds(samples, predictions, num_classes=len(D.CLASSES)):
+    """Per class, the score threshold that maximises F1 (and that F1)."""
+    out = []
+    for t in np.arange(0.05, 0.9, 0.05):
+        out.append((t, score(samples, predictions, num_classes, f1_threshold=t)["f1"]))
+    best = []
+    for c in range(num_classes):
+        t, f = max(((t, f[c]) for t, f in out), key=lambda x: -1 if x[1] != x[1] else x[1])
+        best.append((float(t), float(f)))
+    return best
