@@ -118,3 +118,44 @@ def best_f1_thresholds(samples, predictions, num_classes=len(D.CLASSES)):
         t, f = max(((t, f[c]) for t, f in out), key=lambda x: -1 if x[1] != x[1] else x[1])
         best.append((float(t), float(f)))
     return best
+
+
+def main(argv=None):
+    """Scores a checkpoint on a photo folder at several input sizes (PyTorch, for choosing the
+    export size and the threshold; the shipped figures come from `lintel eval`)."""
+    import argparse
+    import sys
+    import time
+
+    from learn.export import load_checkpoint
+
+    ap = argparse.ArgumentParser(description="score a checkpoint at several input sizes")
+    ap.add_argument("checkpoint")
+    ap.add_argument("--dev", required=True)
+    ap.add_argument("--sizes", default="320,384,448,512")
+    ap.add_argument("--threshold", type=float, default=None,
+                    help="F1 at this score (default: also list the best threshold per class)")
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args(argv)
+    torch.set_num_threads(args.threads)
+    model, _ = load_checkpoint(args.checkpoint)
+    dev = D.load_folder(args.dev)
+    names = [c.replace(" door", "") for c in D.CLASSES]
+    print("| input | mAP@0.5 | " + " | ".join(f"AP {n}" for n in names) + " | " +
+          " | ".join(f"F1 {n}" for n in names) + " | thresholds (best F1 per class) |")
+    print("|---" * (3 + 2 * len(names)) + "|")
+    for size in (int(s) for s in args.sizes.split(",")):
+        started = time.time()
+        predictions = predict(model, dev, size)
+        seconds = time.time() - started
+        t = args.threshold if args.threshold is not None else 0.25
+        s = score(dev, predictions, f1_threshold=t)
+        best = best_f1_thresholds(dev, predictions)
+        print(f"| {size} | {s['map']:.3f} | " + " | ".join(f"{a:.3f}" for a in s["ap"]) + " | " +
+              " | ".join(f"{f:.3f}" for f in s["f1"]) + " | " +
+              ", ".join(f"{t:.2f}->{f:.2f}" for t, f in best) + " |", flush=True)
+        print(f"  ({seconds:.0f} s for {len(dev)} photos, F1 at {t})", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -2,7 +2,8 @@
 # Regenerates docs/accuracy.md: for each suite (a pipeline and the simulator scenarios that
 # replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
 # score all runs as one set of the paper's tables with `lintel eval`.
-#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_doors kalman closerange (default: all)
+#   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_sim_learned
+#                                           image_doors image_learned image_learned_curve kalman closerange (default: all)
 # Work files go to results/accuracy/SUITE/ (datasets, results) and results/accuracy/report_SUITE/. Needs a built tree
 # (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
 # are reproducible.
@@ -18,6 +19,7 @@ SUITES=(
   "doorway|pipelines/wheelchair_kinect.yaml|sim/scenarios/wheelchair_*.yaml|doorways|Open-doorway detection (Derry & Argall, Table I)"
   "stereo|pipelines/atlas_stereo.yaml|sim/scenarios/stereo_*.yaml|doors|Stereo door and handle detection (DRC Atlas poster, sections B-D)"
   "image_sim|pipelines/image_doors.yaml --set input.sensor=left|sim/scenarios/stereo_far_range.yaml|boxes|2D door and handle boxes on a simulated sequence (image_doors on stereo_far_range's left images)"
+  "image_sim_learned|pipelines/image_doors_learned.yaml --set input.sensor=left|sim/scenarios/stereo_far_range.yaml|boxes|2D door and handle boxes on a simulated sequence (the learned detector on stereo_far_range's left images)"
 )
 
 wanted=("$@")
@@ -52,6 +54,8 @@ done
 # suite name | pipeline | input folder | ground truth folder | eval sections | title
 REAL_SUITES=(
   "image_doors|pipelines/image_doors.yaml|../shared/data/doordetect-dev/images|../shared/data/doordetect-dev|boxes|2D door boxes on real photos (DoorDetect dev)"
+  "image_learned|pipelines/image_doors_learned.yaml|../shared/data/doordetect-dev/images|../shared/data/doordetect-dev|boxes|Door, handle, cabinet and refrigerator door boxes on real photos (DoorDetect dev), the learned detector with its defaults"
+  "image_learned_curve|pipelines/image_doors_learned.yaml --set detect.score_threshold=0.001 --set detect.class_score_thresholds=[]|../shared/data/doordetect-dev/images|../shared/data/doordetect-dev|boxes|The learned detector's full ranking on DoorDetect dev (every box scoring >= 0.001: AP and mAP@0.5; its P / R / F1 columns are at that threshold)"
 )
 for entry in "${REAL_SUITES[@]}"; do
   IFS='|' read -r suite pipeline input gt metrics title <<<"$entry"

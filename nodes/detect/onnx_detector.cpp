@@ -16,8 +16,8 @@
 // Outputs: boxes   Boxes   detections in image pixels, best score first
 // Params:  model (required), input_size [640, 640], stride 32, layout auto, classes
 //          "door,handle", classes_file "", class_filter "", score_threshold 0.25,
-//          nms_iou 0.45, class_agnostic_nms false, max_detections 100, pad_value 114,
-//          swap_rb true
+//          class_score_thresholds [] (one per class), nms_iou 0.45, class_agnostic_nms false,
+//          max_detections 100, pad_value 114, swap_rb true
 // Example:
 //   - id: yolo
 //     type: detect.onnx
@@ -98,6 +98,13 @@ class OnnxDetector final : public graph::Node {
     if (names_.empty())
       for (int c = 0; c < classes; ++c) names_.push_back(std::to_string(c));
     options_.score_threshold = p.get_double("score_threshold");
+    options_.class_thresholds = p.get_list("class_score_thresholds");
+    if (!options_.class_thresholds.empty() &&
+        options_.class_thresholds.size() != static_cast<std::size_t>(classes))
+      throw graph::NodeError("'class_score_thresholds' gives " +
+                             std::to_string(options_.class_thresholds.size()) +
+                             " thresholds, but " + where + " has " + std::to_string(classes) +
+                             " classes: give one per class, in class order");
     options_.keep_class = class_filter(p.get_string("class_filter"), names_);
   }
 
@@ -160,6 +167,10 @@ graph::NodeSpec onnx_spec() {
       .param_string("class_filter", "", "comma-separated class names to keep (empty: all)")
       .param_double("score_threshold", 0.25, "", 0, 1,
                     "minimum score (v5: objectness x class score; v8: class score)")
+      .param_list("class_score_thresholds", std::vector<double>{}, 0, "",
+                  "one score threshold per class, in class order (empty: score_threshold for "
+                  "every class)",
+                  0.0, 1.0)
       .param_double("nms_iou", 0.45, "", 0, 1,
                     "a box overlapping a better one of its class by more IoU is dropped")
       .param_bool("class_agnostic_nms", false, "NMS across classes instead of per class")

@@ -54,13 +54,22 @@ std::vector<RawBox> decode_yolo(const cv::Mat& output, const DecodeOptions& opti
   std::vector<RawBox> boxes;
   if (!rc || output.type() != CV_32F || !output.isContinuous()) return boxes;
   const float* data = output.ptr<float>();
-  const auto threshold = static_cast<float>(options.score_threshold);
+  // With per-class thresholds, anchors are screened at the lowest one, then by their class's.
+  const std::vector<double>& per_class = options.class_thresholds;
+  const auto threshold =
+      static_cast<float>(per_class.empty() ? options.score_threshold
+                                           : *std::min_element(per_class.begin(), per_class.end()));
+  const auto threshold_of = [&](int id) {
+    return static_cast<std::size_t>(id) < per_class.size()
+               ? static_cast<float>(per_class[static_cast<std::size_t>(id)])
+               : static_cast<float>(options.score_threshold);
+  };
   const auto wanted = [&](int id) {
     return options.keep_class.empty() ||
            (id < static_cast<int>(options.keep_class.size()) && options.keep_class[id]);
   };
   const auto push = [&](float cx, float cy, float w, float h, float score, int id) {
-    if (!(score >= threshold) || !wanted(id)) return;  // also drops NaN scores
+    if (!(score >= threshold_of(id)) || !wanted(id)) return;  // also drops NaN scores
     if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(w) || !std::isfinite(h) ||
         !std::isfinite(score) || w < 0 || h < 0)
       throw graph::NodeError(

@@ -27,7 +27,8 @@ int layout_classes(const std::vector<int>& shape, YoloLayout layout);
 struct DecodeOptions {
   YoloLayout layout = YoloLayout::V8;
   double score_threshold = 0.25;
-  std::vector<bool> keep_class;  // empty = all classes; else keep_class[id]
+  std::vector<double> class_thresholds;  // empty = score_threshold for all; else one per class
+  std::vector<bool> keep_class;          // empty = all classes; else keep_class[id]
 };
 
 struct RawBox {
@@ -36,7 +37,7 @@ struct RawBox {
   int class_id;
 };
 
-// Candidates above the threshold (best class of each anchor), before NMS.
+// Candidates at or above the threshold of their class (best class of each anchor), before NMS.
 std::vector<RawBox> decode_yolo(const cv::Mat& output, const DecodeOptions& options);
 
 // Class-wise (or, with `class_agnostic`, joint) greedy non-maximum suppression with lintel::iou:

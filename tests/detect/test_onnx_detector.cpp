@@ -193,6 +193,26 @@ TEST(YoloDecode, LayoutFromShapeAndClassCount) {
   EXPECT_EQ(detect_layout({2, 84, 8400}, 80), std::nullopt);
 }
 
+// YOLOv8 [1, 4 + 2, 3]: anchors of class 0 at 0.3 and 0.5, of class 1 at 0.3. With thresholds
+// [0.4, 0.2] the class-0 box at 0.3 goes and the class-1 box at 0.3 stays; without them (0.25
+// for all) all three stay.
+TEST(YoloDecode, PerClassThresholdsApplyToEachAnchorsClass) {
+  const float data[6][3] = {{10, 20, 30}, {10, 20, 30},       {4, 4, 4},
+                            {4, 4, 4},    {0.3f, 0.5f, 0.1f}, {0.1f, 0.2f, 0.3f}};
+  const int shape[3] = {1, 6, 3};
+  cv::Mat output(3, shape, CV_32F, const_cast<float*>(&data[0][0]));
+  DecodeOptions options;
+  options.layout = YoloLayout::V8;
+  EXPECT_EQ(decode_yolo(output, options).size(), 3u);
+  options.class_thresholds = {0.4, 0.2};
+  const std::vector<RawBox> boxes = decode_yolo(output, options);
+  ASSERT_EQ(boxes.size(), 2u);
+  EXPECT_EQ(boxes[0].class_id, 0);
+  EXPECT_FLOAT_EQ(boxes[0].score, 0.5f);
+  EXPECT_EQ(boxes[1].class_id, 1);
+  EXPECT_FLOAT_EQ(boxes[1].score, 0.3f);
+}
+
 TEST(YoloDecode, NmsKeepsTheBestOfEachClass) {
   std::vector<RawBox> boxes = {{0, 0, 10, 10, 0.5f, 0},
                                {1, 1, 11, 11, 0.9f, 0},

@@ -7,7 +7,9 @@
 //   - real photos of DoorDetect dev (../shared/data/doordetect-dev/images; skipped when not
 //     there) at 0.5x (INTER_AREA) and 2x (INTER_CUBIC) of their own size, and with sigma-1
 //     noise; the fractions that agree are printed (docs/image.md), and at least 0.4 of the
-//     door boxes must agree at half and double size. LINTEL_SCALE_PHOTOS=all runs
+//     door boxes must agree at half and double size; through the learned detector
+//     (pipelines/image_doors_learned.yaml, docs/learn.md) 0.6 at half size (smaller than its input)
+//     and 0.85 at double size. LINTEL_SCALE_PHOTOS=all runs
 //     every photo, a number N every N-th (default 4: 30 of the 120).
 #include <gtest/gtest.h>
 
@@ -35,7 +37,8 @@ namespace fs = std::filesystem;
 
 // One results line per photo, keyed by `source` (the file name).
 std::map<std::string, Boxes> run_image_doors(const fs::path& photos, const fs::path& results,
-                                             const std::map<std::string, std::string>& vars = {}) {
+                                             const std::map<std::string, std::string>& vars = {},
+                                             const std::string& pipeline = "image_doors") {
   graph::LoadOptions options;
   options.vars = vars;
   options.outputs_sink_type = "io.jsonl_sink";
@@ -44,7 +47,7 @@ std::map<std::string, Boxes> run_image_doors(const fs::path& photos, const fs::p
   options.overrides.push_back({"", "path", YAML::Node(photos.string()), loc});
   graph::Diagnostics diagnostics;
   const auto doc = graph::load_pipeline(
-      std::string(LINTEL_SOURCE_DIR) + "/pipelines/image_doors.yaml", options, diagnostics);
+      std::string(LINTEL_SOURCE_DIR) + "/pipelines/" + pipeline + ".yaml", options, diagnostics);
   const auto plan = graph::validate(doc, lintel::testing::node_registry(), diagnostics);
   if (!plan || diagnostics.has_errors()) {
     ADD_FAILURE() << diagnostics.format();
@@ -248,7 +251,9 @@ TEST(ScaleAgreement, WithoutTheWorkingResolutionTheBoxesDependOnTheSize) {
 // and on the default 30 photos (every 4th) now 0.46 / 0.59 / 0.67. The bound 0.4 for half and
 // double sits below those and well above the HoughLinesP figures, so the test fails when the
 // segments become order-dependent again (or boxes depend on the photo's size).
-TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
+// Real photos at half and double size through `pipeline`; at least `min_half` / `min_double` of
+// the door boxes must agree with the 1x boxes at IoU >= 0.9.
+void real_photo_agreement(const std::string& pipeline, double min_half, double min_double) {
   const fs::path source =
       fs::path(LINTEL_SOURCE_DIR) / ".." / "shared" / "data" / "doordetect-dev" / "images";
   if (!fs::is_directory(source)) GTEST_SKIP() << source << " not found";
@@ -304,7 +309,8 @@ TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
   }
   std::map<std::string, std::map<std::string, Boxes>> results;
   for (const char* s : scales) {
-    results[s] = run_image_doors(dir.path() / s, dir.path() / (std::string(s) + ".jsonl"), vars);
+    results[s] =
+        run_image_doors(dir.path() / s, dir.path() / (std::string(s) + ".jsonl"), vars, pipeline);
     ASSERT_EQ(results[s].size(), names.size()) << s;
   }
   for (const char* cls : {"door", "handle"}) {
@@ -336,18 +342,34 @@ TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
       const double box_fraction =
           boxes_total ? static_cast<double>(boxes_matched) / boxes_total : 1;
       std::printf(
-          "scale agreement %-6s %-6s vs 1x: %d/%zu photos agree (%.2f; %d with boxes), "
+          "scale agreement %s %-6s %-6s vs 1x: %d/%zu photos agree (%.2f; %d with boxes), "
           "%d/%d boxes at IoU >= 0.9 (%.2f), best box %d/%d (%.2f)\n",
-          cls, other, photos_agreeing, names.size(), photo_fraction, photos_with_boxes,
-          boxes_matched, boxes_total, box_fraction, top_agreeing, top_photos,
+          pipeline.c_str(), cls, other, photos_agreeing, names.size(), photo_fraction,
+          photos_with_boxes, boxes_matched, boxes_total, box_fraction, top_agreeing, top_photos,
           top_photos ? static_cast<double>(top_agreeing) / top_photos : 1.0);
-      RecordProperty(std::string(cls) + "_" + other + "_photo_fraction",
-                     std::to_string(photo_fraction));
+      ::testing::Test::RecordProperty(pipeline + "_" + cls + "_" + other + "_photo_fraction",
+                                      std::to_string(photo_fraction));
       if (std::string(cls) == "door" && std::string(other) != "noise") {
-        EXPECT_GE(box_fraction, 0.4) << cls << " " << other;
+        EXPECT_GE(box_fraction, std::string(other) == "half" ? min_half : min_double)
+            << pipeline << " " << cls << " " << other;
       }
     }
   }
+}
+
+// The geometric stage: pixel thresholds are fractions of a working resolution, yet edges and
+// segments still move with resampling (docs/image.md, "Scale").
+TEST(ScaleAgreement, RealPhotosGiveTheSameBoxesAtHalfAndDoubleSize) {
+  real_photo_agreement("image_doors", 0.4, 0.4);
+}
+
+// The learned detector (pipelines/image_doors_learned.yaml) sees every photo letterboxed to its one
+// input size, so only resampling differences remain. The dev photos are at most 640 px long:
+// at half size they are smaller than the network's input and are enlarged, blurred, so less
+// agreement is required there (measured 0.69 of the door boxes; at double size 0.90, with
+// sigma-1 noise 0.95: docs/learn.md, "Scale").
+TEST(ScaleAgreement, LearnedDetectorGivesTheSameBoxesAtHalfAndDoubleSize) {
+  real_photo_agreement("image_doors_learned", 0.6, 0.85);
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ grep -q "resumed from" "$work/resume.log" || { echo "no resume" >&2; cat "$work/
   --check "$data" --check-count 2 2>"$work/export.log" ||
   { cat "$work/export.log" >&2; exit 1; }
 mkdir -p "$work/photos"
-ls "$data/images" | head -3 | while read -r name; do cp "$data/images/$name" "$work/photos/"; done
+photos=("$data"/images/*)
+cp "${photos[@]:0:3}" "$work/photos/"
 cat >"$work/p.yaml" <<YAML
 version: 1
 name: smoke

@@ -1,0 +1,112 @@
+// The shipped detector (models/doors_lintel.onnx, docs/model_card.md) through
+// pipelines/image_doors_learned.yaml and the lintel program, on three DoorDetect dev photos: its
+// boxes must stay those recorded in tests/detect/shipped_detector_expected.json (written by
+// tests/detect/record_shipped_detector.sh when the model is retrained). Tolerances: the same
+// weights through the same OpenCV DNN differ only by float summation order (thread count, CPU
+// kernels): 2e-4 in scores and boxes between PyTorch and OpenCV (learn/export.py's check), so
+// IoU >= 0.95 and |score difference| <= 0.02 hold with room; boxes within 0.03 of the threshold
+// may come or go, so only boxes scoring >= their class's threshold + 0.03 are required on
+// either side.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "nodes/common/results.hpp"
+#include "tests/helpers.hpp"
+#include "tests/nodes/node_test_utils.hpp"
+
+namespace lintel::detect {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Scored {
+  std::string cls;
+  double x0, y0, x1, y1, score;
+};
+
+std::vector<Scored> boxes_of(const nlohmann::json& list) {
+  std::vector<Scored> out;
+  for (const auto& b : list)
+    out.push_back({b.at("class").get<std::string>(), b["xyxy"][0].get<double>(),
+                   b["xyxy"][1].get<double>(), b["xyxy"][2].get<double>(),
+                   b["xyxy"][3].get<double>(), b.at("score").get<double>()});
+  return out;
+}
+
+double overlap(const Scored& a, const Scored& b) {
+  return iou(Box{a.cls, a.x0, a.y0, a.x1, a.y1, a.score},
+             Box{b.cls, b.x0, b.y0, b.x1, b.y1, b.score});
+}
+
+// Every box of `required` scoring >= its class's threshold + 0.03 has a box of its class in
+// `found` at IoU >= 0.95 and a score within 0.02; returns what is missing.
+std::string unmatched(const std::vector<Scored>& required, const std::vector<Scored>& found,
+                      const nlohmann::json& thresholds, const std::string& side) {
+  std::string text;
+  for (const Scored& r : required) {
+    if (r.score < thresholds.at(r.cls).get<double>() + 0.03) continue;
+    bool ok = false;
+    for (const Scored& f : found)
+      if (f.cls == r.cls && overlap(r, f) >= 0.95 && std::abs(f.score - r.score) <= 0.02) ok = true;
+    if (!ok) {
+      std::ostringstream line;
+      line << side << " " << r.cls << " [" << r.x0 << " " << r.y0 << " " << r.x1 << " " << r.y1
+           << "] " << r.score << "; ";
+      text += line.str();
+    }
+  }
+  return text;
+}
+
+TEST(ShippedDetector, BoxesOnThreeDevPhotosStayAsRecorded) {
+  const fs::path source = LINTEL_SOURCE_DIR;
+  const fs::path dev = source.parent_path() / "shared/data/doordetect-dev/images";
+  if (!fs::is_directory(dev)) GTEST_SKIP() << "no " << dev;
+  ASSERT_TRUE(fs::is_regular_file(source / "models/doors_lintel.onnx"))
+      << "the shipped model is missing";
+  std::ifstream in(source / "tests/detect/shipped_detector_expected.json");
+  ASSERT_TRUE(in) << "tests/detect/shipped_detector_expected.json is missing";
+  const auto expected = nlohmann::json::parse(in);
+  const nlohmann::json& thresholds = expected.at("class_thresholds");
+  lintel::testing::TempDir dir;
+  const auto photos = dir.path() / "photos";
+  fs::create_directories(photos);
+  for (const auto& [name, _] : expected.at("photos").items())
+    fs::copy_file(dev / name, photos / name);
+  const auto results = dir.path() / "r.jsonl";
+  // Run from another folder: the pipeline finds its model through ${pipeline_dir}.
+  std::ostringstream command_text;
+  command_text << "cd " << dir.path().string() << " && " << LINTEL_BINARY << " run "
+               << (source / "pipelines/image_doors_learned.yaml").string()
+               << " --threads 1 --input " << photos.string() << " --output " << results.string()
+               << " > log.txt 2>&1";
+  const std::string command = command_text.str();
+  ASSERT_EQ(std::system(command.c_str()), 0) << lintel::testing::read_text(dir.path() / "log.txt");
+  const auto lines = lintel::testing::read_lines(results);
+  ASSERT_EQ(lines.size(), expected["photos"].size());
+  int required = 0;
+  for (const std::string& line : lines) {
+    const auto json = nlohmann::json::parse(line);
+    const std::string name = json.at("source").get<std::string>();
+    ASSERT_TRUE(expected["photos"].contains(name)) << name;
+    const auto want = boxes_of(expected["photos"][name]);
+    const auto got = boxes_of(json.at("boxes"));
+    for (const Scored& b : got) EXPECT_GE(b.score, thresholds.at(b.cls).get<double>()) << name;
+    for (const Scored& w : want) required += w.score >= thresholds.at(w.cls).get<double>() + 0.03;
+    EXPECT_EQ(unmatched(want, got, thresholds, "expected, not found:") +
+                  unmatched(got, want, thresholds, "found, not expected:"),
+              "")
+        << name;
+  }
+  // The three photos were picked to hold a door and a handle the model finds.
+  EXPECT_GE(required, 3);
+}
+
+}  // namespace
+}  // namespace lintel::detect
