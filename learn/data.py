@@ -146,6 +146,16 @@ def _hsv_jitter(image, rng, h_gain=0.015, s_gain=0.7, v_gain=0.4):
     return cv2.cvtColor(hsv, cv2.COLOR_HSV2BGR)
 
 
+def _clip_boxes(b, x0, y0, x1, y1):
+    """Boxes [K, 5] clipped to the window [x0, x1] x [y0, y1]; those left under 2 px wide or
+    high, or with less than a quarter of their area, are dropped."""
+    area0 = (b[:, 3] - b[:, 1]) * (b[:, 4] - b[:, 2])
+    b[:, [1, 3]] = b[:, [1, 3]].clip(x0, x1)
+    b[:, [2, 4]] = b[:, [2, 4]].clip(y0, y1)
+    bw, bh = b[:, 3] - b[:, 1], b[:, 4] - b[:, 2]
+    return b[(bw > 2) & (bh > 2) & (bw * bh > 0.25 * np.maximum(area0, 1e-6))]
+
+
 def _affine(image, boxes, out_size, scale, dx, dy, rng_flip):
     """Scales about the canvas centre, then shifts so that the canvas centre lands at
     (out/2 + dx, out/2 + dy); boxes follow; boxes mostly cut away are dropped."""
@@ -158,12 +168,7 @@ def _affine(image, boxes, out_size, scale, dx, dy, rng_flip):
         b = boxes.copy()
         b[:, [1, 3]] = b[:, [1, 3]] * scale + m[0, 2]
         b[:, [2, 4]] = b[:, [2, 4]] * scale + m[1, 2]
-        area0 = (b[:, 3] - b[:, 1]) * (b[:, 4] - b[:, 2])
-        b[:, [1, 3]] = b[:, [1, 3]].clip(0, out_size)
-        b[:, [2, 4]] = b[:, [2, 4]].clip(0, out_size)
-        bw, bh = b[:, 3] - b[:, 1], b[:, 4] - b[:, 2]
-        keep = (bw > 2) & (bh > 2) & (bw * bh > 0.25 * np.maximum(area0, 1e-6))
-        boxes = b[keep]
+        boxes = _clip_boxes(b, 0, 0, out_size, out_size)
     if rng_flip:
         out = out[:, ::-1].copy()
         if len(boxes):
@@ -233,12 +238,7 @@ class TrainSet:
             b[:, 1:] *= r
             b[:, [1, 3]] += x0 - sx0
             b[:, [2, 4]] += y0 - sy0
-            # Clip to this tile, drop what falls outside it.
-            area0 = (b[:, 3] - b[:, 1]) * (b[:, 4] - b[:, 2])
-            b[:, [1, 3]] = b[:, [1, 3]].clip(x0, x1)
-            b[:, [2, 4]] = b[:, [2, 4]].clip(y0, y1)
-            bw, bh = b[:, 3] - b[:, 1], b[:, 4] - b[:, 2]
-            all_boxes.append(b[(bw > 2) & (bh > 2) & (bw * bh > 0.25 * np.maximum(area0, 1e-6))])
+            all_boxes.append(_clip_boxes(b, x0, y0, x1, y1))  # what falls outside this tile goes
         boxes = np.concatenate(all_boxes) if all_boxes else np.zeros((0, 5), np.float32)
         scale = self.rng.uniform(*self.scale)
         # Keep the mosaic centre near the output centre (YOLOv5 crops a S x S window).

@@ -55,16 +55,17 @@ def predict(model, samples, size: int, score_threshold=0.001, nms_iou=0.45, batc
     return results
 
 
-def score(samples, predictions, num_classes=len(D.CLASSES), iou=0.5, f1_threshold=0.25):
-    """Returns {'ap': [C], 'map': float, 'f1': [C], 'precision': [C], 'recall': [C]}."""
-    aps, f1s, precisions, recalls = [], [], [], []
+def rankings(samples, predictions, num_classes=len(D.CLASSES), iou=0.5):
+    """Per class: (scores, hits, truths) over every predicted box, best score first; a box is a
+    hit when it takes an unmatched ground-truth box of its class in its image at IoU >= `iou`
+    (greedy by score, best IoU first). Matching in score order makes the boxes above any
+    threshold match exactly as they would alone, so one ranking serves every threshold."""
+    out = []
     for c in range(num_classes):
-        records = []  # (score, is_tp)
-        total = 0
-        tp_at, fp_at = 0, 0
+        scores, hits, truths = [], [], 0
         for sample, pred in zip(samples, predictions):
             gt = sample.boxes[sample.boxes[:, 0] == c][:, 1:]
-            total += len(gt)
+            truths += len(gt)
             p = pred[pred[:, 5] == c]
             p = p[np.argsort(-p[:, 4])]
             used = np.zeros(len(gt), bool)
@@ -74,49 +75,63 @@ def score(samples, predictions, num_classes=len(D.CLASSES), iou=0.5, f1_threshol
                 if len(gt):
                     candidates = np.where(~used & (m[j] >= iou))[0]
                     if len(candidates):
-                        best = candidates[np.argmax(m[j, candidates])]
-                        used[best] = True
+                        used[candidates[np.argmax(m[j, candidates])]] = True
                         hit = True
-                records.append((p[j, 4], hit))
-                if p[j, 4] >= f1_threshold:
-                    tp_at += hit
-                    fp_at += not hit
-        if total == 0:
-            aps.append(float("nan"))
-            f1s.append(float("nan"))
-            precisions.append(float("nan"))
-            recalls.append(float("nan"))
+                scores.append(p[j, 4])
+                hits.append(hit)
+        order = np.argsort(-np.asarray(scores, float), kind="stable")
+        out.append((np.asarray(scores, float)[order], np.asarray(hits, bool)[order], truths))
+    return out
+
+
+def _average_precision(hits, truths):
+    tp = np.cumsum(hits)
+    fp = np.cumsum(~hits)
+    recall = tp / truths
+    precision = tp / np.maximum(tp + fp, 1e-9)
+    mrec = np.concatenate([[0], recall, [1]])
+    mpre = np.concatenate([[1], precision, [0]])
+    mpre = np.maximum.accumulate(mpre[::-1])[::-1]
+    steps = np.where(mrec[1:] != mrec[:-1])[0]
+    return float(np.sum((mrec[steps + 1] - mrec[steps]) * mpre[steps + 1]))
+
+
+def _precision_recall_f1(scores, hits, truths, threshold):
+    counted = hits[scores >= threshold]
+    tp = int(counted.sum())
+    p = tp / max(len(counted), 1)
+    r = tp / truths
+    return p, r, 2 * p * r / max(p + r, 1e-9)
+
+
+def score(samples, predictions, num_classes=len(D.CLASSES), iou=0.5, f1_threshold=0.25):
+    """Returns {'ap': [C], 'map': float, 'f1': [C], 'precision': [C], 'recall': [C]}."""
+    aps, f1s, precisions, recalls = [], [], [], []
+    for scores, hits, truths in rankings(samples, predictions, num_classes, iou):
+        if truths == 0:
+            for values in (aps, f1s, precisions, recalls):
+                values.append(float("nan"))
             continue
-        records.sort(key=lambda r: -r[0])
-        hits = np.array([r[1] for r in records], float)
-        tp = np.cumsum(hits)
-        fp = np.cumsum(1 - hits)
-        recall = tp / total
-        precision = tp / np.maximum(tp + fp, 1e-9)
-        mrec = np.concatenate([[0], recall, [1]])
-        mpre = np.concatenate([[1], precision, [0]])
-        mpre = np.maximum.accumulate(mpre[::-1])[::-1]
-        steps = np.where(mrec[1:] != mrec[:-1])[0]
-        aps.append(float(np.sum((mrec[steps + 1] - mrec[steps]) * mpre[steps + 1])))
-        p_at = tp_at / max(tp_at + fp_at, 1)
-        r_at = tp_at / total
-        precisions.append(p_at)
-        recalls.append(r_at)
-        f1s.append(2 * p_at * r_at / max(p_at + r_at, 1e-9))
+        aps.append(_average_precision(hits, truths))
+        p, r, f = _precision_recall_f1(scores, hits, truths, f1_threshold)
+        precisions.append(p)
+        recalls.append(r)
+        f1s.append(f)
     valid = [a for a in aps if a == a]
     return {"ap": aps, "map": float(np.mean(valid)) if valid else float("nan"), "f1": f1s,
             "precision": precisions, "recall": recalls}
 
 
 def best_f1_thresholds(samples, predictions, num_classes=len(D.CLASSES)):
-    """Per class, the score threshold that maximises F1 (and that F1)."""
-    out = []
-    for t in np.arange(0.05, 0.9, 0.05):
-        out.append((t, score(samples, predictions, num_classes, f1_threshold=t)["f1"]))
+    """Per class, the score threshold (0.05, 0.10, ... 0.85) that maximises F1, and that F1."""
     best = []
-    for c in range(num_classes):
-        t, f = max(((t, f[c]) for t, f in out), key=lambda x: -1 if x[1] != x[1] else x[1])
-        best.append((float(t), float(f)))
+    for scores, hits, truths in rankings(samples, predictions, num_classes):
+        if truths == 0:
+            best.append((0.05, float("nan")))
+            continue
+        f1 = [(float(t), _precision_recall_f1(scores, hits, truths, t)[2])
+              for t in np.arange(0.05, 0.9, 0.05)]
+        best.append(max(f1, key=lambda x: x[1]))
     return best
 
 

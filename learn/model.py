@@ -160,9 +160,8 @@ class ExportWrapper(nn.Module):
 
     def forward(self, x):
         distances, logits = self.model(x)
-        d = distances * self.strides[None, :, None]
-        x0y0 = self.points[None] - d[..., :2]
-        x1y1 = self.points[None] + d[..., 2:]
+        xyxy = decode_xyxy(distances, self.points, self.strides)
+        x0y0, x1y1 = xyxy[..., :2], xyxy[..., 2:]
         centre = (x0y0 + x1y1) * 0.5
         size = x1y1 - x0y0
         out = torch.cat([centre, size, torch.sigmoid(logits)], dim=-1)

@@ -21,9 +21,9 @@ size=448
 bash scripts/install_packages.sh python3-torch python3-torchvision python3-opencv python3-onnx
 export OMP_WAIT_POLICY=PASSIVE OMP_NUM_THREADS=$threads
 started=$(date +%s)
+bash scripts/setup.sh lintel  # the lintel program renders the synthetic set and scores the model
 synth_args=()
 if [ "$use_synth" = 1 ]; then
-  bash scripts/setup.sh lintel
   if [ ! -d "$synth" ]; then
     echo "train_detector: rendering the synthetic set into $synth" >&2
     /usr/bin/python3 learn/synth.py --out "$synth" --count 4000 --seed 1 --jobs 2 \
@@ -37,7 +37,6 @@ echo "train_detector: training into $run (resumes from $run/last.pt)" >&2
 mkdir -p models
 /usr/bin/python3 -m learn.export "$run/best.pt" models/doors_lintel.onnx --size "$size" \
   --check ../shared/data/doordetect-dev
-bash scripts/setup.sh lintel
 build/lintel run pipelines/image_doors_learned.yaml --input ../shared/data/doordetect-dev/images \
   --output "$run/dev.jsonl" -q
 build/lintel eval --gt ../shared/data/doordetect-dev --pred "$run/dev.jsonl" --metrics boxes

@@ -25,13 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Scored {
-  std::string cls;
-  double x0, y0, x1, y1, score;
-};
-
-std::vector<Scored> boxes_of(const nlohmann::json& list) {
-  std::vector<Scored> out;
+Boxes boxes_of(const nlohmann::json& list) {
+  Boxes out;
   for (const auto& b : list)
     out.push_back({b.at("class").get<std::string>(), b["xyxy"][0].get<double>(),
                    b["xyxy"][1].get<double>(), b["xyxy"][2].get<double>(),
@@ -39,25 +34,21 @@ std::vector<Scored> boxes_of(const nlohmann::json& list) {
   return out;
 }
 
-double overlap(const Scored& a, const Scored& b) {
-  return iou(Box{a.cls, a.x0, a.y0, a.x1, a.y1, a.score},
-             Box{b.cls, b.x0, b.y0, b.x1, b.y1, b.score});
-}
-
 // Every box of `required` scoring >= its class's threshold + 0.03 has a box of its class in
 // `found` at IoU >= 0.95 and a score within 0.02; returns what is missing.
-std::string unmatched(const std::vector<Scored>& required, const std::vector<Scored>& found,
-                      const nlohmann::json& thresholds, const std::string& side) {
+std::string unmatched(const Boxes& required, const Boxes& found, const nlohmann::json& thresholds,
+                      const std::string& side) {
   std::string text;
-  for (const Scored& r : required) {
-    if (r.score < thresholds.at(r.cls).get<double>() + 0.03) continue;
+  for (const Box& r : required) {
+    if (r.score < thresholds.at(r.class_name).get<double>() + 0.03) continue;
     bool ok = false;
-    for (const Scored& f : found)
-      if (f.cls == r.cls && overlap(r, f) >= 0.95 && std::abs(f.score - r.score) <= 0.02) ok = true;
+    for (const Box& f : found)
+      if (f.class_name == r.class_name && iou(r, f) >= 0.95 && std::abs(f.score - r.score) <= 0.02)
+        ok = true;
     if (!ok) {
       std::ostringstream line;
-      line << side << " " << r.cls << " [" << r.x0 << " " << r.y0 << " " << r.x1 << " " << r.y1
-           << "] " << r.score << "; ";
+      line << side << " " << r.class_name << " [" << r.x0 << " " << r.y0 << " " << r.x1 << " "
+           << r.y1 << "] " << r.score << "; ";
       text += line.str();
     }
   }
@@ -97,8 +88,9 @@ TEST(ShippedDetector, BoxesOnThreeDevPhotosStayAsRecorded) {
     ASSERT_TRUE(expected["photos"].contains(name)) << name;
     const auto want = boxes_of(expected["photos"][name]);
     const auto got = boxes_of(json.at("boxes"));
-    for (const Scored& b : got) EXPECT_GE(b.score, thresholds.at(b.cls).get<double>()) << name;
-    for (const Scored& w : want) required += w.score >= thresholds.at(w.cls).get<double>() + 0.03;
+    for (const Box& b : got) EXPECT_GE(b.score, thresholds.at(b.class_name).get<double>()) << name;
+    for (const Box& w : want)
+      required += w.score >= thresholds.at(w.class_name).get<double>() + 0.03;
     EXPECT_EQ(unmatched(want, got, thresholds, "expected, not found:") +
                   unmatched(got, want, thresholds, "found, not expected:"),
               "")
