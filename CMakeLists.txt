@@ -15,6 +15,7 @@ option(LINTEL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(LINTEL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(LINTEL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LINTEL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(LINTEL_ROS "Build the ROS 1 adapter (ros/) when Debian's ROS 1 packages are installed" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -78,10 +79,34 @@ if(LINTEL_BUILD_TESTS)
   enable_testing()
 endif()
 
+# ROS 1 (docs/ros.md): optional. The core builds and passes its tests without it; ros/ is built
+# only when Debian's roscpp, rosbag, tf2 and cv_bridge are installed. Their CMake configs run
+# Python through pluginlib, so Debian's interpreter is named when another comes first on PATH.
+set(LINTEL_HAVE_ROS OFF)
+if(LINTEL_ROS AND NOT LINTEL_FUZZ AND NOT LINTEL_SANITIZE)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for ROS's CMake configs")
+  endif()
+  find_package(roscpp CONFIG QUIET)
+  find_package(rosbag CONFIG QUIET)
+  find_package(cv_bridge CONFIG QUIET)
+  find_library(LINTEL_TF2_LIBRARY tf2)
+  find_library(LINTEL_CV_BRIDGE_LIBRARY cv_bridge)
+  if(roscpp_FOUND AND rosbag_FOUND AND cv_bridge_FOUND AND LINTEL_TF2_LIBRARY AND LINTEL_CV_BRIDGE_LIBRARY)
+    set(LINTEL_HAVE_ROS ON)
+    message(STATUS "lintel: ROS 1 found (roscpp ${roscpp_VERSION}): building ros/")
+  else()
+    message(STATUS "lintel: ROS 1 not found: ros/ is not built (scripts/setup.sh --ros installs it)")
+  endif()
+endif()
+
 add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(sim)
 add_subdirectory(groundtruth)
+if(LINTEL_HAVE_ROS)
+  add_subdirectory(ros)
+endif()
 # Ceres hand-eye calibration (calibration/); the lintel program links it.
 if(EXISTS ${PROJECT_SOURCE_DIR}/calibration/CMakeLists.txt)
   add_subdirectory(calibration)
