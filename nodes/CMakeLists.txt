@@ -17,6 +17,7 @@ add_library(lintel_io
   io/image_frames.cpp
   io/image_source.cpp
   io/stereo_source.cpp
+  io/depth_to_color.cpp
   io/rgbd_source.cpp
   io/overlay_sink.cpp
   io/register.cpp)

@@ -46,7 +46,7 @@ struct Topics {
   std::string depth;       // sensor_msgs/Image, 16UC1 (mm) or 32FC1 (m)
   std::string depth_info;
   std::string left, left_info, right, right_info;  // rectified stereo pair
-  std::string odom;        // nav_msgs/Odometry; "none" = odometry from tf or none
+  std::string odom;  // nav_msgs/Odometry; "none" = odometry from tf or none
   std::string base_frame = "base_link";
   std::string world_frame;  // tf frame of odometry when there is no Odometry topic; "" = none
   double max_dt_s = 0.02;   // pairing tolerance between image topics and with odometry
@@ -82,32 +82,65 @@ struct RosFrame {
 
 // Counts for the closing summary: what was read and what could not be used.
 struct StreamStats {
-  std::size_t frames = 0;         // frames handed out (failed ones included)
-  std::size_t failed = 0;         // of which carried an error
-  std::size_t unpaired = 0;       // primary messages without a partner within max_dt_s
-  std::size_t out_of_order = 0;   // messages whose stamp went back on their topic (skipped)
-  std::size_t dropped_live = 0;   // live: frames dropped because the graph was busy
-  std::string summary() const;    // one line, e.g. "120 frames, 2 unpaired, 0 out of order"
+  std::size_t frames = 0;        // frames handed out (failed ones included)
+  std::size_t failed = 0;        // of which carried an error
+  std::size_t unpaired = 0;      // primary messages without a partner within max_dt_s
+  std::size_t out_of_order = 0;  // messages whose stamp went back on their topic (skipped)
+  std::size_t dropped_live = 0;  // live: frames dropped because the graph was busy
+  std::string summary() const;   // one line, e.g. "120 frames, 2 unpaired, 0 out of order"
+};
+
+// Where a ros.* source gets its frames: a bag (BagFrames) or a live subscription (LiveFrames).
+class FrameStream {
+ public:
+  virtual ~FrameStream() = default;
+  // The next frame; nullopt at the end of the bag, or when a live node shuts down.
+  virtual std::optional<RosFrame> next() = 0;
+  virtual std::optional<std::size_t> size() const { return std::nullopt; }
+  virtual const StreamStats& stats() const = 0;
+  virtual const Topics& topics() const = 0;  // with the topics chosen filled in
 };
 
 // The frames of a bag, in stamp order. The constructor opens the bag and checks the topics
 // (throws RosError); next() assembles one frame at a time.
-class BagFrames {
+class BagFrames final : public FrameStream {
  public:
   BagFrames(const std::string& bag_path, Family family, Topics topics, std::string point_type);
-  ~BagFrames();
+  ~BagFrames() override;
   BagFrames(const BagFrames&) = delete;
   BagFrames& operator=(const BagFrames&) = delete;
 
-  std::size_t size() const;  // messages on the primary topic
-  std::optional<RosFrame> next();
-  const StreamStats& stats() const;
-  const Topics& topics() const;  // with the topics it chose filled in
+  std::optional<std::size_t> size() const override;  // messages on the primary topic
+  std::optional<RosFrame> next() override;
+  const StreamStats& stats() const override;
+  const Topics& topics() const override;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Live frames from a running master (ros/live_frames.cpp): subscribes to the family's topics,
+// /tf, /tf_static and the odometry topic, and pairs messages as they arrive. At most `queue`
+// assembled frames wait for the graph; when input outpaces it the oldest is dropped and counted
+// (StreamStats::dropped_live). next() blocks until a frame is ready or ROS shuts down.
+struct LiveOptions {
+  std::size_t queue = 2;
+};
+std::unique_ptr<FrameStream> open_live(Family family, Topics topics, std::string point_type,
+                                       LiveOptions options);
+
+// ros::init for the `lintel ros` command, then waits up to `master_timeout_s` for the master
+// (ROS_MASTER_URI). Returns false with `error` set when there is none; starts the callback
+// threads otherwise. shutdown_ros() stops them (on SIGINT, at the end).
+bool init_ros(const std::string& node_name, double master_timeout_s, std::string* error);
+void shutdown_ros();
+bool ros_ok();
+
+// Live sources end after this many frames in all (0: no limit; `lintel ros --max-frames`).
+void set_live_frame_limit(std::int64_t frames);
+// Makes every live source's next() return nullopt at once (SIGINT); async-signal-safe.
+void request_live_stop();
 
 // True for a path that names a ROS 1 bag (.bag).
 bool is_bag_path(const std::string& path);

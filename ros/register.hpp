@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "graph/diagnostics.hpp"
+#include "graph/pipeline.hpp"
 #include "graph/registry.hpp"
 
 namespace lintel::ros1 {
@@ -17,5 +19,12 @@ void register_ros(graph::Registry& registry);
 // io.image_source -> ros.image_source, io.stereo_source -> ros.stereo_source; nullopt for a
 // source type with no ROS counterpart.
 std::optional<std::string> ros_source_for(const std::string& io_source_type);
+
+// Replaces the pipeline's source by its ros.* counterpart (same id, so every input naming it
+// still resolves): parameters the ros source also has are kept, the others are dropped with a
+// warning naming them; `live` sets its live parameter. An error when the source has no ROS
+// counterpart. Returns false when it added an error.
+bool use_ros_source(graph::PipelineDoc& doc, const graph::Registry& registry, bool live,
+                    graph::Diagnostics& diagnostics);
 
 }  // namespace lintel::ros1

@@ -7,5 +7,8 @@ add_executable(lintel main.cpp commands.cpp commands_batch.cpp commands_data.cpp
 target_link_libraries(lintel PRIVATE lintel_batch lintel_calibration lintel_sim lintel_groundtruth lintel_nodes lintel_graph lintel_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(lintel PRIVATE LINTEL_VERSION="${PROJECT_VERSION}"
                                           LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET lintel_ros)
+  target_link_libraries(lintel PRIVATE lintel_ros)
+endif()
 # The binary lands at the top of the build folder: build/lintel
 set_target_properties(lintel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

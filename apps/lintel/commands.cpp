@@ -10,6 +10,10 @@
 
 #include "graph/executor.hpp"
 #include "graph/report.hpp"
+#ifdef LINTEL_WITH_ROS
+#include "ros/frames.hpp"
+#include "ros/register.hpp"
+#endif
 
 namespace lintel::cli {
 namespace {
@@ -66,11 +70,15 @@ struct Prepared {
 
 // Loads and validates, with the application's own values (input, output, pose) applied
 // as overrides so that mistakes in them are reported like any other.
+// Where the source reads: files as the pipeline says, a ROS 1 bag, or a live master.
+enum class RosInput { None, Bag, Live };
+
 Prepared prepare(const graph::Registry& registry, const PipelineArgs& args,
-                 std::vector<graph::Override> app_overrides, const std::string& output = {}) {
+                 std::vector<graph::Override> app_overrides, const std::string& output = {},
+                 RosInput ros_input = RosInput::None) {
   Prepared out;
   graph::LoadOptions options;
-  options.outputs_sink_type = "io.jsonl_sink";
+  options.outputs_sink_type = ros_input == RosInput::Live ? "ros.publisher" : "io.jsonl_sink";
   if (!output.empty()) {
     const graph::Loc loc{"--output", 0, 0};
     options.outputs_params.push_back({"path", YAML::Node(output), loc, loc});
@@ -104,7 +112,19 @@ Prepared prepare(const graph::Registry& registry, const PipelineArgs& args,
     out.diagnostics.error(graph::Loc{out.pipeline, 0, 0}, "pipeline file not found");
     return out;
   }
-  const graph::PipelineDoc doc = graph::load_pipeline(out.pipeline, options, out.diagnostics);
+  graph::PipelineDoc doc = graph::load_pipeline(out.pipeline, options, out.diagnostics);
+  if (ros_input != RosInput::None && !out.diagnostics.has_errors()) {
+#ifdef LINTEL_WITH_ROS
+    if (!ros1::use_ros_source(doc, registry, ros_input == RosInput::Live, out.diagnostics))
+      return out;
+#else
+    out.diagnostics.error(graph::Loc{"lintel", 0, 0},
+                          "this lintel was built without ROS 1, so it reads no bags and runs no "
+                          "live node: install Debian's ROS 1 packages (bash scripts/setup.sh "
+                          "installs them) and rebuild (docs/ros.md)");
+    return out;
+#endif
+  }
   out.plan = graph::validate(doc, registry, out.diagnostics);
   return out;
 }
@@ -117,6 +137,9 @@ std::atomic<graph::Executor*> g_running{nullptr};
 
 extern "C" void on_interrupt(int) {
   if (graph::Executor* executor = g_running.load()) executor->request_stop();
+#ifdef LINTEL_WITH_ROS
+  ros1::request_live_stop();  // a live source waiting for a message returns at once
+#endif
 }
 
 std::string progress_line(const graph::Progress& p) {
@@ -150,24 +173,66 @@ void print_results_preview(const std::string& path) {
 
 }  // namespace
 
+bool is_bag(const std::string& input) {
+  return fs::path(input).extension() == ".bag";
+}
+
+// `lintel ros`: ROS is initialised (and the master found) before the graph subscribes.
+class LiveSession {
+ public:
+  LiveSession(const RunArgs& args) {
+    if (!args.live) return;
+#ifdef LINTEL_WITH_ROS
+    std::string error;
+    if (!ros1::init_ros("lintel", args.master_timeout_s, &error)) {
+      error_ = error;
+      return;
+    }
+    ros1::set_live_frame_limit(args.max_frames);
+    started_ = true;
+#else
+    error_ = "this lintel was built without ROS 1 (docs/ros.md)";
+#endif
+  }
+  ~LiveSession() {
+#ifdef LINTEL_WITH_ROS
+    if (started_) ros1::shutdown_ros();
+#endif
+  }
+  const std::string& error() const {
+    return error_;
+  }
+
+ private:
+  std::string error_;
+  bool started_ = false;
+};
+
 int run(const graph::Registry& registry, const RunArgs& args) {
   graph::Diagnostics early;
   std::vector<graph::Override> app;
   if (!args.input.empty())
     app.push_back({"", "path", YAML::Node(args.input), graph::Loc{"--input", 0, 0}});
+  const RosInput ros_input =
+      args.live ? RosInput::Live : (is_bag(args.input) ? RosInput::Bag : RosInput::None);
+  const LiveSession live(args);
+  if (!live.error().empty()) {
+    std::cerr << "lintel: error: " << live.error() << "\n";
+    return kExitConfig;
+  }
   if (!args.sensor_pose.empty()) {
     YAML::Node list(YAML::NodeType::Sequence);
     for (double v : parse_pose(args.sensor_pose, early)) list.push_back(v);
     app.push_back({"", "sensor_pose", list, graph::Loc{"--sensor-pose", 0, 0}});
   }
-  Prepared prepared = prepare(registry, args.pipeline, std::move(app), args.output);
+  Prepared prepared = prepare(registry, args.pipeline, std::move(app), args.output, ros_input);
   for (const auto& d : early.items()) prepared.diagnostics.error(d.loc, d.message);
   print_diagnostics(prepared.diagnostics);
   if (!prepared.plan || prepared.diagnostics.has_errors()) return kExitConfig;
   const graph::Plan& plan = *prepared.plan;
   const bool has_results = std::any_of(plan.nodes.begin(), plan.nodes.end(),
                                        [](const auto& n) { return n.id == "results"; });
-  if (has_results && args.output.empty()) {
+  if (has_results && args.output.empty() && !args.live) {
     std::cerr << "lintel: error: " << prepared.pipeline
               << " has outputs: give the results file with --output FILE\n";
     return kExitConfig;
@@ -224,7 +289,8 @@ int run(const graph::Registry& registry, const RunArgs& args) {
     std::ofstream(profile_file) << graph::profile_json(report.profile, report);
     std::cerr << "lintel: profile written to " << profile_file << "\n";
   }
-  if (has_results && report.complete() && report.finish_errors.empty())
+  const bool writes_file = has_results && !args.live;
+  if (writes_file && report.complete() && report.finish_errors.empty())
     print_results_preview(args.output);
 
   char timing[96];
@@ -238,7 +304,7 @@ int run(const graph::Registry& registry, const RunArgs& args) {
     std::cerr << "; aborted (on_error: abort)";
   }
   if (report.interrupted) std::cerr << "; interrupted";
-  if (has_results) {
+  if (writes_file) {
     if (report.complete() && report.finish_errors.empty()) {
       std::cerr << "; results: " << args.output;
     } else {

@@ -32,6 +32,11 @@ struct RunArgs {
   std::optional<std::int64_t> max_in_flight;
   std::string on_error;
   std::optional<double> node_timeout_s;  // --node-timeout: overrides the pipeline's
+  // `lintel ros` (docs/ros.md): the source subscribes to a running master and the outputs are
+  // published (ros.publisher) instead of written.
+  bool live = false;
+  double master_timeout_s = 10;
+  std::int64_t max_frames = 0;  // live: stop after this many frames; 0 = until SIGINT
 };
 
 struct SimArgs {

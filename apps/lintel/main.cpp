@@ -5,6 +5,9 @@
 #include "apps/lintel/commands.hpp"
 #include "apps/lintel/commands_batch.hpp"
 #include "nodes/register_all.hpp"
+#ifdef LINTEL_WITH_ROS
+#include "ros/register.hpp"
+#endif
 
 namespace {
 
@@ -50,6 +53,22 @@ int main(int argc, char** argv) {
                   "(default: the pipeline's node_timeout_s; 0: no limit)")
       ->check(CLI::Range(0.0, 1e9));
   run->add_flag("-q,--quiet", run_args.quiet, "no progress line");
+
+  cli::RunArgs ros_args;
+  ros_args.live = true;
+  CLI::App* ros = app.add_subcommand(
+      "ros", "run a pipeline as a live ROS 1 node: subscribe, detect, publish (docs/ros.md)");
+  add_pipeline_options(*ros, ros_args.pipeline, /*required=*/false);
+  ros->add_option("--max-frames", ros_args.max_frames,
+                  "stop after N frames (default: until SIGINT)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+  ros->add_option("--master-timeout", ros_args.master_timeout_s,
+                  "seconds to wait for the ROS master before giving up (default 10)")
+      ->check(CLI::Range(0.0, 1e6));
+  ros->add_option("--threads", ros_args.threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  ros->add_flag("--profile", ros_args.profile, "print per-node latency at the end");
+  ros->add_flag("-q,--quiet", ros_args.quiet, "no progress line");
 
   cli::PipelineArgs validate_args;
   CLI::App* validate = app.add_subcommand("validate", "check a pipeline and report every problem");
@@ -184,8 +203,12 @@ int main(int argc, char** argv) {
 
   graph::Registry registry;
   register_all(registry);
+#ifdef LINTEL_WITH_ROS
+  ros1::register_ros(registry);
+#endif
   try {
     if (*run) return cli::run(registry, run_args);
+    if (*ros) return cli::run(registry, ros_args);
     if (batch_commands.selected()) return batch_commands.run(registry, argc, argv);
     if (*validate) return cli::validate(registry, validate_args);
     if (*graph) return cli::graph_dot(registry, graph_args, graph_output);

@@ -393,15 +393,6 @@ graph::Packet load_pcd(const std::filesystem::path& file, PointType type,
   if (reader.read(file.string(), blob, origin, orientation, pcd_version) < 0)
     throw graph::NodeError(file.string() +
                            ": cannot read PCD file (missing, corrupt or truncated)");
-  for (const char* axis : {"x", "y", "z"}) {
-    if (!has_field(blob, axis))
-      throw graph::NodeError(file.string() + ": PCD file has no '" + axis +
-                             "' field (fields: " + field_names(blob) + ")");
-  }
-  if (blob.data.size() < static_cast<std::size_t>(blob.width) * blob.height * blob.point_step)
-    throw graph::NodeError(file.string() +
-                           ": corrupt PCD file (less data than WIDTH x HEIGHT points)");
-  narrow_doubles(blob);
   Eigen::Isometry3d T_sensor_file = Eigen::Isometry3d::Identity();
   if (viewpoint != nullptr) {
     const Eigen::Quaterniond q = orientation.cast<double>();
@@ -412,20 +403,33 @@ graph::Packet load_pcd(const std::filesystem::path& file, PointType type,
     viewpoint->translation() = origin.head<3>().cast<double>();
     T_sensor_file = viewpoint->inverse();
   }
+  return cloud_from_blob(std::move(blob), type, {file.string(), "PCD file", "file"}, T_sensor_file);
+}
+
+graph::Packet cloud_from_blob(pcl::PCLPointCloud2 blob, PointType type, const CloudOrigin& origin,
+                              const Eigen::Isometry3d& T_sensor_file) {
+  for (const char* axis : {"x", "y", "z"}) {
+    if (!has_field(blob, axis))
+      throw graph::NodeError(origin.name + ": " + origin.kind + " has no '" + axis +
+                             "' field (fields: " + field_names(blob) + ")");
+  }
+  if (blob.data.size() < static_cast<std::size_t>(blob.width) * blob.height * blob.point_step)
+    throw graph::NodeError(origin.name + ": corrupt " + origin.kind +
+                           " (less data than WIDTH x HEIGHT points)");
+  narrow_doubles(blob);
   switch (type) {
     case PointType::XYZ:
       return convert<pcl::PointXYZ>(blob, T_sensor_file);
     case PointType::XYZI:
       if (!has_field(blob, "intensity"))
-        throw graph::NodeError(
-            file.string() +
-            ": point_type xyzi needs an 'intensity' field, the file has: " + field_names(blob));
+        throw graph::NodeError(origin.name + ": point_type xyzi needs an 'intensity' field, the " +
+                               origin.holder + " has: " + field_names(blob));
       return convert<pcl::PointXYZI>(blob, T_sensor_file);
     case PointType::XYZRGB:
       if (!has_field(blob, "rgb") && !has_field(blob, "rgba"))
-        throw graph::NodeError(
-            file.string() + ": point_type xyzrgb needs an 'rgb' or 'rgba' field, the file has: " +
-            field_names(blob));
+        throw graph::NodeError(origin.name +
+                               ": point_type xyzrgb needs an 'rgb' or 'rgba' field, the " +
+                               origin.holder + " has: " + field_names(blob));
       return convert<pcl::PointXYZRGB>(blob, T_sensor_file);
   }
   throw std::logic_error("unhandled point type");

@@ -9,6 +9,10 @@
 
 #include "graph/node.hpp"
 
+namespace pcl {
+struct PCLPointCloud2;
+}
+
 namespace lintel::io {
 
 enum class PointType { XYZ, XYZI, XYZRGB };
@@ -31,5 +35,18 @@ const graph::PortType* cloud_type_from_point_type_param(const graph::Params& par
 // without a VIEWPOINT line (or with the identity) is returned as stored.
 graph::Packet load_pcd(const std::filesystem::path& file, PointType type,
                        Eigen::Isometry3d* viewpoint = nullptr);
+
+// Where a cloud came from, for errors: "<name>: <kind> has no 'x' field", "... the <holder>
+// has: ...", e.g. {"/data/scan.pcd", "PCD file", "file"} or {"/points", "PointCloud2", "message"}.
+struct CloudOrigin {
+  std::string name, kind, holder;
+};
+
+// The conversion load_pcd uses, for clouds that arrive in PCL's blob form from elsewhere (ROS
+// PointCloud2): checks the fields `type` needs, narrows double fields to float, converts, and
+// moves the points by T_sensor_file. Throws graph::NodeError naming `origin`.
+graph::Packet cloud_from_blob(
+    pcl::PCLPointCloud2 blob, PointType type, const CloudOrigin& origin,
+    const Eigen::Isometry3d& T_sensor_file = Eigen::Isometry3d::Identity());
 
 }  // namespace lintel::io

@@ -27,6 +27,7 @@
 #include "graph/node.hpp"
 #include "nodes/common/image_types.hpp"
 #include "nodes/common/types.hpp"
+#include "nodes/io/depth_to_color.hpp"
 #include "nodes/io/image_frames.hpp"
 
 namespace lintel::io {
@@ -59,11 +60,6 @@ void check_camera(const SensorInfo& sensor, const std::filesystem::path& yaml) {
           "' has lens distortion; io.rgbd_source reads undistorted RGB-D data only");
 }
 
-bool same_camera(const Camera& a, const Camera& b) {
-  return a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.width == b.width &&
-         a.height == b.height && a.T_base_camera.isApprox(b.T_base_camera, 1e-12);
-}
-
 class RgbdSource final : public graph::Source {
  public:
   explicit RgbdSource(const graph::Params& params)
@@ -77,10 +73,7 @@ class RgbdSource final : public graph::Source {
     depth_scale_ = *scale;
     color_ = input_.cameras[kColorIndex];
     depth_camera_ = input_.cameras[kDepthIndex];
-    pass_through_ = same_camera(color_, depth_camera_);
-    T_color_depth_ = color_.T_base_camera.inverse() * depth_camera_.T_base_camera;
-    if (!pass_through_ && T_color_depth_.isApprox(Eigen::Isometry3d::Identity(), 1e-9))
-      build_resample_map();
+    to_color_.emplace(depth_camera_, color_, depth_scale_);
     Camera emitted = color_;
     const std::vector<double> sensor_pose = params.get_list("sensor_pose");
     if (!sensor_pose.empty()) emitted.T_base_camera = pose_from_xyz_rpy_deg(sensor_pose);
@@ -95,14 +88,7 @@ class RgbdSource final : public graph::Source {
     const ImageFrame& frame = *next;
     cv::Mat bgr = read_bgr_image(frame.files[kColorIndex], color_);
     const cv::Mat raw = read_depth(frame.files[kDepthIndex]);
-    cv::Mat metres;
-    if (pass_through_) {
-      raw.convertTo(metres, CV_32F, depth_scale_);
-    } else if (!resample_.empty()) {
-      metres = resample_to_color(raw);
-    } else {
-      metres = register_to_color(raw);
-    }
+    cv::Mat metres = (*to_color_)(raw);
     ctx.set(kColor, std::make_shared<const Image>(Image{std::move(bgr)}));
     ctx.set(kDepth, std::make_shared<const Depth>(Depth{std::move(metres)}));
     ctx.set(kCamera, camera_);
@@ -118,58 +104,10 @@ class RgbdSource final : public graph::Source {
     return raw;
   }
 
-  // Same pose: the depth pixel (row-major index, -1 = outside) each colour pixel's ray meets.
-  void build_resample_map() {
-    resample_.assign(static_cast<std::size_t>(color_.width) * color_.height, -1);
-    for (int v = 0; v < color_.height; ++v)
-      for (int u = 0; u < color_.width; ++u) {
-        const double x = (u - color_.cx) / color_.fx, y = (v - color_.cy) / color_.fy;
-        const long du = std::lround(depth_camera_.fx * x + depth_camera_.cx);
-        const long dv = std::lround(depth_camera_.fy * y + depth_camera_.cy);
-        if (du < 0 || dv < 0 || du >= depth_camera_.width || dv >= depth_camera_.height) continue;
-        resample_[static_cast<std::size_t>(v) * color_.width + u] =
-            static_cast<int>(dv * depth_camera_.width + du);
-      }
-  }
-
-  cv::Mat resample_to_color(const cv::Mat& raw_in) const {
-    const cv::Mat raw = raw_in.isContinuous() ? raw_in : raw_in.clone();
-    cv::Mat out(color_.height, color_.width, CV_32FC1, cv::Scalar(0));
-    const auto* in = raw.ptr<std::uint16_t>(0);
-    auto* z = out.ptr<float>(0);
-    for (std::size_t i = 0; i < resample_.size(); ++i)
-      if (resample_[i] >= 0) z[i] = static_cast<float>(in[resample_[i]] * depth_scale_);
-    return out;
-  }
-
-  // Each depth pixel into the colour camera; the nearest return per colour pixel wins.
-  cv::Mat register_to_color(const cv::Mat& raw) const {
-    cv::Mat out(color_.height, color_.width, CV_32FC1, cv::Scalar(0));
-    const Eigen::Matrix3d R = T_color_depth_.linear();
-    const Eigen::Vector3d t = T_color_depth_.translation();
-    for (int v = 0; v < raw.rows; ++v) {
-      const auto* row = raw.ptr<std::uint16_t>(v);
-      for (int u = 0; u < raw.cols; ++u) {
-        if (row[u] == 0) continue;
-        const Eigen::Vector3d p =
-            R * back_project(depth_camera_, {u, v}, row[u] * depth_scale_) + t;
-        const std::optional<Eigen::Vector2d> pixel = project(color_, p);
-        if (!pixel) continue;
-        const long x = std::lround(pixel->x()), y = std::lround(pixel->y());
-        if (x < 0 || y < 0 || x >= color_.width || y >= color_.height) continue;
-        float& z = out.at<float>(static_cast<int>(y), static_cast<int>(x));
-        if (z == 0.0f || p.z() < z) z = static_cast<float>(p.z());
-      }
-    }
-    return out;
-  }
-
   ImageInput input_;
   double depth_scale_ = 0.001;
   Camera color_, depth_camera_;
-  bool pass_through_ = true;
-  std::vector<int> resample_;  // colour pixel -> depth pixel, when the poses coincide
-  Eigen::Isometry3d T_color_depth_ = Eigen::Isometry3d::Identity();
+  std::optional<DepthToColor> to_color_;
   std::shared_ptr<const Camera> camera_;
   ImageFrameReader reader_{input_};
 };

@@ -1,0 +1,298 @@
+// Live frames from a running ROS 1 master (ros/frames.hpp, open_live; docs/ros.md "Live node").
+// C++17: includes roscpp.
+//
+// Callbacks run on roscpp's spinner threads. Image and cloud messages wait in small buffers
+// until their frame can be paired: a primary message (cloud, colour, left) is complete when the
+// partner topic (depth, right) has a message within max_dt_s and one at or after its stamp (so a
+// nearer one cannot still come), or unpaired (counted, dropped) once the partner has passed
+// stamp + max_dt_s. Complete frames are converted on the callback thread and queued for the
+// graph; the queue holds at most LiveOptions::queue frames and drops the oldest beyond that, so
+// latency stays bounded when the graph is slower than the sensor.
+#include <ros/ros.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+
+#include "ros/convert17.hpp"
+#include "ros/frames.hpp"
+
+namespace lintel::ros1 {
+namespace {
+
+constexpr std::size_t kBuffer = 30;  // partner messages kept for pairing
+
+std::unique_ptr<ros::AsyncSpinner> g_spinner;
+std::atomic<bool> g_stop{false};
+std::atomic<std::int64_t> g_frame_limit{0};
+
+class LiveFrames final : public FrameStream {
+ public:
+  LiveFrames(Family family, Topics topics, std::string point_type, LiveOptions options)
+      : family_(family),
+        topics_(std::move(topics)),
+        point_type_(std::move(point_type)),
+        options_(options),
+        tf_(ros::Duration(30.0)) {
+    if (topics_.color_info.empty()) topics_.color_info = sibling_info_topic(topics_.color);
+    if (topics_.depth_info.empty()) topics_.depth_info = sibling_info_topic(topics_.depth);
+    if (topics_.left_info.empty()) topics_.left_info = sibling_info_topic(topics_.left);
+    if (topics_.right_info.empty()) topics_.right_info = sibling_info_topic(topics_.right);
+    if (topics_.odom.empty()) topics_.odom = default_topics().odom;
+    ros::NodeHandle nh;
+    const auto sub_tf = [&](const char* topic, bool is_static) {
+      subs_.push_back(nh.subscribe<tf2_msgs::TFMessage>(
+          topic, 100, [this, is_static](const tf2_msgs::TFMessage::ConstPtr& msg) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            for (const auto& t : msg->transforms) tf_.setTransform(t, "live", is_static);
+          }));
+    };
+    sub_tf("/tf", false);
+    sub_tf("/tf_static", true);
+    if (topics_.odom != "none")
+      subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
+          topics_.odom, 50, [this](const nav_msgs::Odometry::ConstPtr& msg) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            odom_.push_back(msg);
+            if (odom_.size() > 200) odom_.pop_front();
+            resolve();
+          }));
+    switch (family_) {
+      case Family::Cloud:
+        primary_topic_ = topics_.cloud;
+        subs_.push_back(nh.subscribe<sensor_msgs::PointCloud2>(
+            topics_.cloud, 2, [this](const sensor_msgs::PointCloud2::ConstPtr& msg) {
+              std::lock_guard<std::mutex> lock(mutex_);
+              push_pending({msg, nullptr});
+            }));
+        break;
+      case Family::Rgbd:
+        subscribe_images(nh, topics_.color, topics_.color_info, topics_.depth, topics_.depth_info);
+        break;
+      case Family::Image:
+        subscribe_images(nh, topics_.color, topics_.color_info, "", "");
+        break;
+      case Family::Stereo:
+        subscribe_images(nh, topics_.left, topics_.left_info, topics_.right, topics_.right_info);
+        break;
+    }
+  }
+
+  ~LiveFrames() override {
+    for (ros::Subscriber& s : subs_) s.shutdown();
+  }
+
+  std::optional<RosFrame> next() override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const std::int64_t limit = g_frame_limit.load();
+    if (limit > 0 && static_cast<std::int64_t>(stats_.frames) >= limit) return std::nullopt;
+    while (ready_.empty()) {
+      if (!ros::ok() || g_stop.load()) return std::nullopt;
+      ready_cv_.wait_for(lock, std::chrono::milliseconds(100));
+    }
+    RosFrame f = std::move(ready_.front());
+    ready_.pop_front();
+    f.index = static_cast<std::int64_t>(stats_.frames++);
+    if (!f.error.empty()) ++stats_.failed;
+    return f;
+  }
+
+  const StreamStats& stats() const override { return stats_; }
+  const Topics& topics() const override { return topics_; }
+
+ private:
+  struct Pending {
+    sensor_msgs::PointCloud2::ConstPtr cloud;
+    sensor_msgs::Image::ConstPtr image;
+    ros::Time stamp() const { return cloud ? cloud->header.stamp : image->header.stamp; }
+  };
+
+  void subscribe_images(ros::NodeHandle& nh, const std::string& primary,
+                        const std::string& primary_info, const std::string& partner,
+                        const std::string& partner_info) {
+    primary_topic_ = primary;
+    partner_topic_ = partner;
+    primary_info_topic_ = primary_info;
+    partner_info_topic_ = partner_info;
+    subs_.push_back(nh.subscribe<sensor_msgs::Image>(
+        primary, 2, [this](const sensor_msgs::Image::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          push_pending({nullptr, msg});
+        }));
+    subs_.push_back(nh.subscribe<sensor_msgs::CameraInfo>(
+        primary_info, 2, [this](const sensor_msgs::CameraInfo::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          primary_info_ = msg;
+        }));
+    if (partner.empty()) return;
+    subs_.push_back(nh.subscribe<sensor_msgs::Image>(
+        partner, 2, [this](const sensor_msgs::Image::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!partners_.empty() && msg->header.stamp <= partners_.back()->header.stamp) {
+            ++stats_.out_of_order;
+            return;
+          }
+          partners_.push_back(msg);
+          if (partners_.size() > kBuffer) partners_.pop_front();
+          resolve();
+        }));
+    subs_.push_back(nh.subscribe<sensor_msgs::CameraInfo>(
+        partner_info, 2, [this](const sensor_msgs::CameraInfo::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          partner_info_ = msg;
+        }));
+  }
+
+  // Under mutex_.
+  void push_pending(Pending p) {
+    if (!pending_.empty() && p.stamp() <= pending_.back().stamp()) {
+      ++stats_.out_of_order;
+      return;
+    }
+    pending_.push_back(std::move(p));
+    while (pending_.size() > options_.queue + 1) {  // the graph and the partner lag behind
+      pending_.pop_front();
+      ++stats_.dropped_live;
+    }
+    resolve();
+  }
+
+  // Under mutex_: completes the pending frames that can be completed, in order.
+  void resolve() {
+    while (!pending_.empty()) {
+      const Pending& p = pending_.front();
+      const ros::Time t = p.stamp();
+      sensor_msgs::Image::ConstPtr partner;
+      if (!partner_topic_.empty()) {
+        double best = topics_.max_dt_s;
+        bool passed = false;
+        for (const auto& m : partners_) {
+          const double dt = std::abs((m->header.stamp - t).toSec());
+          if (dt <= best) {
+            best = dt;
+            partner = m;
+          }
+          passed = passed || m->header.stamp >= t;
+        }
+        if (!passed) return;  // a nearer partner may still come
+        if (!partner) {
+          ++stats_.unpaired;
+          pending_.pop_front();
+          continue;
+        }
+      }
+      RosFrame f;
+      f.t = t.toSec();
+      f.source = primary_topic_ + "@" + stamp_text(t);
+      try {
+        FrameMessages m;
+        m.cloud = p.cloud;
+        m.primary = p.image;
+        m.partner = partner;
+        m.primary_info = primary_info_.get();
+        m.partner_info = partner_info_.get();
+        m.primary_topic = primary_topic_;
+        m.partner_topic = partner_topic_;
+        m.primary_info_topic = primary_info_topic_;
+        m.partner_info_topic = partner_info_topic_;
+        if (family_ == Family::Image && !primary_info_) m.primary_info = nullptr;
+        assemble(family_, m, tf_, topics_, point_type_, f);
+        f.T_world_base = odometry(t);
+      } catch (const std::exception& e) {
+        f.error = e.what();
+      }
+      pending_.pop_front();
+      ready_.push_back(std::move(f));
+      while (ready_.size() > options_.queue) {
+        ready_.pop_front();
+        ++stats_.dropped_live;
+      }
+      ready_cv_.notify_one();
+    }
+  }
+
+  // Under mutex_.
+  std::optional<Eigen::Isometry3d> odometry(const ros::Time& t) const {
+    const nav_msgs::Odometry* best = nullptr;
+    double best_dt = topics_.max_dt_s;
+    for (const auto& o : odom_) {
+      const double dt = std::abs((o->header.stamp - t).toSec());
+      if (dt <= best_dt) {
+        best_dt = dt;
+        best = o.get();
+      }
+    }
+    if (best != nullptr) return to_eigen(best->pose.pose);
+    if (!odom_.empty())
+      throw RosError(topics_.odom + ": no odometry within " + std::to_string(topics_.max_dt_s) +
+                     " s of t = " + stamp_text(t));
+    if (!topics_.world_frame.empty() && tf_._frameExists(topics_.world_frame))
+      return lookup(tf_, topics_.world_frame, topics_.base_frame, t);
+    return std::nullopt;
+  }
+
+  Family family_;
+  Topics topics_;
+  std::string point_type_;
+  LiveOptions options_;
+  std::string primary_topic_, partner_topic_, primary_info_topic_, partner_info_topic_;
+  std::vector<ros::Subscriber> subs_;
+  std::mutex mutex_;
+  std::condition_variable ready_cv_;
+  tf2::BufferCore tf_;
+  std::deque<nav_msgs::Odometry::ConstPtr> odom_;
+  std::deque<Pending> pending_;
+  std::deque<sensor_msgs::Image::ConstPtr> partners_;
+  sensor_msgs::CameraInfo::ConstPtr primary_info_, partner_info_;
+  std::deque<RosFrame> ready_;
+  StreamStats stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameStream> open_live(Family family, Topics topics, std::string point_type,
+                                       LiveOptions options) {
+  if (!ros::isInitialized())
+    throw RosError("live input needs ROS to be initialised: run the pipeline with `lintel ros`");
+  return std::make_unique<LiveFrames>(family, std::move(topics), std::move(point_type), options);
+}
+
+bool init_ros(const std::string& node_name, double master_timeout_s, std::string* error) {
+  int argc = 0;
+  ros::init(argc, nullptr, node_name, ros::init_options::NoSigintHandler);
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(master_timeout_s);
+  while (!ros::master::check()) {
+    if (ros::WallTime::now() > until) {
+      *error = "no ROS master at " + ros::master::getURI() + " after " +
+               std::to_string(master_timeout_s) + " s (start roscore, or set ROS_MASTER_URI)";
+      return false;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  ros::start();
+  g_spinner = std::make_unique<ros::AsyncSpinner>(2);
+  g_spinner->start();
+  return true;
+}
+
+void shutdown_ros() {
+  if (g_spinner) g_spinner->stop();
+  g_spinner.reset();
+  if (ros::isStarted()) ros::shutdown();
+}
+
+bool ros_ok() {
+  return ros::ok();
+}
+
+void set_live_frame_limit(std::int64_t frames) {
+  g_frame_limit.store(frames);
+}
+
+void request_live_stop() {
+  g_stop.store(true);
+}
+
+}  // namespace lintel::ros1
