@@ -7,7 +7,8 @@
 #   lintel_ros    the graph nodes (sources, sinks) and the CLI's glue, C++20 like the core.
 
 add_library(lintel_ros17 STATIC
-  bag_frames.cpp)
+  bag_frames.cpp
+  bag_writer.cpp)
 set_target_properties(lintel_ros17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                                               POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lintel_ros17 PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,3 +9,8 @@ target_compile_definitions(lintel PRIVATE LINTEL_VERSION="${PROJECT_VERSION}"
                                           LINTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The binary lands at the top of the build folder: build/lintel
 set_target_properties(lintel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The ROS 1 adapter (docs/ros.md), when it is built: `lintel sim --bag`, `lintel run --input x.bag`.
+# lintel_ros exports LINTEL_WITH_ROS, which the commands test for.
+if(TARGET lintel_ros)
+  target_link_libraries(lintel PRIVATE lintel_ros)
+endif()

@@ -40,6 +40,7 @@ struct SimArgs {
   std::optional<int> frames;
   std::uint64_t seed = 1;
   bool quiet = false;
+  std::string bag;  // also write the dataset as a ROS 1 bag (built with ROS only)
 };
 
 struct EvalArgs {

@@ -14,10 +14,42 @@
 #include "groundtruth/convert.hpp"
 #include "groundtruth/eval.hpp"
 #include "sim/simulate.hpp"
+#ifdef LINTEL_WITH_ROS
+#include "ros/bag_writer.hpp"
+#endif
 
 namespace lintel::cli {
 
+namespace {
+
+// `lintel sim --bag`: the dataset just written, as a ROS 1 bag (ros/bag_writer.hpp).
+int write_sim_bag(const SimArgs& args) {
+#ifdef LINTEL_WITH_ROS
+  try {
+    const ros1::BagWriteSummary summary = ros1::write_dataset_bag(args.out, args.bag);
+    std::cout << "lintel sim: bag " << args.bag << ": " << summary.text() << "\n";
+    return kExitOk;
+  } catch (const ros1::RosError& e) {
+    std::cerr << "lintel sim: error: " << e.what() << "\n";
+    return kExitProcessing;
+  }
+#else
+  (void)args;
+  return kExitConfig;
+#endif
+}
+
+}  // namespace
+
 int sim(const SimArgs& args) {
+#ifndef LINTEL_WITH_ROS
+  if (!args.bag.empty()) {
+    std::cerr << "lintel sim: error: --bag " << args.bag
+              << ": this lintel was built without ROS 1 (CMake did not find Debian's roscpp, "
+                 "rosbag, tf2 and cv_bridge; install them, docs/ros.md, and configure again)\n";
+    return kExitConfig;
+  }
+#endif
   sim::SimOptions options;
   options.frames = args.frames;
   options.seed = args.seed;
@@ -36,7 +68,7 @@ int sim(const SimArgs& args) {
     for (std::size_t i = 0; i < summary.sensors.size(); ++i)
       std::cout << (i ? ", " : "") << summary.sensors[i];
     std::cout << ") written to " << args.out << "\n";
-    return kExitOk;
+    return args.bag.empty() ? kExitOk : write_sim_bag(args);
   } catch (const sim::SimError& e) {
     std::cerr << "lintel sim: error: " << e.what() << "\n";
     return kExitConfig;

@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   sim->add_option("--seed", sim_args.seed, "noise seed; the same seed gives the same dataset");
   sim->add_flag("-q,--quiet", sim_args.quiet, "no progress line");
+  sim->add_option("--bag", sim_args.bag,
+                  "also write the dataset as a ROS 1 bag (docs/ros.md; needs a build with ROS 1)");
 
   cli::EvalArgs eval_args;
   CLI::App* eval =
