@@ -8,6 +8,7 @@
 
 add_library(lintel_ros17 STATIC
   bag_frames.cpp
+  bag_writer.cpp
   convert17.cpp
   live_frames.cpp)
 set_target_properties(lintel_ros17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
