@@ -45,6 +45,10 @@ add_subdirectory(batch)
 add_subdirectory(groundtruth)
 # Bad input, faults and fuzz-finding regressions (docs/robustness.md).
 add_subdirectory(robustness)
+# The ROS 1 adapter (docs/ros.md), when it is built: bags as input.
+if(LINTEL_HAVE_ROS)
+  add_subdirectory(ros_run)
+endif()
 # learn/ (Python): unit tests and the training smoke test.
 add_subdirectory(learn)
 # Hand-eye calibration tests (tests/calibration/), when the calibration library is present.
