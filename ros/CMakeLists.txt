@@ -26,6 +26,7 @@ target_link_libraries(lintel_ros17
           ${PCL_LIBRARIES} lintel_warnings)
 
 add_library(lintel_ros STATIC
+  bag_to_dataset.cpp
   register.cpp
   sources.cpp)
 target_include_directories(lintel_ros PUBLIC ${PROJECT_SOURCE_DIR})
@@ -33,4 +34,4 @@ target_include_directories(lintel_ros SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(lintel_ros PUBLIC LINTEL_WITH_ROS=1)
 target_link_libraries(lintel_ros
   PUBLIC lintel_ros17 lintel_io lintel_graph
-  PRIVATE ${PCL_LIBRARIES} lintel_warnings)
+  PRIVATE lintel_groundtruth ${PCL_LIBRARIES} lintel_warnings)

@@ -26,8 +26,17 @@ graph::Packet cloud_from_msg(const sensor_msgs::PointCloud2& msg, const std::str
   }
   pcl::PCLPointCloud2 blob;
   pcl_conversions::toPCL(msg, blob);
+  std::string type = point_type;
+  if (type == "auto") {  // the richest type the fields allow (lintel convert bag)
+    const auto has = [&msg](const char* name) {
+      for (const auto& f : msg.fields)
+        if (f.name == name) return true;
+      return false;
+    };
+    type = has("intensity") ? "xyzi" : (has("rgb") || has("rgba")) ? "xyzrgb" : "xyz";
+  }
   try {
-    return io::cloud_from_blob(std::move(blob), io::parse_point_type(point_type),
+    return io::cloud_from_blob(std::move(blob), io::parse_point_type(type),
                                {topic, "PointCloud2", "message"});
   } catch (const graph::NodeError& e) {
     throw RosError(e.what());

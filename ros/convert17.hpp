@@ -18,7 +18,8 @@
 namespace lintel::ros1 {
 
 // The points of a PointCloud2 as the CloudXYZ / CloudXYZI / CloudXYZRGB `point_type` names (the
-// fields it needs must be there: x y z; intensity; rgb or rgba). Organised clouds keep their
+// fields it needs must be there: x y z; intensity; rgb or rgba; "auto": XYZI when the message
+// has intensity, else XYZRGB when it has rgb/rgba, else XYZ). Organised clouds keep their
 // width x height.
 graph::Packet cloud_from_msg(const sensor_msgs::PointCloud2& msg, const std::string& point_type,
                              const std::string& topic);

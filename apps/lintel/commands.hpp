@@ -60,7 +60,7 @@ struct EvalArgs {
 };
 
 struct ConvertArgs {
-  std::string kind;  // images | depth | tum | record3d
+  std::string kind;  // images | depth | tum | record3d | bag
   std::string input;
   std::string out;
   std::string intrinsics;
@@ -71,6 +71,8 @@ struct ConvertArgs {
   std::string sensor_pose;         // "x,y,z,roll_deg,pitch_deg,yaw_deg"
   std::string world_up;            // "x,y,z"
   std::optional<double> sensor_height_m;
+  std::string family;               // bag: auto | cloud | rgbd | image | stereo
+  std::vector<std::string> topics;  // bag: name=value (ros.* source parameters)
 };
 
 struct CalibrateArgs {

@@ -8,9 +8,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "apps/lintel/commands.hpp"
+#ifdef LINTEL_WITH_ROS
+#include "ros/bag_to_dataset.hpp"
+#endif
 #include "groundtruth/convert.hpp"
 #include "groundtruth/eval.hpp"
 #include "sim/simulate.hpp"
@@ -154,10 +158,12 @@ std::string misplaced_option(const ConvertArgs& args) {
   const bool posed = kind == "depth" || kind == "tum" || kind == "record3d";
   const std::vector<std::pair<bool, std::pair<const char*, bool>>> rules = {
       {!args.poses.empty(), {"--poses", kind == "depth"}},
+      {!args.family.empty(), {"--family", kind == "bag"}},
+      {!args.topics.empty(), {"--topic", kind == "bag"}},
       {!args.color.empty(), {"--color", kind == "depth"}},
       {!args.color_intrinsics.empty(), {"--color-intrinsics", kind == "depth"}},
-      {args.max_dt_s.has_value(), {"--max-dt", kind == "tum"}},
-      {!args.intrinsics.empty(), {"--intrinsics", kind != "record3d"}},
+      {args.max_dt_s.has_value(), {"--max-dt", kind == "tum" || kind == "bag"}},
+      {!args.intrinsics.empty(), {"--intrinsics", kind != "record3d" && kind != "bag"}},
       {!args.sensor_pose.empty(), {"--sensor-pose", posed}},
       {!args.world_up.empty(), {"--world-up", kind == "depth" || kind == "tum"}},
       {args.sensor_height_m.has_value(), {"--sensor-height", posed}},
@@ -178,12 +184,56 @@ void print_list(const std::vector<std::string>& items, const std::string& what) 
 
 }  // namespace
 
+// `lintel convert bag` (docs/ros.md).
+int convert_bag(const ConvertArgs& args) {
+#ifdef LINTEL_WITH_ROS
+  ros1::BagConvertOptions options;
+  if (!args.family.empty()) options.family = args.family;
+  ros1::Topics& t = options.topics;
+  const std::map<std::string, std::string*> names = {
+      {"cloud_topic", &t.cloud},           {"color_topic", &t.color},
+      {"color_info_topic", &t.color_info}, {"depth_topic", &t.depth},
+      {"depth_info_topic", &t.depth_info}, {"left_topic", &t.left},
+      {"left_info_topic", &t.left_info},   {"right_topic", &t.right},
+      {"right_info_topic", &t.right_info}, {"odom_topic", &t.odom},
+      {"base_frame", &t.base_frame},       {"world_frame", &t.world_frame}};
+  for (const std::string& topic : args.topics) {
+    const auto eq = topic.find('=');
+    const auto it = names.find(topic.substr(0, eq));
+    if (eq == std::string::npos || it == names.end()) {
+      std::string known;
+      for (const auto& [name, field] : names) known += " " + name;
+      std::cerr << "lintel convert bag: error: --topic " << topic
+                << ": expected NAME=VALUE with NAME one of:" << known << "\n";
+      return kExitConfig;
+    }
+    *it->second = topic.substr(eq + 1);
+  }
+  if (args.max_dt_s) t.max_dt_s = *args.max_dt_s;
+  try {
+    const ros1::BagConvertReport report = ros1::convert_bag(args.input, args.out, options);
+    print_list(report.dropped, " (frame dropped)");
+    std::cout << "lintel convert bag: " << report.written << " " << report.family
+              << " frames written to " << args.out << " (" << report.stats.summary() << ")\n";
+    return kExitOk;
+  } catch (const ros1::RosError& e) {
+    std::cerr << "lintel convert bag: error: " << e.what() << "\n";
+    return kExitProcessing;
+  }
+#else
+  (void)args;
+  std::cerr << "lintel convert bag: error: this lintel was built without ROS 1 (docs/ros.md)\n";
+  return kExitConfig;
+#endif
+}
+
 int convert(const ConvertArgs& args) {
   if (const std::string option = misplaced_option(args); !option.empty()) {
     std::cerr << "lintel convert " << args.kind << ": error: " << option
               << " does not apply to this kind (lintel convert --help)\n";
     return kExitConfig;
   }
+  if (args.kind == "bag") return convert_bag(args);
   if (args.kind == "depth" && (args.intrinsics.empty() || args.poses.empty())) {
     std::cerr << "lintel convert depth: give --intrinsics FILE and --poses FILE\n";
     return kExitConfig;

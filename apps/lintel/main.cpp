@@ -135,12 +135,21 @@ int main(int argc, char** argv) {
       "turn recordings into a dataset folder (docs/evaluation.md, \"Converting recordings\")");
   convert
       ->add_option("kind", convert_args.kind,
-                   "images (+ YOLO labels), depth (+ poses, + colour), tum (TUM RGB-D layout) or "
-                   "record3d (Record3D EXR + JPG export)")
+                   "images (+ YOLO labels), depth (+ poses, + colour), tum (TUM RGB-D layout), "
+                   "record3d (Record3D EXR + JPG export) or bag (a ROS 1 bag, docs/ros.md)")
       ->required()
-      ->check(CLI::IsMember({"images", "depth", "tum", "record3d"}));
+      ->check(CLI::IsMember({"images", "depth", "tum", "record3d", "bag"}));
   convert->add_option("input", convert_args.input, "the folder to convert")->required();
   convert->add_option("--out", convert_args.out, "dataset folder to write")->required();
+  convert
+      ->add_option("--family", convert_args.family,
+                   "bag: the frames to write: auto (default), cloud, rgbd, image or stereo")
+      ->check(CLI::IsMember({"auto", "cloud", "rgbd", "image", "stereo"}));
+  convert
+      ->add_option("--topic", convert_args.topics,
+                   "bag: a topic parameter as name=value, e.g. color_topic=/cam/image "
+                   "(repeatable; the names of the ros.* sources, docs/ros.md)")
+      ->take_all();
   convert->add_option("--intrinsics", convert_args.intrinsics,
                       "YAML with fx, fy, cx, cy, width, height (required for depth and tum)");
   convert->add_option("--poses", convert_args.poses,

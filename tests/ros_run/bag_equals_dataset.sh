@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A simulated dataset and the same dataset written as a ROS 1 bag (`lintel sim --bag`) give the
 # same results through `lintel run`, for each pipeline family: the same frame count and the same
-# doors, doorways, handles and boxes to 1e-6 (docs/ros.md, "Bags as input").
+# doors, doorways, handles and boxes to 1e-6 (docs/ros.md, "Bags as input"). So does the bag
+# converted back into a dataset folder (`lintel convert bag`).
 #   bash tests/ros_run/bag_equals_dataset.sh LINTEL
 set -euo pipefail
 lintel=$1
@@ -22,8 +23,15 @@ check() {
     -q "$@" >/dev/null 2>&1
   "$lintel" run "$root/pipelines/$pipeline" --input "$work/$name.bag" -o "$work/$name.bag.jsonl" \
     -q "$@" >/dev/null 2>"$work/$name.bag.log" || { cat "$work/$name.bag.log"; return 1; }
-  echo -n "$pipeline on $name: "
+  echo -n "$pipeline on $name.bag: "
   python3 "$here/compare_results.py" "$work/$name.dataset.jsonl" "$work/$name.bag.jsonl" \
+    --min-detections "$minimum"
+  rm -rf "$work/$name.converted"
+  "$lintel" convert bag "$work/$name.bag" --out "$work/$name.converted" >/dev/null
+  "$lintel" run "$root/pipelines/$pipeline" --input "$work/$name.converted" \
+    -o "$work/$name.converted.jsonl" -q "$@" >/dev/null 2>&1
+  echo -n "$pipeline on $name.bag converted to a dataset: "
+  python3 "$here/compare_results.py" "$work/$name.dataset.jsonl" "$work/$name.converted.jsonl" \
     --min-detections "$minimum"
 }
 
