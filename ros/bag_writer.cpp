@@ -122,8 +122,10 @@ sensor_msgs::PointCloud2 read_cloud(const io::Dataset& dataset, const io::Datase
   graph::Packet packet;
   try {
     packet = io::load_pcd(file, type);
-  } catch (const std::exception& e) {
-    fail(dataset, frame, file, e.what());
+  } catch (const std::exception& e) {  // load_pcd's message starts with the file
+    std::ostringstream out;
+    out << e.what() << " (" << where(dataset, frame) << ")";
+    throw RosError(out.str());
   }
   switch (type) {
     case io::PointType::XYZRGB:
