@@ -45,9 +45,11 @@ add_subdirectory(batch)
 add_subdirectory(groundtruth)
 # Bad input, faults and fuzz-finding regressions (docs/robustness.md).
 add_subdirectory(robustness)
-# The ROS 1 adapter (docs/ros.md), when it is built: bags as input.
+# The ROS 1 adapter (docs/ros.md), when it is built: bags as input (ros_run), the bag writer,
+# the broken-bag fixtures and the bag reader (ros).
 if(LINTEL_HAVE_ROS)
   add_subdirectory(ros_run)
+  add_subdirectory(ros)
 endif()
 # learn/ (Python): unit tests and the training smoke test.
 add_subdirectory(learn)
