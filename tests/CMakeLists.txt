@@ -51,6 +51,10 @@ if(LINTEL_HAVE_ROS)
   add_subdirectory(ros_run)
   add_subdirectory(ros)
 endif()
+# The ROS 1 adapter's outputs (tests/ros_publish/): markers, lintel_msgs, the bag sink.
+if(LINTEL_HAVE_ROS)
+  add_subdirectory(ros_publish)
+endif()
 # learn/ (Python): unit tests and the training smoke test.
 add_subdirectory(learn)
 # Hand-eye calibration tests (tests/calibration/), when the calibration library is present.

@@ -1,0 +1,19 @@
+# The ROS 1 adapter's outputs (docs/ros.md "Markers", "Results message", "Bag output"): no
+# master is needed. Two programs because Debian's message headers are C++17-only
+# (shared/ros1.md): the marker and message tests are C++17; the node tests, through
+# graph::NodeHarness, are C++20 and read bags through a C++17 helper with a ROS-free header.
+
+add_executable(lintel_ros_publish_tests17 test_markers.cpp test_results_msg.cpp)
+set_target_properties(lintel_ros_publish_tests17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(lintel_ros_publish_tests17 SYSTEM PRIVATE ${roscpp_INCLUDE_DIRS})
+target_link_libraries(lintel_ros_publish_tests17 PRIVATE lintel_ros17 ${roscpp_LIBRARIES}
+                                                         GTest::gtest_main lintel_warnings)
+gtest_discover_tests(lintel_ros_publish_tests17 DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros)
+
+# The generated lintel_msgs Python module imports (what `rostopic echo` needs).
+get_target_property(LINTEL_MSG_PYTHONPATH lintel_msgs_generate LINTEL_PYTHONPATH)
+add_test(NAME ros_publish.python_imports_lintel_msgs
+         COMMAND /usr/bin/python3 -c
+                 "import lintel_msgs.msg as m; r = m.Results(); r.doors.append(m.Door(state='ajar')); assert r._type == 'lintel_msgs/Results' and m.Door.UNKNOWN == -1, r._type")
+set_tests_properties(ros_publish.python_imports_lintel_msgs PROPERTIES
+                     ENVIRONMENT "PYTHONPATH=${LINTEL_MSG_PYTHONPATH}" LABELS ros)
