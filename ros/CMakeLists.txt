@@ -56,7 +56,9 @@ add_library(lintel_ros17 STATIC
   convert17.cpp
   live_frames.cpp
   markers.cpp
-  results_msg.cpp)
+  results_msg.cpp
+  publisher17.cpp
+  results_bag17.cpp)
 add_dependencies(lintel_ros17 lintel_msgs_generate)
 set_target_properties(lintel_ros17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                                               POSITION_INDEPENDENT_CODE ON)
@@ -77,7 +79,9 @@ target_link_libraries(lintel_ros17
 add_library(lintel_ros STATIC
   bag_to_dataset.cpp
   register.cpp
-  sources.cpp)
+  sources.cpp
+  publish_sink.cpp
+  bag_sink.cpp)
 target_include_directories(lintel_ros PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(lintel_ros SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(lintel_ros PUBLIC LINTEL_WITH_ROS=1)

@@ -9,12 +9,16 @@ graph::NodeSpec cloud_source_spec();
 graph::NodeSpec rgbd_source_spec();
 graph::NodeSpec image_source_spec();
 graph::NodeSpec stereo_source_spec();
+graph::NodeSpec publisher_spec();
+graph::NodeSpec rosbag_sink_spec();
 
 void register_ros(graph::Registry& registry) {
   registry.add(cloud_source_spec());
   registry.add(rgbd_source_spec());
   registry.add(image_source_spec());
   registry.add(stereo_source_spec());
+  registry.add(publisher_spec());
+  registry.add(rosbag_sink_spec());
 }
 
 std::optional<std::string> ros_source_for(const std::string& io_source_type) {

@@ -10,10 +10,32 @@ target_link_libraries(lintel_ros_publish_tests17 PRIVATE lintel_ros17 ${roscpp_L
                                                          GTest::gtest_main lintel_warnings)
 gtest_discover_tests(lintel_ros_publish_tests17 DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros)
 
-# The generated lintel_msgs Python module imports (what `rostopic echo` needs).
+add_library(lintel_ros_bag_reader17 STATIC bag_reader17.cpp)
+set_target_properties(lintel_ros_bag_reader17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(lintel_ros_bag_reader17 SYSTEM PRIVATE ${roscpp_INCLUDE_DIRS}
+                                                                  ${rosbag_INCLUDE_DIRS})
+target_link_libraries(lintel_ros_bag_reader17 PUBLIC lintel_ros17
+                                              PRIVATE ${rosbag_LIBRARIES} ${roscpp_LIBRARIES}
+                                                      lintel_warnings)
+
+add_executable(lintel_ros_publish_tests test_sinks.cpp)
+target_link_libraries(lintel_ros_publish_tests PRIVATE lintel_ros lintel_ros_bag_reader17
+                                                       lintel_test_support GTest::gtest_main
+                                                       lintel_warnings)
+gtest_discover_tests(lintel_ros_publish_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros)
+
+# ROS's own Python tools read what lintel writes: the generated lintel_msgs module imports, and
+# `rostopic echo -b` decodes a results bag written by ResultsBagWriter.
+add_executable(lintel_ros_write_results_bag write_results_bag.cpp)
+target_link_libraries(lintel_ros_write_results_bag PRIVATE lintel_ros lintel_warnings)
 get_target_property(LINTEL_MSG_PYTHONPATH lintel_msgs_generate LINTEL_PYTHONPATH)
 add_test(NAME ros_publish.python_imports_lintel_msgs
          COMMAND /usr/bin/python3 -c
                  "import lintel_msgs.msg as m; r = m.Results(); r.doors.append(m.Door(state='ajar')); assert r._type == 'lintel_msgs/Results' and m.Door.UNKNOWN == -1, r._type")
 set_tests_properties(ros_publish.python_imports_lintel_msgs PROPERTIES
                      ENVIRONMENT "PYTHONPATH=${LINTEL_MSG_PYTHONPATH}" LABELS ros)
+add_test(NAME ros_publish.rostopic_echo_reads_a_results_bag
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rostopic_echo_bag.sh
+                 $<TARGET_FILE:lintel_ros_write_results_bag> ${LINTEL_MSG_PYTHONPATH})
+set_tests_properties(ros_publish.rostopic_echo_reads_a_results_bag PROPERTIES LABELS ros
+                     TIMEOUT 60)
