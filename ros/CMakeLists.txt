@@ -88,3 +88,22 @@ target_compile_definitions(lintel_ros PUBLIC LINTEL_WITH_ROS=1)
 target_link_libraries(lintel_ros
   PUBLIC lintel_ros17 lintel_io lintel_graph
   PRIVATE lintel_groundtruth ${PCL_LIBRARIES} lintel_warnings)
+
+# roslaunch starts programs by package and lintel is not a catkin package: rospkg/lintel holds
+# a package.xml and a link to the lintel program, so that ros/lintel_replay.launch can start it
+# once rospkg/ is on ROS_PACKAGE_PATH (docs/ros.md "RViz").
+set(LINTEL_ROSPKG_DIR ${CMAKE_CURRENT_BINARY_DIR}/rospkg/lintel)
+file(WRITE ${LINTEL_ROSPKG_DIR}/package.xml [=[<?xml version="1.0"?>
+<package format="2">
+  <name>lintel</name>
+  <version>0.0.0</version>
+  <description>Not a catkin package: this folder lets roslaunch find the lintel program.</description>
+  <maintainer email="maintainers@example.invalid">lintel</maintainer>
+  <license>BSD</license>
+</package>
+]=])
+add_custom_target(lintel_rospkg ALL
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:lintel> ${LINTEL_ROSPKG_DIR}/lintel
+  COMMENT "ros/rospkg/lintel: linking the lintel program for roslaunch"
+  VERBATIM)
+set_target_properties(lintel_rospkg PROPERTIES LINTEL_ROS_PACKAGE_PATH ${CMAKE_CURRENT_BINARY_DIR}/rospkg)

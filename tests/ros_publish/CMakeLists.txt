@@ -39,3 +39,12 @@ add_test(NAME ros_publish.rostopic_echo_reads_a_results_bag
                  $<TARGET_FILE:lintel_ros_write_results_bag> ${LINTEL_MSG_PYTHONPATH})
 set_tests_properties(ros_publish.rostopic_echo_reads_a_results_bag PROPERTIES LABELS ros
                      TIMEOUT 60)
+
+# ros/lintel.rviz and ros/lintel_replay.launch parse, name the code's topics and marker
+# namespaces, and roslaunch finds the lintel program through the build's package folder.
+get_target_property(LINTEL_ROS_PACKAGE_PATH lintel_rospkg LINTEL_ROS_PACKAGE_PATH)
+add_test(NAME ros_publish.rviz_and_launch_files
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_rviz_launch.py
+                 ${PROJECT_SOURCE_DIR} ${LINTEL_ROS_PACKAGE_PATH} $<TARGET_FILE:lintel>)
+set_tests_properties(ros_publish.rviz_and_launch_files PROPERTIES LABELS ros TIMEOUT 120)
+
