@@ -48,3 +48,16 @@ add_test(NAME ros_publish.rviz_and_launch_files
                  ${PROJECT_SOURCE_DIR} ${LINTEL_ROS_PACKAGE_PATH} $<TARGET_FILE:lintel>)
 set_tests_properties(ros_publish.rviz_and_launch_files PROPERTIES LABELS ros TIMEOUT 120)
 
+# ros.publisher on a live master (roscore inside `unshare -n`, ~10 s).
+add_library(lintel_ros_init17 STATIC ros_init17.cpp)
+set_target_properties(lintel_ros_init17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(lintel_ros_init17 PUBLIC ${PROJECT_SOURCE_DIR}
+                                             SYSTEM PRIVATE ${roscpp_INCLUDE_DIRS})
+target_link_libraries(lintel_ros_init17 PRIVATE ${roscpp_LIBRARIES} lintel_warnings)
+add_executable(lintel_ros_live_publisher live_publisher.cpp)
+target_link_libraries(lintel_ros_live_publisher PRIVATE lintel_ros lintel_ros_init17 lintel_graph
+                                                        lintel_warnings)
+add_test(NAME ros_publish.live_publisher
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_publisher.sh
+                 $<TARGET_FILE:lintel_ros_live_publisher> ${LINTEL_MSG_PYTHONPATH})
+set_tests_properties(ros_publish.live_publisher PROPERTIES LABELS ros TIMEOUT 120)
