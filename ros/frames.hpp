@@ -133,7 +133,10 @@ std::unique_ptr<FrameStream> open_live(Family family, Topics topics, std::string
 // ros::init for the `lintel ros` command, then waits up to `master_timeout_s` for the master
 // (ROS_MASTER_URI). Returns false with `error` set when there is none; starts the callback
 // threads otherwise. shutdown_ros() stops them (on SIGINT, at the end).
-bool init_ros(const std::string& node_name, double master_timeout_s, std::string* error);
+// `remappings` are ROS's "from:=to" arguments (topic remaps, __name, __ns, __log as roslaunch
+// passes them).
+bool init_ros(const std::string& node_name, const std::vector<std::string>& remappings,
+              double master_timeout_s, std::string* error);
 void shutdown_ros();
 bool ros_ok();
 

@@ -23,6 +23,9 @@ namespace lintel::ros1 {
 namespace {
 
 constexpr std::size_t kBuffer = 30;  // partner messages kept for pairing
+// How long a frame waits (wall time) for its partner or its odometry to pass its stamp before it
+// is completed with what has come (topics stop, or arrive out of step).
+constexpr double kWaitS = 0.5;
 
 std::unique_ptr<ros::AsyncSpinner> g_spinner;
 std::atomic<bool> g_stop{false};
@@ -90,7 +93,8 @@ class LiveFrames final : public FrameStream {
     if (limit > 0 && static_cast<std::int64_t>(stats_.frames) >= limit) return std::nullopt;
     while (ready_.empty()) {
       if (!ros::ok() || g_stop.load()) return std::nullopt;
-      ready_cv_.wait_for(lock, std::chrono::milliseconds(100));
+      ready_cv_.wait_for(lock, std::chrono::milliseconds(50));
+      resolve();  // frames whose wait for a partner or odometry has run out
     }
     RosFrame f = std::move(ready_.front());
     ready_.pop_front();
@@ -106,6 +110,7 @@ class LiveFrames final : public FrameStream {
   struct Pending {
     sensor_msgs::PointCloud2::ConstPtr cloud;
     sensor_msgs::Image::ConstPtr image;
+    ros::WallTime arrived = ros::WallTime::now();
     ros::Time stamp() const { return cloud ? cloud->header.stamp : image->header.stamp; }
   };
 
@@ -164,6 +169,9 @@ class LiveFrames final : public FrameStream {
     while (!pending_.empty()) {
       const Pending& p = pending_.front();
       const ros::Time t = p.stamp();
+      const bool waited = (ros::WallTime::now() - p.arrived).toSec() > kWaitS;
+      // Odometry at or after the stamp (or none at all) before the frame is completed.
+      if (!waited && !odom_.empty() && odom_.back()->header.stamp < t) return;
       sensor_msgs::Image::ConstPtr partner;
       if (!partner_topic_.empty()) {
         double best = topics_.max_dt_s;
@@ -176,7 +184,7 @@ class LiveFrames final : public FrameStream {
           }
           passed = passed || m->header.stamp >= t;
         }
-        if (!passed) return;  // a nearer partner may still come
+        if (!passed && !waited) return;  // a nearer partner may still come
         if (!partner) {
           ++stats_.unpaired;
           pending_.pop_front();
@@ -259,9 +267,14 @@ std::unique_ptr<FrameStream> open_live(Family family, Topics topics, std::string
   return std::make_unique<LiveFrames>(family, std::move(topics), std::move(point_type), options);
 }
 
-bool init_ros(const std::string& node_name, double master_timeout_s, std::string* error) {
-  int argc = 0;
-  ros::init(argc, nullptr, node_name, ros::init_options::NoSigintHandler);
+bool init_ros(const std::string& node_name, const std::vector<std::string>& remappings,
+              double master_timeout_s, std::string* error) {
+  ros::M_string remap;
+  for (const std::string& r : remappings) {
+    const std::size_t at = r.find(":=");
+    if (at != std::string::npos && at > 0) remap[r.substr(0, at)] = r.substr(at + 2);
+  }
+  ros::init(remap, node_name, ros::init_options::NoSigintHandler);
   const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(master_timeout_s);
   while (!ros::master::check()) {
     if (ros::WallTime::now() > until) {

@@ -12,6 +12,7 @@
 #include "graph/report.hpp"
 #ifdef LINTEL_WITH_ROS
 #include "ros/frames.hpp"
+#include "ros/publisher.hpp"
 #include "ros/register.hpp"
 #endif
 
@@ -184,7 +185,7 @@ class LiveSession {
     if (!args.live) return;
 #ifdef LINTEL_WITH_ROS
     std::string error;
-    if (!ros1::init_ros("lintel", args.master_timeout_s, &error)) {
+    if (!ros1::init_ros("lintel", args.ros_remappings, args.master_timeout_s, &error)) {
       error_ = error;
       return;
     }
@@ -304,6 +305,9 @@ int run(const graph::Registry& registry, const RunArgs& args) {
     std::cerr << "; aborted (on_error: abort)";
   }
   if (report.interrupted) std::cerr << "; interrupted";
+#ifdef LINTEL_WITH_ROS
+  if (args.live) std::cerr << "; published " << ros1::published_totals().summary();
+#endif
   if (writes_file) {
     if (report.complete() && report.finish_errors.empty()) {
       std::cerr << "; results: " << args.output;

@@ -36,7 +36,8 @@ struct RunArgs {
   // published (ros.publisher) instead of written.
   bool live = false;
   double master_timeout_s = 10;
-  std::int64_t max_frames = 0;  // live: stop after this many frames; 0 = until SIGINT
+  std::int64_t max_frames = 0;              // live: stop after this many frames; 0 = until SIGINT
+  std::vector<std::string> ros_remappings;  // live: "from:=to" arguments (roslaunch passes some)
 };
 
 struct SimArgs {

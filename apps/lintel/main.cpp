@@ -205,8 +205,22 @@ int main(int argc, char** argv) {
 
   const cli::BatchCommands batch_commands(app);
 
+  // `lintel ros` takes ROS's own "from:=to" arguments (topic remaps; roslaunch adds __name:=
+  // and __log:=) beside its options: they go to ros::init, not to the option parser.
+  std::vector<char*> args(argv, argv + argc);
+  if (argc > 1 && std::string(argv[1]) == "ros") {
+    std::vector<char*> kept;
+    for (char* arg : args) {
+      if (std::string(arg).find(":=") != std::string::npos) {
+        ros_args.ros_remappings.emplace_back(arg);
+      } else {
+        kept.push_back(arg);
+      }
+    }
+    args = kept;
+  }
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(args.size()), args.data());
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? cli::kExitOk : cli::kExitConfig;
