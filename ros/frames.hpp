@@ -140,6 +140,10 @@ bool init_ros(const std::string& node_name, const std::vector<std::string>& rema
 void shutdown_ros();
 bool ros_ok();
 
+// The node's private parameter `name` (~name) as a list of strings: a list parameter, or one
+// string; empty when it is not set. `lintel ros` reads ~set and ~var this way (docs/ros.md).
+std::vector<std::string> private_param_strings(const std::string& name);
+
 // Live sources end after this many frames in all (0: no limit; `lintel ros --max-frames`).
 void set_live_frame_limit(std::int64_t frames);
 // Makes every live source's next() return nullopt at once (SIGINT); async-signal-safe.

@@ -300,6 +300,17 @@ bool ros_ok() {
   return ros::ok();
 }
 
+std::vector<std::string> private_param_strings(const std::string& name) {
+  ros::NodeHandle node("~");
+  std::vector<std::string> list;
+  if (node.getParam(name, list)) return list;
+  std::string one;
+  if (node.getParam(name, one)) return {one};
+  if (node.hasParam(name))
+    throw RosError("private parameter ~" + name + " must be a string or a list of strings");
+  return {};
+}
+
 void set_live_frame_limit(std::int64_t frames) {
   g_frame_limit.store(frames);
 }

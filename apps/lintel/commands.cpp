@@ -83,6 +83,16 @@ Prepared prepare(const graph::Registry& registry, const PipelineArgs& args,
   if (!output.empty()) {
     const graph::Loc loc{"--output", 0, 0};
     options.outputs_params.push_back({"path", YAML::Node(output), loc, loc});
+    // --output x.bag: results and markers into a bag (io.rosbag_sink), next to a copy of the
+    // input bag's messages when the input is a bag, for replay in RViz (docs/ros.md).
+    if (fs::path(output).extension() == ".bag") {
+      options.outputs_sink_type = "io.rosbag_sink";
+      if (ros_input == RosInput::Bag) {
+        for (const graph::Override& o : app_overrides)
+          if (o.node.empty() && o.param == "path")
+            options.outputs_params.push_back({"input_bag", o.value, loc, loc});
+      }
+    }
   }
   options.robot_profile = find_robot_profile(args.robot, args.pipeline, out.diagnostics);
   out.pipeline = args.pipeline;
@@ -221,12 +231,28 @@ int run(const graph::Registry& registry, const RunArgs& args) {
     std::cerr << "lintel: error: " << live.error() << "\n";
     return kExitConfig;
   }
+  PipelineArgs pipeline_args = args.pipeline;
+#ifdef LINTEL_WITH_ROS
+  if (args.live) {  // ROS private parameters ~set and ~var, before the command line's
+    try {
+      std::vector<std::string> sets = ros1::private_param_strings("set");
+      std::vector<std::string> vars = ros1::private_param_strings("var");
+      sets.insert(sets.end(), pipeline_args.sets.begin(), pipeline_args.sets.end());
+      vars.insert(vars.end(), pipeline_args.vars.begin(), pipeline_args.vars.end());
+      pipeline_args.sets = std::move(sets);
+      pipeline_args.vars = std::move(vars);
+    } catch (const ros1::RosError& e) {
+      std::cerr << "lintel: error: " << e.what() << "\n";
+      return kExitConfig;
+    }
+  }
+#endif
   if (!args.sensor_pose.empty()) {
     YAML::Node list(YAML::NodeType::Sequence);
     for (double v : parse_pose(args.sensor_pose, early)) list.push_back(v);
     app.push_back({"", "sensor_pose", list, graph::Loc{"--sensor-pose", 0, 0}});
   }
-  Prepared prepared = prepare(registry, args.pipeline, std::move(app), args.output, ros_input);
+  Prepared prepared = prepare(registry, pipeline_args, std::move(app), args.output, ros_input);
   for (const auto& d : early.items()) prepared.diagnostics.error(d.loc, d.message);
   print_diagnostics(prepared.diagnostics);
   if (!prepared.plan || prepared.diagnostics.has_errors()) return kExitConfig;
@@ -291,7 +317,7 @@ int run(const graph::Registry& registry, const RunArgs& args) {
     std::cerr << "lintel: profile written to " << profile_file << "\n";
   }
   const bool writes_file = has_results && !args.live;
-  if (writes_file && report.complete() && report.finish_errors.empty())
+  if (writes_file && !is_bag(args.output) && report.complete() && report.finish_errors.empty())
     print_results_preview(args.output);
 
   char timing[96];
