@@ -365,9 +365,19 @@ class Loader {
 
   void read_profile(const YAML::Node& profile, const std::string& file, VarScope& vars,
                     std::vector<Override>& overrides, std::optional<YAML::Node>& sensors) {
-    if (!check_keys(profile, {"robot", "doc", "pipeline", "sensor", "sensors", "vars", "set"}, file,
+    if (!check_keys(profile,
+                    {"robot", "doc", "pipeline", "sensor", "sensors", "vars", "set", "ros"}, file,
                     "robot profile", diagnostics_))
       return;
+    if (const auto ros = profile["ros"]) {
+      if (!ros.IsMap()) {
+        diagnostics_.error(loc_of(ros, file), "ros must be a mapping of param: value");
+      } else {
+        for (auto it = ros.begin(); it != ros.end(); ++it)
+          doc_.ros_source_params.push_back(
+              {it->first.Scalar(), it->second, loc_of(it->second, file), loc_of(it->first, file)});
+      }
+    }
     vars = read_vars(profile["vars"], file, {});
     if (const auto set = profile["set"]) {
       if (!set.IsMap()) {

@@ -51,6 +51,10 @@ struct PipelineDoc {
   // Every file pulled in with `include:`, in the order first read (each once): with `file` and
   // the robot profile, all the text the pipeline came from (lintel batch fingerprints them).
   std::vector<std::string> included_files;
+  // The robot profile's `ros:` section: parameters of the ros.* source that replaces the
+  // source when the input is a ROS bag or a live topic (topics, base_frame, ...; docs/ros.md).
+  // Not applied otherwise.
+  std::vector<ParamDecl> ros_source_params;
 };
 
 // One `--set node.param=value`, or a value the application supplies (--input, --output).

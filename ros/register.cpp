@@ -59,6 +59,11 @@ bool use_ros_source(graph::PipelineDoc& doc, const graph::Registry& registry, bo
     }
   }
   source->params = std::move(kept);
+  for (const graph::ParamDecl& param : doc.ros_source_params) {  // the profile's, unless --set
+    const bool given = std::any_of(source->params.begin(), source->params.end(),
+                                   [&](const graph::ParamDecl& p) { return p.name == param.name; });
+    if (!given) source->params.push_back(param);
+  }
   if (live) {
     const graph::Loc loc{"lintel ros", 0, 0};
     source->params.erase(std::remove_if(source->params.begin(), source->params.end(),

@@ -22,7 +22,8 @@ std::optional<std::string> ros_source_for(const std::string& io_source_type);
 
 // Replaces the pipeline's source by its ros.* counterpart (same id, so every input naming it
 // still resolves): parameters the ros source also has are kept, the others are dropped with a
-// warning naming them; `live` sets its live parameter. An error when the source has no ROS
+// warning naming them; the robot profile's `ros:` parameters are added where the pipeline or
+// --set did not give them; `live` sets its live parameter. An error when the source has no ROS
 // counterpart. Returns false when it added an error.
 bool use_ros_source(graph::PipelineDoc& doc, const graph::Registry& registry, bool live,
                     graph::Diagnostics& diagnostics);

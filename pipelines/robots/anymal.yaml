@@ -12,3 +12,10 @@ sensors:
 vars:
   strategy: conservative
 set: {}
+# On a ROS bag or live (lintel ros --robot anymal): the ros.rgbd_source's topics and tf frames
+# (docs/ros.md). The simulator's bags use these names too.
+ros:
+  color_topic: /camera/color/image_raw
+  depth_topic: /camera/depth/image_raw
+  base_frame: base_link
+  world_frame: odom
