@@ -1,13 +1,14 @@
 // Live frames from a running ROS 1 master (ros/frames.hpp, open_live; docs/ros.md "Live node").
 // C++17: includes roscpp.
 //
-// Callbacks run on roscpp's spinner threads. Image and cloud messages wait in small buffers
-// until their frame can be paired: a primary message (cloud, colour, left) is complete when the
-// partner topic (depth, right) has a message within max_dt_s and one at or after its stamp (so a
-// nearer one cannot still come), or unpaired (counted, dropped) once the partner has passed
-// stamp + max_dt_s. Complete frames are converted on the callback thread and queued for the
-// graph; the queue holds at most LiveOptions::queue frames and drops the oldest beyond that, so
-// latency stays bounded when the graph is slower than the sensor.
+// Callbacks run on roscpp's spinner threads and only keep message pointers. A primary message
+// (cloud, colour, left) is paired when the partner topic (depth, right) has a message within
+// max_dt_s and one at or after its stamp (so a nearer one cannot still come), the odometry has
+// passed its stamp and tf knows its sensor frame; after kWaitS of wall time it is paired with
+// what has come (unpaired, counted and dropped, without a partner). Paired frames wait for the
+// graph in a queue of at most LiveOptions::queue frames that drops the oldest beyond that
+// (counted), so latency stays bounded when the graph is slower than the sensor; next() converts
+// a frame on the graph's thread.
 #include <ros/ros.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -23,6 +24,10 @@ namespace lintel::ros1 {
 namespace {
 
 constexpr std::size_t kBuffer = 30;  // partner messages kept for pairing
+// roscpp's own queue per image or cloud subscription. The callbacks only keep pointers (the
+// conversion runs on the graph's thread), so it fills only if the callback threads stall;
+// what roscpp drops there lintel never sees, and cannot count.
+constexpr std::uint32_t kRosQueue = 10;
 // How long a frame waits (wall time) for its partner or its odometry to pass its stamp before it
 // is completed with what has come (topics stop, or arrive out of step).
 constexpr double kWaitS = 0.5;
@@ -66,7 +71,7 @@ class LiveFrames final : public FrameStream {
       case Family::Cloud:
         primary_topic_ = topics_.cloud;
         subs_.push_back(nh.subscribe<sensor_msgs::PointCloud2>(
-            topics_.cloud, 2, [this](const sensor_msgs::PointCloud2::ConstPtr& msg) {
+            topics_.cloud, kRosQueue, [this](const sensor_msgs::PointCloud2::ConstPtr& msg) {
               std::lock_guard<std::mutex> lock(mutex_);
               push_pending({msg, nullptr});
             }));
@@ -88,16 +93,37 @@ class LiveFrames final : public FrameStream {
   }
 
   std::optional<RosFrame> next() override {
-    std::unique_lock<std::mutex> lock(mutex_);
-    const std::int64_t limit = g_frame_limit.load();
-    if (limit > 0 && static_cast<std::int64_t>(stats_.frames) >= limit) return std::nullopt;
-    while (ready_.empty()) {
-      if (!ros::ok() || g_stop.load()) return std::nullopt;
-      ready_cv_.wait_for(lock, std::chrono::milliseconds(50));
-      resolve();  // frames whose wait for a partner or odometry has run out
+    Paired paired;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      const std::int64_t limit = g_frame_limit.load();
+      if (limit > 0 && static_cast<std::int64_t>(stats_.frames) >= limit) return std::nullopt;
+      while (ready_.empty()) {
+        if (!ros::ok() || g_stop.load()) return std::nullopt;
+        ready_cv_.wait_for(lock, std::chrono::milliseconds(50));
+        resolve();  // frames whose wait for a partner, odometry or tf has run out
+      }
+      paired = std::move(ready_.front());
+      ready_.pop_front();
     }
-    RosFrame f = std::move(ready_.front());
-    ready_.pop_front();
+    // Converted here, on the graph's thread, so that the callbacks only keep pointers and
+    // roscpp's own queues never overflow behind a slow conversion.
+    RosFrame f;
+    f.t = paired.messages.primary ? paired.messages.primary->header.stamp.toSec()
+                                  : paired.messages.cloud->header.stamp.toSec();
+    f.source = paired.source;
+    f.error = paired.error;
+    f.T_world_base = paired.T_world_base;
+    if (f.error.empty()) {
+      try {
+        paired.messages.primary_info = paired.primary_info.get();
+        paired.messages.partner_info = paired.partner_info.get();
+        assemble(family_, paired.messages, tf_, topics_, point_type_, f);
+      } catch (const std::exception& e) {
+        f.error = e.what();
+      }
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
     f.index = static_cast<std::int64_t>(stats_.frames++);
     if (!f.error.empty()) ++stats_.failed;
     return f;
@@ -107,6 +133,15 @@ class LiveFrames final : public FrameStream {
   const Topics& topics() const override { return topics_; }
 
  private:
+  // A frame's messages, paired, waiting for the graph.
+  struct Paired {
+    FrameMessages messages;
+    sensor_msgs::CameraInfo::ConstPtr primary_info, partner_info;
+    std::string source;
+    std::optional<Eigen::Isometry3d> T_world_base;
+    std::string error;
+  };
+
   struct Pending {
     sensor_msgs::PointCloud2::ConstPtr cloud;
     sensor_msgs::Image::ConstPtr image;
@@ -122,7 +157,7 @@ class LiveFrames final : public FrameStream {
     primary_info_topic_ = primary_info;
     partner_info_topic_ = partner_info;
     subs_.push_back(nh.subscribe<sensor_msgs::Image>(
-        primary, 2, [this](const sensor_msgs::Image::ConstPtr& msg) {
+        primary, kRosQueue, [this](const sensor_msgs::Image::ConstPtr& msg) {
           std::lock_guard<std::mutex> lock(mutex_);
           push_pending({nullptr, msg});
         }));
@@ -133,7 +168,7 @@ class LiveFrames final : public FrameStream {
         }));
     if (partner.empty()) return;
     subs_.push_back(nh.subscribe<sensor_msgs::Image>(
-        partner, 2, [this](const sensor_msgs::Image::ConstPtr& msg) {
+        partner, kRosQueue, [this](const sensor_msgs::Image::ConstPtr& msg) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (!partners_.empty() && msg->header.stamp <= partners_.back()->header.stamp) {
             ++stats_.out_of_order;
@@ -191,28 +226,29 @@ class LiveFrames final : public FrameStream {
           continue;
         }
       }
-      RosFrame f;
-      f.t = t.toSec();
-      f.source = primary_topic_ + "@" + stamp_text(t);
+      // The sensor frames in tf (a /tf_static may come after the first images).
+      if (!waited) {
+        const std::string& frame = p.cloud ? p.cloud->header.frame_id : p.image->header.frame_id;
+        if (frame != topics_.base_frame && !tf_.canTransform(topics_.base_frame, frame, t)) return;
+      }
+      Paired paired;
+      paired.source = primary_topic_ + "@" + stamp_text(t);
+      paired.messages.cloud = p.cloud;
+      paired.messages.primary = p.image;
+      paired.messages.partner = partner;
+      if (!(family_ == Family::Image && !primary_info_)) paired.primary_info = primary_info_;
+      paired.partner_info = partner_info_;
+      paired.messages.primary_topic = primary_topic_;
+      paired.messages.partner_topic = partner_topic_;
+      paired.messages.primary_info_topic = primary_info_topic_;
+      paired.messages.partner_info_topic = partner_info_topic_;
       try {
-        FrameMessages m;
-        m.cloud = p.cloud;
-        m.primary = p.image;
-        m.partner = partner;
-        m.primary_info = primary_info_.get();
-        m.partner_info = partner_info_.get();
-        m.primary_topic = primary_topic_;
-        m.partner_topic = partner_topic_;
-        m.primary_info_topic = primary_info_topic_;
-        m.partner_info_topic = partner_info_topic_;
-        if (family_ == Family::Image && !primary_info_) m.primary_info = nullptr;
-        assemble(family_, m, tf_, topics_, point_type_, f);
-        f.T_world_base = odometry(t);
+        paired.T_world_base = odometry(t);
       } catch (const std::exception& e) {
-        f.error = e.what();
+        paired.error = e.what();
       }
       pending_.pop_front();
-      ready_.push_back(std::move(f));
+      ready_.push_back(std::move(paired));
       while (ready_.size() > options_.queue) {
         ready_.pop_front();
         ++stats_.dropped_live;
@@ -254,7 +290,7 @@ class LiveFrames final : public FrameStream {
   std::deque<Pending> pending_;
   std::deque<sensor_msgs::Image::ConstPtr> partners_;
   sensor_msgs::CameraInfo::ConstPtr primary_info_, partner_info_;
-  std::deque<RosFrame> ready_;
+  std::deque<Paired> ready_;
   StreamStats stats_;
 };
 
@@ -291,6 +327,9 @@ bool init_ros(const std::string& node_name, const std::vector<std::string>& rema
 }
 
 void shutdown_ros() {
+  // roscpp sends on its own thread: give the last published messages time to leave before the
+  // connections close (without it the last Results of a --max-frames run was seen lost).
+  if (ros::isStarted()) ros::WallDuration(0.5).sleep();
   if (g_spinner) g_spinner->stop();
   g_spinner.reset();
   if (ros::isStarted()) ros::shutdown();

@@ -147,7 +147,17 @@ ros::Time frame_stamp(double t) {
     message << "frame time t = " << t << " s cannot be a ROS stamp (it must be finite and >= 0)";
     throw std::invalid_argument(message.str());
   }
-  return ros::Time(t);
+  // A double holds a stamp near 1.7e9 s to about 0.2 us, so ros::Time(t) would turn
+  // 1700000000.1 into ...099999905 ns; rounded to the microsecond, the stamps sensors give (and
+  // the simulator's) come back as they were. The input's exact stamp is in `source`.
+  const double seconds = std::floor(t);
+  auto micros = static_cast<std::int64_t>(std::llround((t - seconds) * 1e6));
+  auto sec = static_cast<std::uint32_t>(seconds);
+  if (micros >= 1000000) {
+    micros -= 1000000;
+    ++sec;
+  }
+  return ros::Time(sec, static_cast<std::uint32_t>(micros * 1000));
 }
 
 lintel_msgs::Results to_results_msg(const FrameResults& results, const ResultFrames& frames) {

@@ -2,9 +2,12 @@
 // every field survives the conversion and ROS serialisation; non-finite numbers are refused
 // naming the field, as in the JSON Lines writer. C++17 (ROS message types).
 #include <gtest/gtest.h>
+
 #include <ros/serialization.h>
+#include <tuple>
 
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "ros/results_msg.hpp"
@@ -134,6 +137,21 @@ TEST(ResultsMsg, UnconnectedInputsGiveEmptyArraysInTheBaseFrame) {
   EXPECT_FALSE(back.doors.at(0).handle.has_value());
   EXPECT_FALSE(back.doors.at(0).width_seen.has_value());
   EXPECT_FALSE(back.doors.at(0).track.has_value());
+}
+
+// The frame's t is a double (about 0.2 us apart near 1.7e9 s): the header stamp is rounded to
+// the microsecond, so the stamps of a 10 Hz sensor come back exactly.
+TEST(ResultsMsg, HeaderStampIsTheFrameTimeToTheMicrosecond) {
+  FrameResults results;
+  for (const auto& [t, sec, nsec] : {std::tuple{1700000000.1, 1700000000u, 100000000u},
+                                     {1700000000.999999, 1700000000u, 999999000u},
+                                     {1700000000.9999996, 1700000001u, 0u},
+                                     {12.345678, 12u, 345678000u}}) {
+    results.frame.t = t;
+    const lintel_msgs::Results msg = to_results_msg(results, ResultFrames{});
+    EXPECT_EQ(msg.header.stamp.sec, sec) << t;
+    EXPECT_EQ(msg.header.stamp.nsec, nsec) << t;
+  }
 }
 
 TEST(ResultsMsg, FailedFrameCarriesTheErrorAndNoResults) {
