@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <ros/serialization.h>
-#include <tuple>
 
 #include <limits>
 #include <tuple>
