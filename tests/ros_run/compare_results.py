@@ -1,14 +1,19 @@
 """Compares two lintel results files (JSON Lines) field by field: the same frames, the same
 doors, doorways, handles and boxes, numbers equal to 1e-6. `t` and `source` are not compared
-(a bag names its frames by topic and stamp). Exit 0 when equal, 1 with the first difference.
-    python3 compare_results.py A.jsonl B.jsonl [--min-detections N]"""
+(a bag names its frames by topic and stamp), nor the keys given with --ignore (fields
+lintel_msgs/Results does not carry: track, attributes, cloud). Exit 0 when equal, 1 with the
+first difference.
+    python3 compare_results.py A.jsonl B.jsonl [--min-detections N] [--ignore KEY,KEY]"""
 import json
 import sys
 
 
+IGNORED = {"t", "source"}
+
+
 def differ(a, b, path):
     if isinstance(a, dict) and isinstance(b, dict):
-        keys = (set(a) | set(b)) - {"t", "source"}
+        keys = (set(a) | set(b)) - IGNORED
         for k in sorted(keys):
             if k not in a or k not in b:
                 return f"{path}.{k}: only in {'first' if k in a else 'second'}"
@@ -32,6 +37,10 @@ def differ(a, b, path):
 def main():
     args = sys.argv[1:]
     minimum = 0
+    if "--ignore" in args:
+        i = args.index("--ignore")
+        IGNORED.update(args[i + 1].split(","))
+        del args[i:i + 2]
     if "--min-detections" in args:
         i = args.index("--min-detections")
         minimum = int(args[i + 1])

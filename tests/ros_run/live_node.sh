@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # ctest ros_live_node: `lintel ros` as a live node against a real master (docs/ros.md, "Live
 # node"). Runs itself again inside `unshare -n` (loopback only: roscpp binds every interface,
-# shared/ros1.md), then: roscore; `lintel ros PIPELINE --max-frames N`; `rosbag record` of what it
-# publishes; `rostopic echo -n 1` of the markers; `rosbag play` of a simulated bag. The published
-# results must equal `lintel run` on the same bag (compare_results.py, 1e-6). Everything started
+# shared/ros1.md), then: roscore; for a depth-cloud (doorway) and an RGB-D (Kalman tracker)
+# pipeline, `lintel ros PIPELINE --max-frames N`, `rosbag record` of what it publishes,
+# `rostopic echo -n 1` of the markers, `rosbag play` of a simulated bag. The published results
+# must equal `lintel run` on the same bag (compare_results.py, 1e-6). Everything started
 # is stopped by its PID; every step is bounded by `timeout`. Prints the run time.
 #   live_node.sh LINTEL
 set -euo pipefail
@@ -27,12 +28,11 @@ cleanup() {
 trap cleanup EXIT
 export ROS_MASTER_URI=http://127.0.0.1:11311 ROS_IP=127.0.0.1
 export ROS_HOME=$work/ros ROS_LOG_DIR=$work/log
-frames=6
 pipeline=$root/pipelines/wheelchair_kinect.yaml
-
 "$lintel" sim "$root/sim/scenarios/wheelchair_ajar_door.yaml" --out "$work/scene" \
-  --bag "$work/scene.bag" --frames $frames -q >/dev/null
-"$lintel" run "$pipeline" --input "$work/scene.bag" -o "$work/offline.jsonl" -q >/dev/null 2>&1
+  --bag "$work/scene.bag" --frames 6 -q >/dev/null
+"$lintel" sim "$root/sim/scenarios/thesis_diagonal_view.yaml" --out "$work/rgbd" \
+  --bag "$work/rgbd.bag" --frames 10 -q >/dev/null
 
 # Without a master the node says so and exits instead of blocking.
 status=0
@@ -49,38 +49,55 @@ for _ in $(seq 100); do
 done
 rostopic list >/dev/null 2>&1 || { echo "FAIL: roscore did not come up"; cat "$work/roscore.log"; exit 1; }
 
-timeout 60 "$lintel" ros "$pipeline" --max-frames $frames --threads 2 -q >"$work/node.txt" 2>&1 &
-node=$!
-pids+=($node)
-timeout 60 /usr/lib/rosbag/record -O "$work/published.bag" /lintel/results /lintel/markers \
-  >"$work/record.log" 2>&1 &
-record=$!
-pids+=($record)
-timeout 60 rostopic echo -n 1 /lintel/markers >"$work/markers.txt" 2>&1 &
-echo_markers=$!
-pids+=($echo_markers)
-# The node and the recorder subscribe before the bag plays.
-for _ in $(seq 100); do
-  if rostopic info /points 2>/dev/null | grep -q "/lintel" &&
-    rostopic info /lintel/results 2>/dev/null | grep -q "/record"; then break; fi
-  sleep 0.2
-done
-timeout 60 /usr/lib/rosbag/play -q -r 4 "$work/scene.bag" >"$work/play.log" 2>&1 ||
-  { echo "FAIL: rosbag play"; cat "$work/play.log"; exit 1; }
-wait "$node" || { echo "FAIL: lintel ros exited with $?"; cat "$work/node.txt"; exit 1; }
-wait "$echo_markers" || true
-sleep 1
-kill -INT "$record" 2>/dev/null || true
-wait "$record" 2>/dev/null || true
-cat "$work/node.txt"
-
 fail() { echo "FAIL: $1"; exit 1; }
-grep -q "action: 3" "$work/markers.txt" || fail "the markers subscriber got no DELETEALL"
-grep -q 'ns: "doorways"' "$work/markers.txt" || fail "the markers subscriber got no doorway"
-/usr/bin/python3 "$root/ros/results_to_jsonl.py" "$work/published.bag" "$work/live.jsonl" >/dev/null ||
-  fail "no results were recorded"
-echo -n "live results against lintel run on the bag: "
-python3 "$here/compare_results.py" "$work/offline.jsonl" "$work/live.jsonl" --min-detections $frames ||
-  fail "the live node published other results"
+
+# name bag primary-topic frames play-rate pipeline [pipeline args...]
+live_case() {
+  local name=$1 bag=$2 primary=$3 frames=$4 rate=$5 case_pipeline=$6
+  shift 6
+  "$lintel" run "$case_pipeline" --input "$bag" -o "$work/$name.offline.jsonl" -q "$@" \
+    >/dev/null 2>&1
+  timeout 60 "$lintel" ros "$case_pipeline" --max-frames "$frames" --threads 2 -q "$@" \
+    >"$work/$name.node.txt" 2>&1 &
+  local node=$!
+  pids+=($node)
+  timeout 60 /usr/lib/rosbag/record -O "$work/$name.published.bag" /lintel/results \
+    /lintel/markers >"$work/$name.record.log" 2>&1 &
+  local record=$!
+  pids+=($record)
+  timeout 60 rostopic echo -n 1 /lintel/markers >"$work/$name.markers.txt" 2>&1 &
+  local echo_markers=$!
+  pids+=($echo_markers)
+  # The node and the recorder subscribe before the bag plays.
+  for _ in $(seq 100); do
+    if rostopic info "$primary" 2>/dev/null | grep -q "/lintel" &&
+      rostopic info /lintel/results 2>/dev/null | grep -q "/record"; then break; fi
+    sleep 0.2
+  done
+  timeout 60 /usr/lib/rosbag/play -q -r "$rate" "$bag" >"$work/$name.play.log" 2>&1 ||
+    { echo "FAIL: rosbag play"; cat "$work/$name.play.log"; exit 1; }
+  wait "$node" || { echo "FAIL: lintel ros exited with $?"; cat "$work/$name.node.txt"; exit 1; }
+  wait "$echo_markers" || true
+  sleep 1
+  kill -INT "$record" 2>/dev/null || true
+  wait "$record" 2>/dev/null || true
+  grep -v "warning: output" "$work/$name.node.txt"
+  grep -q "action: 3" "$work/$name.markers.txt" || fail "$name: the markers subscriber got no DELETEALL"
+  /usr/bin/python3 "$root/ros/results_to_jsonl.py" "$work/$name.published.bag" \
+    "$work/$name.live.jsonl" >/dev/null || fail "$name: no results were recorded"
+  echo -n "$name: live results against lintel run on the bag: "
+  python3 "$here/compare_results.py" "$work/$name.offline.jsonl" "$work/$name.live.jsonl" \
+    --min-detections "$frames" --ignore track,attributes,cloud ||
+    fail "$name: the live node published other results"
+}
+
+# Depth clouds (PointCloud2, 1 s apart, played at 4 Hz): open doorways.
+live_case doorway "$work/scene.bag" /points 6 4 "$pipeline"
+grep -q 'ns: "doorways"' "$work/doorway.markers.txt" || fail "the markers subscriber got no doorway"
+# Colour + depth + CameraInfo (0.1 s apart, played at 5 Hz): the door tracked by the Kalman filter,
+# its boxes from the simulator's labels (matched by frame number, so no frame may be lost).
+live_case rgbd "$work/rgbd.bag" /camera/color/image_raw 10 0.5 \
+  "$root/pipelines/anymal_rgbd_kalman.yaml" --var "labels=$work/rgbd/labels"
+grep -q 'ns: "doors"' "$work/rgbd.markers.txt" || fail "the markers subscriber got no door"
 elapsed_ms=$(( ($(date +%s%N) - started) / 1000000 ))
 printf "live round trip: %d.%03d s\n" $((elapsed_ms / 1000)) $((elapsed_ms % 1000))
