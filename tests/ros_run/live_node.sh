@@ -74,9 +74,23 @@ live_case() {
       rostopic info /lintel/results 2>/dev/null | grep -q "/record"; then break; fi
     sleep 0.2
   done
-  timeout 60 /usr/lib/rosbag/play -q -r "$rate" "$bag" >"$work/$name.play.log" 2>&1 ||
+  # -d 2: the player waits after advertising, so that its connections to the node's
+  # subscribers (all of them: colour, depth, camera_info, tf, odometry) are up before the first
+  # message (shared/ros1.md).
+  timeout 60 /usr/lib/rosbag/play -q -d 2 -r "$rate" "$bag" >"$work/$name.play.log" 2>&1 ||
     { echo "FAIL: rosbag play"; cat "$work/$name.play.log"; exit 1; }
-  wait "$node" || { echo "FAIL: lintel ros exited with $?"; cat "$work/$name.node.txt"; exit 1; }
+  # The node stops by itself after --max-frames; if frames were lost it never gets there: stop
+  # it 10 s after the playback, and the comparison below says what is missing.
+  for _ in $(seq 100); do
+    kill -0 "$node" 2>/dev/null || break
+    sleep 0.1
+  done
+  kill -INT "$node" 2>/dev/null && echo "$name: lintel ros had not stopped 10 s after the playback"
+  local status=0
+  wait "$node" || status=$?
+  if [[ $status != 0 ]]; then
+    echo "FAIL: lintel ros exited with $status"; cat "$work/$name.node.txt"; exit 1
+  fi
   wait "$echo_markers" || true
   sleep 1
   kill -INT "$record" 2>/dev/null || true
