@@ -327,9 +327,10 @@ bool init_ros(const std::string& node_name, const std::vector<std::string>& rema
 }
 
 void shutdown_ros() {
-  // roscpp sends on its own thread: give the last published messages time to leave before the
-  // connections close (without it the last Results of a --max-frames run was seen lost).
-  if (ros::isStarted()) ros::WallDuration(0.5).sleep();
+  // roscpp sends on its own thread and has no flush: give the last published messages time to
+  // leave before the connections close. Without it the last Results of a --max-frames run was
+  // seen lost; with 0.5 s it still was on a machine loaded 5x its cores.
+  if (ros::isStarted()) ros::WallDuration(1.5).sleep();
   if (g_spinner) g_spinner->stop();
   g_spinner.reset();
   if (ros::isStarted()) ros::shutdown();

@@ -23,6 +23,11 @@ def differ(a, b, path):
         return None
     if isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
+            if path == "results":  # name the frames one side lacks
+                frames = [{r.get("frame") for r in side} for side in (a, b)]
+                return (f"{path}: {len(a)} vs {len(b)} frames; only in the first: "
+                        f"{sorted(frames[0] - frames[1])}, only in the second: "
+                        f"{sorted(frames[1] - frames[0])}")
             return f"{path}: {len(a)} vs {len(b)} entries"
         for i, (x, y) in enumerate(zip(a, b)):
             d = differ(x, y, f"{path}[{i}]")

@@ -61,7 +61,8 @@ live_case() {
     >"$work/$name.node.txt" 2>&1 &
   local node=$!
   pids+=($node)
-  timeout 60 /usr/lib/rosbag/record -O "$work/$name.published.bag" /lintel/results \
+  # -l N: the recorder stops by itself once it has N messages on each topic.
+  timeout 90 /usr/lib/rosbag/record -l "$frames" -O "$work/$name.published.bag" /lintel/results \
     /lintel/markers >"$work/$name.record.log" 2>&1 &
   local record=$!
   pids+=($record)
@@ -92,8 +93,13 @@ live_case() {
     echo "FAIL: lintel ros exited with $status"; cat "$work/$name.node.txt"; exit 1
   fi
   wait "$echo_markers" || true
-  sleep 1
-  kill -INT "$record" 2>/dev/null || true
+  # A loaded machine delivers the last messages late: wait up to 20 s for the recorder to have
+  # them all; if it never does, a message was lost, and the comparison says which.
+  for _ in $(seq 200); do
+    kill -0 "$record" 2>/dev/null || break
+    sleep 0.1
+  done
+  kill -INT "$record" 2>/dev/null && echo "$name: the recorder did not get $frames Results"
   wait "$record" 2>/dev/null || true
   grep -v "warning: output" "$work/$name.node.txt"
   grep -q "action: 3" "$work/$name.markers.txt" || fail "$name: the markers subscriber got no DELETEALL"
