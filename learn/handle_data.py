@@ -316,7 +316,7 @@ class HandleScene:
         self.walls = walls
 
         # clutter in front of the wall (may hide the handle in some views) and people
-        hx, hy, _ = self.handle_world
+        hx = self.handle_world[0]
         self.footprints = []
         for i in range(rng.choice([0, 1, 1, 2, 3])):
             sx, sy, sz = rng.uniform(0.2, 0.7), rng.uniform(0.2, 0.6), rng.uniform(0.3, 1.3)
@@ -333,7 +333,7 @@ class HandleScene:
         if rng.random() < 0.1:
             y = rng.uniform(0.8, 2.0)
             self.people.append({"id": "passer_by", "radius": 0.22, "height": 1.75,
-                                "waypoints": [[hx - 2.5, y], [hx + 2.5, y]],
+                                "waypoints": [r3([hx - 2.5, y]), r3([hx + 2.5, y])],
                                 "speed": rng.uniform(0.4, 1.0), "start_time": 0, "loop": True,
                                 "material": "person"})
 
