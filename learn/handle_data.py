@@ -177,8 +177,9 @@ def handle_frame(axis_cam, up_cam):
 
 
 def _pick(rng, bands):
+    """A value from one of the half-open bands [a, b), to 0.1 mm."""
     a, b = rng.choice(bands)
-    return round(rng.uniform(a, b), 4)
+    return min(round(rng.uniform(a, b), 4), round(b - 1e-4, 4))
 
 
 def _colour(rng, family):
@@ -189,7 +190,7 @@ def _colour(rng, family):
 def band_split(kind, value):
     """The split whose band for `kind` (a HANDLE_BANDS key) holds `value`, or None."""
     for split in SPLITS:
-        if any(a <= value <= b for a, b in HANDLE_BANDS[split][kind]):
+        if any(a <= value < b for a, b in HANDLE_BANDS[split][kind]):
             return split
     return None
 
@@ -509,9 +510,10 @@ def render(out_dir, scenes, seed, split, lintel="build/lintel", frames_per_scene
     """Renders scenes 0..scenes-1 of `split` into `out_dir` and returns their dataset folders.
 
     Writes `out_dir/scenarios/sNNNNN.yaml` and the dataset `out_dir/sNNNNN/` per scene, and
-    `out_dir/handle_set.json` (split, seed, frames_per_scene, generator). Scenes whose dataset
-    is already complete are skipped, so an interrupted render resumes where it stopped (the
-    simulator writes into `sNNNNN.partial` and renames at the end). A folder made with another
+    `out_dir/handle_set.json` (split, seed, frames_per_scene, generator). A scene is skipped
+    when its dataset is complete (`dataset_complete`) and its scenario file is the one this
+    code generates, so an interrupted render resumes where it stopped (the simulator writes
+    into `sNNNNN.partial` and renames at the end) and a changed generator re-renders. A folder made with another
     split, seed or frames_per_scene is refused. At most `jobs` (<= 2) simulators run at once,
     each pinned to its own core."""
     if split not in SPLITS:
@@ -540,11 +542,12 @@ def render(out_dir, scenes, seed, split, lintel="build/lintel", frames_per_scene
         doc, _ = scene_document(split, seed, i, frames_per_scene)
         folder = out_dir / f"s{i:05d}"
         folders.append(folder)
-        if dataset_complete(folder, doc["frames"]):
-            continue
         scenario = out_dir / "scenarios" / f"s{i:05d}.yaml"
-        scenario.write_text(f"# {GENERATOR}, split {split}, seed {seed}, scene {i}\n"
-                            + to_yaml(doc))
+        text = f"# {GENERATOR}, split {split}, seed {seed}, scene {i}\n" + to_yaml(doc)
+        if scenario.exists() and scenario.read_text() == text and \
+                dataset_complete(folder, doc["frames"]):
+            continue
+        scenario.write_text(text)
         todo.append((i, scenario, folder, doc["frames"]))
     if progress:
         print(f"{split}: {scenes - len(todo)} of {scenes} scenes already complete, "

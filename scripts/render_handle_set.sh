@@ -5,14 +5,14 @@
 #
 #   bash scripts/render_handle_set.sh OUT [--scenes N] [--test-scenes M] [--lintel PATH]
 #
-# N train scenes (default 400, ~4000 frames, ~15 min on 2 free cores), M test scenes
+# N train scenes (default 350, ~3500 frames, ~15-20 min on 2 cores), M test scenes
 # (default N / 4), 10 viewpoints per scene; seeds 1 (train) and 2 (test).
 set -euo pipefail
 usage() { echo "usage: $0 OUT [--scenes N] [--test-scenes M] [--lintel PATH]" >&2; exit 2; }
 [[ $# -ge 1 ]] || usage
 out=$1
 shift
-scenes=400
+scenes=350
 test_scenes=
 lintel=build/lintel
 while [[ $# -gt 0 ]]; do
