@@ -753,21 +753,29 @@ class HandleSamples:
 
 
 def stats(folders):
-    """Counts of a rendered set: frames, frames with a visible handle, distance deciles."""
+    """Counts of a rendered set: frames, frames with a visible handle, distance deciles, and
+    how many visible handles have a label box that holds their projected centre."""
     samples = HandleSamples(folders)
     dist, types = [], {}
+    boxed = inside = 0
     for i in range(len(samples)):
-        h = samples[i]["handle"]
+        s = samples[i]
+        h, box = s["handle"], s["handle_box"]
         if h is not None:
             dist.append(h["distance_m"])
             types[h["type"]] = types.get(h["type"], 0) + 1
+            if box is not None:
+                boxed += 1
+                u, v = h["pixel"]
+                inside += box[0] <= u + 0.5 <= box[2] and box[1] <= v + 0.5 <= box[3]
     n = len(samples)
     dec = np.percentile(dist, range(0, 101, 10)).round(2).tolist() if dist else []
     hist = np.histogram(dist, bins=[0.2, 0.5, 0.8, 1.1, 1.4, 1.7, 2.0, 2.6])[0].tolist()
     return {"scenes": len(folders), "frames": n, "with_handle": len(dist),
             "without_handle": n - len(dist),
             "fraction_without_handle": round((n - len(dist)) / n, 3) if n else None,
-            "types": types, "distance_deciles_m": dec,
+            "types": types, "with_label_box": boxed, "centre_inside_label_box": inside,
+            "distance_deciles_m": dec,
             "distance_histogram": {"edges_m": [0.2, 0.5, 0.8, 1.1, 1.4, 1.7, 2.0, 2.6],
                                    "counts": hist}}
 
