@@ -15,15 +15,17 @@
 // image is brought to 448 x 448 (`resize`, default stretch: the paper keeps the camera's
 // intrinsics fixed between training and use) nor its output activation (`activation`). Several
 // handles are found by suppressing each peak's region (the paper finds one). A peak without
-// valid depth gives a box but no handle.
+// valid depth gives a box but no handle. `input_channels: rgbd` feeds the depth to the network
+// too, as a 4th plane (learn/handle_net.py, lintel's own network, is trained that way).
 // Inputs:  image   Image    8-bit BGR (grey accepted), what the network sees
 //          depth   Depth    metres, registered to the image (same size)
 //          camera  Camera   intrinsics (must be known) and T_base_camera
 // Outputs: handles Handles  position (base frame, m), axis, orientation, score = peak probability
 //          boxes   Boxes    class "handle", the region of each peak in image pixels
 // Params:  model (required), input_size [448, 448], resize stretch, pad_value 0, swap_rb true,
-//          layout auto, activation none, quaternion_order xyzw, min_score 0.5, max_handles 1,
-//          region_fraction 0.5, depth_window_px 3, min_depth_pixels 3, orientation_window_px 1
+//          input_channels rgb, depth_max_m 8, layout auto, activation none, quaternion_order xyzw,
+//          min_score 0.5, max_handles 1, region_fraction 0.5, depth_window_px 3, min_depth_pixels
+//          3, orientation_window_px 1
 // Example:
 //   - id: handle_net
 //     type: detect.handle_heatmap
@@ -63,6 +65,7 @@ Preprocess preprocess_from(const graph::Params& p) {
   pre.resize = p.get_string("resize") == "letterbox" ? Resize::Letterbox : Resize::Stretch;
   pre.pad_value = p.get_double("pad_value");
   pre.swap_rb = p.get_bool("swap_rb");
+  pre.depth_channels = p.get_string("input_channels") == "rgbd" ? 1 : 0;
   return pre;
 }
 
@@ -72,6 +75,7 @@ class HandleHeatmap final : public graph::Node {
       : pre_(preprocess_from(p)),
         model_(p.get_string("model"), pre_),
         sigmoid_(p.get_string("activation") == "sigmoid"),
+        depth_max_m_(p.get_double("depth_max_m")),
         order_(p.get_string("quaternion_order") == "wxyz" ? QuaternionOrder::Wxyz
                                                           : QuaternionOrder::Xyzw),
         min_score_(p.get_double("min_score")),
@@ -122,7 +126,9 @@ class HandleHeatmap final : public graph::Node {
                              std::to_string(image->mat.rows));
 
     InputMapping mapping;
-    const std::vector<cv::Mat> outputs = model_.forward(make_blob(image->mat, pre_, mapping));
+    cv::Mat blob = make_blob(image->mat, pre_, mapping);
+    if (pre_.depth_channels > 0) blob = add_depth_plane(blob, z, pre_, mapping, depth_max_m_);
+    const std::vector<cv::Mat> outputs = model_.forward(blob);
     const Heatmap heatmap = split_heatmap(outputs.front(), layout_, sigmoid_);
     // Heat-map pixels -> network-input pixels (the decoder may put out a coarser map).
     const double to_net_x = static_cast<double>(pre_.width) / heatmap.probability.cols;
@@ -177,6 +183,7 @@ class HandleHeatmap final : public graph::Node {
   OnnxModel model_;
   HeatmapLayout layout_ = HeatmapLayout::Nchw;
   bool sigmoid_;
+  double depth_max_m_;
   QuaternionOrder order_;
   double min_score_;
   int max_handles_;
@@ -203,6 +210,11 @@ graph::NodeSpec handle_heatmap_spec() {
                   "image -> network input: stretch both axes, or keep the aspect and pad")
       .param_double("pad_value", 0, "grey level", 0, 255, "letterbox border colour")
       .param_bool("swap_rb", true, "feed RGB (false: BGR)")
+      .param_enum("input_channels", "rgb", {"rgb", "rgbd"},
+                  "rgbd: a 4th input plane, depth min(d, depth_max_m) / depth_max_m (holes 0), "
+                  "placed like the colour (nearest neighbour)")
+      .param_double("depth_max_m", 8.0, "m", 0.1, 100,
+                    "depth normalisation of input_channels rgbd (learn/handle_net.py)")
       .param_enum("layout", "auto", {"auto", "nchw", "nhwc"},
                   "output layout, [1, 5, H, W] or [1, H, W, 5]; auto from the shape")
       .param_enum("activation", "none", {"none", "sigmoid"},

@@ -67,6 +67,46 @@ cv::Mat make_blob(const cv::Mat& image, const Preprocess& pre, InputMapping& map
                                 false, CV_32F);
 }
 
+cv::Mat add_depth_plane(const cv::Mat& blob, const cv::Mat& depth, const Preprocess& pre,
+                        const InputMapping& mapping, double depth_max_m) {
+  if (blob.dims != 4 || blob.size[1] != 3 || blob.size[2] != pre.height ||
+      blob.size[3] != pre.width || blob.type() != CV_32F)
+    throw graph::NodeError("add_depth_plane: not a 1x3xHxW blob of the input size");
+  if (depth.type() != CV_32FC1) throw graph::NodeError("input 'depth' must be CV_32FC1 metres");
+  if (!(depth_max_m > 0)) throw graph::NodeError("depth_max_m must be > 0");
+  cv::Mat clean(depth.size(), CV_32FC1);
+  for (int r = 0; r < depth.rows; ++r) {
+    const float* in = depth.ptr<float>(r);
+    float* out = clean.ptr<float>(r);
+    for (int c = 0; c < depth.cols; ++c)
+      out[c] = std::isfinite(in[c]) && in[c] > 0
+                   ? static_cast<float>(std::min<double>(in[c], depth_max_m) / depth_max_m)
+                   : 0.0f;
+  }
+  cv::Mat placed;
+  if (pre.resize == Resize::Stretch) {
+    cv::resize(clean, placed, cv::Size(pre.width, pre.height), 0, 0, cv::INTER_NEAREST);
+  } else {
+    const int w = std::max(1, static_cast<int>(std::lround(depth.cols * mapping.scale_x)));
+    const int h = std::max(1, static_cast<int>(std::lround(depth.rows * mapping.scale_y)));
+    cv::Mat resized;
+    cv::resize(clean, resized, cv::Size(w, h), 0, 0, cv::INTER_NEAREST);
+    const int left = static_cast<int>(mapping.pad_x), top = static_cast<int>(mapping.pad_y);
+    cv::copyMakeBorder(resized, placed, top, pre.height - h - top, left, pre.width - w - left,
+                       cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  }
+  const int shape[] = {1, 4, pre.height, pre.width};
+  cv::Mat out(4, shape, CV_32F);
+  const std::size_t plane = static_cast<std::size_t>(pre.height) * pre.width;
+  std::copy(blob.ptr<float>(), blob.ptr<float>() + 3 * plane, out.ptr<float>());
+  float* dst = out.ptr<float>() + 3 * plane;
+  for (int r = 0; r < pre.height; ++r) {
+    const float* row = placed.ptr<float>(r);
+    std::copy(row, row + pre.width, dst + static_cast<std::size_t>(r) * pre.width);
+  }
+  return out;
+}
+
 std::vector<int> mat_shape(const cv::Mat& mat) {
   std::vector<int> shape(mat.size.p, mat.size.p + mat.dims);
   return shape;
@@ -113,11 +153,15 @@ OnnxModel::OnnxModel(const fs::path& file, const Preprocess& pre)
   InputMapping mapping;
   std::vector<cv::Mat> outputs;
   try {
-    outputs = forward(make_blob(blank, pre, mapping));
+    cv::Mat blob = make_blob(blank, pre, mapping);
+    if (pre.depth_channels > 0)
+      blob = add_depth_plane(blob, cv::Mat(pre.height, pre.width, CV_32FC1, cv::Scalar(0)), pre,
+                             mapping, 1.0);
+    outputs = forward(blob);
   } catch (const cv::Exception& e) {
     throw graph::NodeError(
-        "model '" + name + "' does not run on a 1x3x" + std::to_string(pre.height) + "x" +
-        std::to_string(pre.width) +
+        "model '" + name + "' does not run on a 1x" + std::to_string(3 + pre.depth_channels) + "x" +
+        std::to_string(pre.height) + "x" + std::to_string(pre.width) +
         " input (set input_size to the size it was exported with): " + first_line(e.what()));
   }
   if (outputs.empty()) throw graph::NodeError("model '" + name + "' has no outputs");

@@ -24,6 +24,7 @@ struct Preprocess {
   double pad_value = 114;  // grey level of the letterbox border (8-bit)
   bool swap_rb = true;     // BGR images -> RGB network input
   double pixel_scale = 1 / 255.0;
+  int depth_channels = 0;  // 1: the network takes a 4th plane, depth (make_depth_plane)
 };
 
 // Where the image landed inside the network input: net = image * scale + pad, per axis, in
@@ -45,11 +46,18 @@ struct InputMapping {
 // 8-bit BGR or grey. `mapping` receives the placement.
 cv::Mat make_blob(const cv::Mat& bgr, const Preprocess& pre, InputMapping& mapping);
 
+// The 1 x 4 x height x width blob: `blob` (1 x 3 x h x w from make_blob) with the depth image
+// placed exactly as the colour was (`mapping`; nearest neighbour, so that holes stay holes and
+// edges are not blended) appended as a 4th plane, min(d, depth_max_m) / depth_max_m; holes (0,
+// not finite) and the letterbox border are 0. `depth` is CV_32FC1 metres, the image's size.
+cv::Mat add_depth_plane(const cv::Mat& blob, const cv::Mat& depth, const Preprocess& pre,
+                        const InputMapping& mapping, double depth_max_m);
+
 // A network loaded from an ONNX file. Loading checks the file and runs the network once on a
-// blank input of `pre`'s size so that a model that cannot run at that size, or whose output
-// is unusable, fails when the graph is built rather than on the first frame. Throws
-// graph::NodeError naming the file. forward() is thread-safe (one call at a time: OpenCV's
-// Net is not re-entrant, and it parallelises each call internally).
+// blank input of `pre`'s size (3 planes, or 4 with `pre.depth_channels`) so that a model that
+// cannot run at that size, or whose output is unusable, fails when the graph is built rather than
+// on the first frame. Throws graph::NodeError naming the file. forward() is thread-safe (one call
+// at a time: OpenCV's Net is not re-entrant, and it parallelises each call internally).
 class OnnxModel {
  public:
   OnnxModel(const std::filesystem::path& file, const Preprocess& pre);

@@ -12,6 +12,9 @@ bias -> Reshape), because OpenCV DNN needs a graph that consumes its input.
       SPEC: {"rows": R, "cols": C, "layout": "nchw"|"nhwc", "peaks": [{"x": fx, "y": fy,
       "sigma": s, "amplitude": a, "quaternion": [4 values]}]} -> channel 0 = sum of Gaussians,
       channels 1-4 = the quaternion of the nearest peak at every pixel
+  make_onnx_models.py depth_probe OUT.onnx WIDTH HEIGHT {}
+      input [1, 4, H, W] (RGB-D), output [1, 5, H, W]: channel 0 = the input's 4th (depth)
+      plane, channels 1-4 = the quaternion (0, 0, 0, 1); the colour planes are ignored
   make_onnx_models.py garbage OUT.onnx     (a file that is not ONNX)
 """
 import json
@@ -41,6 +44,22 @@ def constant_model(path, width, height, values):
         [helper.make_tensor_value_info("images", TensorProto.FLOAT, [1, 3, height, width])],
         [helper.make_tensor_value_info("output0", TensorProto.FLOAT, list(values.shape))],
         initialisers)
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 12)])
+    model.ir_version = 7
+    onnx.checker.check_model(model)
+    onnx.save(model, path)
+
+
+def depth_probe_model(path, width, height):
+    weights = np.zeros((5, 4, 1, 1), np.float32)
+    weights[0, 3, 0, 0] = 1.0
+    bias = np.array([0, 0, 0, 0, 1], np.float32)
+    graph = helper.make_graph(
+        [helper.make_node("Conv", ["images", "weights", "bias"], ["output0"], kernel_shape=[1, 1])],
+        "lintel_test",
+        [helper.make_tensor_value_info("images", TensorProto.FLOAT, [1, 4, height, width])],
+        [helper.make_tensor_value_info("output0", TensorProto.FLOAT, [1, 5, height, width])],
+        [numpy_helper.from_array(weights, "weights"), numpy_helper.from_array(bias, "bias")])
     model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 12)])
     model.ir_version = 7
     onnx.checker.check_model(model)
@@ -82,6 +101,8 @@ def main(argv):
     path, width, height, spec = argv[2], int(argv[3]), int(argv[4]), json.loads(argv[5])
     if kind == "constant":
         constant_model(path, width, height, dense(spec))
+    elif kind == "depth_probe":
+        depth_probe_model(path, width, height)
     elif kind == "heatmap":
         constant_model(path, width, height, heatmap(spec))
     else:

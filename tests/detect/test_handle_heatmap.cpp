@@ -209,6 +209,66 @@ TEST(HandleHeatmap, BadInputsAreClearErrors) {
                graph::NodeError);
 }
 
+// input_channels rgbd: the depth reaches the network as a 4th plane, placed like the colour and
+// normalised min(d, depth_max_m) / depth_max_m with holes 0. The probe model puts that plane out
+// as channel 0, so the peak is the farthest surface and its score its normalised depth.
+TEST(HandleHeatmap, RgbdFeedsNormalisedDepthAsTheFourthPlane) {
+  LINTEL_REQUIRE_ONNX_WRITER();
+  lintel::testing::TempDir dir;
+  const auto model = dir.path() / "probe.onnx";
+  ASSERT_EQ(testing::make_model("depth_probe", model, 224, 224, "{}"), "");
+  // A wall at 1 m with a 16 x 12 px patch 6 m away (a doorway) at image (300..315, 100..111),
+  // holes and a pixel beyond depth_max_m (clamped to 1.0 would win; it is a hole instead: NaN).
+  cv::Mat z(kImageH, kImageW, CV_32FC1, cv::Scalar(1.0));
+  z(cv::Rect(300, 100, 16, 12)).setTo(6.0);
+  z(cv::Rect(10, 10, 40, 40)).setTo(0.0);
+  z.at<float>(200, 200) = std::numeric_limits<float>::quiet_NaN();
+  const auto depth = std::make_shared<const Depth>(Depth{z});
+  const Outputs out = run(model, "input_channels: rgbd, depth_max_m: 8, min_score: 0.5", depth);
+  ASSERT_EQ(out.boxes.size(), 1u);
+  EXPECT_NEAR(out.boxes[0].score, 6.0 / 8.0, 1e-6);
+  // The patch is 8 x 8 input pixels (stretch 224/448, 224/336): the box covers it.
+  EXPECT_NEAR(out.boxes[0].x0, 300, 2.1);
+  EXPECT_NEAR(out.boxes[0].x1, 316, 2.1);
+  EXPECT_NEAR(out.boxes[0].y0, 100, 1.6);
+  EXPECT_NEAR(out.boxes[0].y1, 112, 1.6);
+  ASSERT_EQ(out.handles.size(), 1u);
+  EXPECT_NEAR(out.handles[0].score, 0.75, 1e-6);
+  // depth_max_m scales the plane: at 12 m the patch is 0.5, below min_score 0.6.
+  EXPECT_TRUE(
+      run(model, "input_channels: rgbd, depth_max_m: 12, min_score: 0.6", depth).boxes.empty());
+  // Beyond depth_max_m the plane saturates at 1 (the patch at 6 m with a 4 m maximum).
+  const Outputs clamped = run(model, "input_channels: rgbd, depth_max_m: 4", depth);
+  ASSERT_EQ(clamped.boxes.size(), 1u);
+  EXPECT_NEAR(clamped.boxes[0].score, 1.0, 1e-6);
+  // Letterbox: the border is 0 and the depth lands where the colour does.
+  const Outputs boxed =
+      run(model, "input_channels: rgbd, depth_max_m: 8, resize: letterbox, min_score: 0.5", depth);
+  ASSERT_EQ(boxed.boxes.size(), 1u);
+  EXPECT_NEAR(boxed.boxes[0].x0, 300, 2.1);
+  EXPECT_NEAR(boxed.boxes[0].y0, 100, 2.1);
+  // The 4-plane model cannot run on RGB alone: refused when the graph is built.
+  try {
+    run(model, "", depth);
+    FAIL() << "an RGB-D model must be refused with input_channels rgb";
+  } catch (const graph::NodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not run on a 1x3x224x224 input"), std::string::npos)
+        << e.what();
+  }
+  // And an RGB model on rgbd likewise.
+  const auto rgb = dir.path() / "heat.onnx";
+  const json peaks =
+      json::array({{{"x", 50.0}, {"y", 50.0}, {"sigma", 2.0}, {"quaternion", {0, 0, 0, 1}}}});
+  ASSERT_EQ(testing::make_model("heatmap", rgb, 224, 224, heatmap_spec("nchw", peaks)), "");
+  try {
+    run(rgb, "input_channels: rgbd", depth);
+    FAIL() << "an RGB model must be refused with input_channels rgbd";
+  } catch (const graph::NodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not run on a 1x4x224x224 input"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(HeatmapDecode, LogParabolaIsExactForAGaussian) {
   const double sigma = 1.7, offset = 0.31;
   const auto g = [&](double x) {
