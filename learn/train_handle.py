@@ -246,7 +246,7 @@ def train(args, samples, val=None):
                         os.path.join(args.out, "best.pt"))
         new_file = not os.path.exists(history_path)
         with open(history_path, "a", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=HISTORY, restval="")
+            writer = csv.DictWriter(f, fieldnames=HISTORY, restval="", lineterminator="\n")
             if new_file:
                 writer.writeheader()
             writer.writerow(row)

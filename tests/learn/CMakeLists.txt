@@ -9,3 +9,8 @@ add_test(NAME learn_training_smoke
 set_tests_properties(learn_python_units learn_training_smoke PROPERTIES
                      TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;OMP_NUM_THREADS=1")
 set_tests_properties(learn_training_smoke PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME learn_handle_training_smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/handle_training_smoke.sh $<TARGET_FILE:lintel>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(learn_handle_training_smoke PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;OMP_NUM_THREADS=1")
