@@ -6,11 +6,12 @@
 #
 #   bash scripts/train_handle_net.sh [DATA [RUN]]     (default /work/data-handles, runs/handle)
 #
-# Environment: SCENES (train scenes, default 400, 10 frames each), EPOCHS (6), BATCH (16),
+# Environment: SCENES (train scenes, default 350 as scripts/render_handle_set.sh, 10 frames
+# each; the test split gets a quarter as many), EPOCHS (6), BATCH (16),
 # THREADS (2), MODEL (small). The test split is validation only (history.csv); the export is
 # final.pt (the last EMA weights), not best.pt, which is chosen on that split.
-# Budget: docs/learn.md gives the measured images/s; 30 epochs of
-# about 6 epochs of 4,000 frames at 448 px fit 3 h (measured on one thread).
+# Budget: docs/learn.md gives the measured images/s: about 6 epochs of 3,500 frames at 448 px
+# fit 3 h on one thread.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=${1:-/work/data-handles}
@@ -20,7 +21,7 @@ export OMP_WAIT_POLICY=PASSIVE
 lintel=build/lintel
 [[ -x $lintel ]] || { echo "error: $lintel not found (cmake --build build --target lintel)" >&2; exit 1; }
 [[ -f learn/handle_data.py ]] || { echo "error: learn/handle_data.py (the data) is missing" >&2; exit 1; }
-scenes=${SCENES:-400}
+scenes=${SCENES:-350}
 $py -m learn.handle_data render --out "$data/train" --split train --scenes "$scenes" --seed 1 \
   --lintel "$lintel"
 $py -m learn.handle_data render --out "$data/test" --split test --scenes $(( (scenes + 3) / 4 )) \
