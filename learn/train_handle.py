@@ -19,7 +19,6 @@ quaternion is written, and sign-invariant (q and -q are one rotation), weighted 
 from __future__ import annotations
 
 import argparse
-import copy
 import csv
 import json
 import math
@@ -31,40 +30,10 @@ import numpy as np
 import torch
 
 from learn import handle_net as H
+from learn.train import Ema, log, parameter_groups, save_atomic  # the detector's, shared
 
 HISTORY = ["epoch", "seconds", "images_per_s", "loss", "heat", "quat", "lr", "val_loss",
            "val_heat", "val_quat", "val_found", "val_peak_px"]
-
-
-def log(message: str):
-    print(time.strftime("%H:%M:%S ") + message, file=sys.stderr, flush=True)
-
-
-def save_atomic(obj, path):
-    tmp = path + ".tmp"
-    torch.save(obj, tmp)
-    os.replace(tmp, path)
-
-
-class Ema:
-    """Exponential moving average of the weights (BatchNorm statistics included)."""
-
-    def __init__(self, model, decay=0.999, ramp=200):
-        self.model = copy.deepcopy(model).eval()
-        self.decay, self.ramp, self.updates = decay, ramp, 0
-        for p in self.model.parameters():
-            p.requires_grad_(False)
-
-    @torch.no_grad()
-    def update(self, model):
-        self.updates += 1
-        d = self.decay * (1 - math.exp(-self.updates / self.ramp))
-        current = model.state_dict()
-        for name, value in self.model.state_dict().items():
-            if value.dtype.is_floating_point:
-                value.mul_(d).add_(current[name].detach(), alpha=1 - d)
-            else:
-                value.copy_(current[name])
 
 
 def handle_loss(pred, target, pos_weight=50.0, quat_weight=1.0):
@@ -148,16 +117,6 @@ def evaluate(model, samples, in_channels, batch, pos_weight, quat_weight):
     return out
 
 
-def parameter_groups(model, weight_decay):
-    decay, no_decay = [], []
-    for module in model.modules():
-        for name, p in module.named_parameters(recurse=False):
-            (no_decay if isinstance(module, torch.nn.BatchNorm2d) or name == "bias"
-             else decay).append(p)
-    return [{"params": decay, "weight_decay": weight_decay},
-            {"params": no_decay, "weight_decay": 0.0}]
-
-
 def train(args, samples, val=None):
     """Trains on `samples` (a sequence of learn/handle_data.py sample dicts) into args.out."""
     torch.set_num_threads(args.threads)
@@ -170,7 +129,7 @@ def train(args, samples, val=None):
         raise SystemExit("no training samples")
     iterations_per_epoch = max(1, len(samples) // args.batch)
     model = H.build(args.model, args.in_channels)
-    ema = Ema(model) if args.ema else None
+    ema = Ema(model, ramp=200) if args.ema else None
     optimiser = torch.optim.AdamW(parameter_groups(model, args.weight_decay), lr=args.lr)
     start_epoch, best = 0, math.inf
     last_path = os.path.join(args.out, "last.pt")
