@@ -32,12 +32,7 @@ def load_checkpoint(path: str):
 
 def export(model, size: int, out: str):
     wrapper = M.ExportWrapper(model, size, size).eval()
-    tmp = out + ".partial"
-    torch.onnx.export(wrapper, torch.zeros(1, 3, size, size), tmp, opset_version=12,
-                      input_names=["images"], output_names=["output0"],
-                      do_constant_folding=True)
-    onnx_tools.drop_identities(tmp)
-    os.replace(tmp, out)
+    onnx_tools.export_for_opencv(wrapper, torch.zeros(1, 3, size, size), out)
     return wrapper
 
 

@@ -34,12 +34,7 @@ def load_checkpoint(path: str):
 
 
 def export(model, size: int, out: str) -> None:
-    tmp = out + ".partial"
-    torch.onnx.export(model.eval(), torch.zeros(1, model.in_channels, size, size), tmp,
-                      opset_version=12, input_names=["images"], output_names=["output0"],
-                      do_constant_folding=True)
-    onnx_tools.drop_identities(tmp)
-    os.replace(tmp, out)
+    onnx_tools.export_for_opencv(model.eval(), torch.zeros(1, model.in_channels, size, size), out)
 
 
 def check(model, onnx_path: str, inputs: list[np.ndarray]) -> float:

@@ -34,3 +34,18 @@ def drop_identities(path: str) -> int:
     onnx.checker.check_model(model)
     onnx.save(model, path)
     return len(rename)
+
+
+def export_for_opencv(module, example, out: str) -> None:
+    """torch.onnx.export at opset 12 (what OpenCV 4.6 reads), input "images", output "output0",
+    Identity nodes dropped; written to `out.partial` and renamed, so a failed export leaves no
+    file that looks finished."""
+    import os
+
+    import torch
+
+    tmp = out + ".partial"
+    torch.onnx.export(module, example, tmp, opset_version=12, input_names=["images"],
+                      output_names=["output0"], do_constant_folding=True)
+    drop_identities(tmp)
+    os.replace(tmp, out)
