@@ -108,7 +108,8 @@ struct BagFrames::Impl {
   Topics topics;
   std::string point_type;
   rosbag::Bag bag;
-  std::map<std::string, std::string> types;  // topic -> datatype
+  std::map<std::string, std::string> types;      // topic -> datatype
+  std::map<std::string, std::string> encodings;  // Image topic -> its first message's encoding
   std::unique_ptr<tf2::BufferCore> tf;
   std::vector<ros::Time> odom_stamps;
   std::vector<Eigen::Isometry3d> odom_poses;
@@ -130,14 +131,19 @@ struct BagFrames::Impl {
 
   [[noreturn]] void fail(const std::string& what) const { throw RosError(path + ": " + what); }
 
-  // The first message's encoding of an Image topic ("" when it has none).
+  // The first message's encoding of an Image topic ("" when it has none), read once per topic
+  // (the colour and the depth choice both ask about every Image topic).
   std::string first_encoding(const std::string& topic) {
+    const auto known = encodings.find(topic);
+    if (known != encodings.end()) return known->second;
+    std::string encoding;
     rosbag::View view(bag, rosbag::TopicQuery(topic));
     for (const rosbag::MessageInstance& m : view) {
-      if (const auto image = m.instantiate<sensor_msgs::Image>()) return image->encoding;
+      if (const auto image = m.instantiate<sensor_msgs::Image>()) encoding = image->encoding;
       break;
     }
-    return "";
+    encodings[topic] = encoding;
+    return encoding;
   }
 
   // The topic to read: `given` (which must be in the bag with `type`), else the one topic of
