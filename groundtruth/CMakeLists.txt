@@ -8,6 +8,7 @@ add_library(lintel_groundtruth
   geometry.cpp
   doorway_eval.cpp
   door_eval.cpp
+  handle_eval.cpp
   box_truth.cpp
   box_eval.cpp
   svg_plot.cpp

@@ -11,6 +11,7 @@
 #include "groundtruth/box_eval.hpp"
 #include "groundtruth/door_eval.hpp"
 #include "groundtruth/doorway_eval.hpp"
+#include "groundtruth/handle_eval.hpp"
 #include "groundtruth/report.hpp"
 #include "groundtruth/report_plots.hpp"
 #include "groundtruth/track_eval.hpp"
@@ -35,13 +36,15 @@ void check_options(const EvalOptions& o) {
   positive(o.handle_vertical_tolerance_m, "handle_vertical_tolerance_m");
   positive(o.handle_lateral_tolerance_m, "handle_lateral_tolerance_m");
   positive(o.handle_search_radius_m, "handle_search_radius_m");
+  positive(o.handle_match_radius_m, "handle_match_radius_m");
   positive(o.offset_bin_deg, "offset_bin_deg");
   positive(o.distance_bin_m, "distance_bin_m");
   if (!(o.min_visible >= 0 && o.min_visible <= 1))
     throw EvalError("option min_visible must be within 0..1");
   for (const std::string& m : o.metrics)
-    if (m != "doorways" && m != "doors" && m != "boxes" && m != "tracking")
-      throw EvalError("unknown metrics section '" + m + "' (doorways, doors, boxes or tracking)");
+    if (m != "doorways" && m != "doors" && m != "boxes" && m != "tracking" && m != "handles")
+      throw EvalError("unknown metrics section '" + m +
+                      "' (doorways, doors, boxes, tracking or handles)");
   if (o.track_last_frames < 1) throw EvalError("option track_last_frames must be >= 1");
 }
 
@@ -158,6 +161,7 @@ Paired pair_frames(const GroundTruth& gt, const fs::path& folder, const Predicti
     frame.viewpoint = it != frame.truth->T_world_sensor.end()
                           ? Eigen::Vector3d(it->second.translation())
                           : Eigen::Vector3d(frame.truth->T_world_base.translation());
+    if (it != frame.truth->T_world_sensor.end()) frame.sensor = sensor;
     paired.frames.push_back(frame);
   }
   std::vector<std::int64_t> missing;
@@ -246,6 +250,7 @@ struct RunScore {
   std::optional<DoorwayResult> doorways;
   std::optional<DoorResult> doors;
   std::optional<TrackResult> tracking;
+  std::optional<HandleResult> handles;
 };
 
 RunScore score_run(const fs::path& folder, const Predictions& predictions,
@@ -260,6 +265,7 @@ RunScore score_run(const fs::path& folder, const Predictions& predictions,
   if (options.wants("tracking"))
     score.tracking =
         evaluate_tracking(score.gt, paired.frames, options, predictions.file.string(), warnings);
+  if (options.wants("handles")) score.handles = evaluate_handles(score.gt, paired.frames, options);
   if (score.gt.doors.empty() && score.gt.doorways.empty())
     warnings.push_back((folder / "groundtruth.json").string() + ": lists no doors and no doorways");
   return score;
@@ -312,6 +318,7 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
   std::optional<DoorResult> doors;
   GroundTruth all_doors;              // every run's doors, ids prefixed with the scenario
   std::vector<TrackResult> tracking;  // one per run, labelled with the scenario
+  std::optional<HandleResult> handles;
   int lines = 0, failed = 0;
   for (const EvalRun& run : runs) {
     const fs::path folder = ground_truth_folder(run.gt);
@@ -338,6 +345,10 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
       score.tracking->label = scenario;
       tracking.push_back(std::move(*score.tracking));
     }
+    if (score.handles) {
+      if (!handles) handles.emplace();
+      merge_handles(*handles, *score.handles);
+    }
     if (score.doorways) {
       if (doorways)
         merge_doorways(*doorways, *score.doorways);
@@ -361,6 +372,10 @@ EvalResult evaluate_suite(const std::vector<EvalRun>& runs, const EvalOptions& o
   markdown += "\n";
   std::vector<NamedPlot> plots;
   add_3d_sections(doorways, doors, all_doors, options, result, markdown, plots);
+  if (handles) {
+    result.json["handles"] = handles_json(*handles, options);
+    markdown += handles_markdown(*handles, options);
+  }
   if (options.wants("tracking")) result.json["tracking"] = nlohmann::json::array();
   for (const TrackResult& t : tracking) {
     result.json["tracking"].push_back(tracking_json(t));
@@ -424,7 +439,7 @@ EvalResult evaluate_labelled(const std::vector<EvalRun>& runs, const EvalOptions
 
 bool EvalOptions::wants(const std::string& section) const {
   const bool named = std::find(metrics.begin(), metrics.end(), section) != metrics.end();
-  if (section == "tracking") return named;  // only when asked for
+  if (section == "tracking" || section == "handles") return named;  // only when asked for
   return metrics.empty() || named;
 }
 
@@ -461,6 +476,10 @@ EvalResult evaluate(const std::string& gt_arg, const std::string& pred,
                              {"failed", failed}};
     result.json["scenario"] = score.gt.scenario;
     add_3d_sections(score.doorways, score.doors, score.gt, options, result, markdown, plots);
+    if (score.handles) {
+      result.json["handles"] = handles_json(*score.handles, options);
+      markdown += handles_markdown(*score.handles, options);
+    }
     if (score.tracking) {
       result.json["tracking"] = tracking_json(*score.tracking);
       markdown += tracking_markdown(*score.tracking);

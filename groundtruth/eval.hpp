@@ -41,6 +41,9 @@ struct EvalOptions {
   double handle_lateral_tolerance_m = 0.035;
   // A handle reported on its own (results `handles`) counts for a ground-truth handle this close.
   double handle_search_radius_m = 0.3;
+  // Handles in view (metric "handles"): a reported handle this close to a visible handle's
+  // grasp point finds it (about a lever's half length: the prediction is on the handle).
+  double handle_match_radius_m = 0.10;
   // Handles hit by fewer sensor returns are left out of the "well hit" columns (laser paper,
   // section VII: ~10 returns are needed to find a handle).
   int min_handle_hits = 10;
@@ -52,9 +55,9 @@ struct EvalOptions {
   // Sensor whose pose gives viewing distance and angle; empty: the sensor whose files the
   // results' `source` names, else the first of cloud, depth, color, left, right.
   std::string sensor;
-  // Sections to score: any of "doorways", "doors", "boxes", "tracking"; empty: every section
-  // the ground truth has objects for (a doorway pipeline run on a scene with doors need not
-  // print an all-zero doors table), except "tracking", which is scored only when named.
+  // Sections to score: any of "doorways", "doors", "boxes", "tracking", "handles"; empty: every
+  // section the ground truth has objects for (a doorway pipeline run on a scene with doors need
+  // not print an all-zero doors table), except "tracking" and "handles", scored only when named.
   std::vector<std::string> metrics;
   bool wants(const std::string& section) const;
   // Tracking: the ground-truth door id the tracker follows; empty: the door nearest the first

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 
 #include "groundtruth/predictions.hpp"
 #include "groundtruth/truth.hpp"
@@ -13,6 +14,7 @@ struct EvalFrame {
   const TruthFrame* truth = nullptr;
   const PredictedFrame* results = nullptr;  // world frame; failed frames have empty arrays
   Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();  // main sensor origin, world
+  std::string sensor;  // the sensor `viewpoint` is of; empty: none posed (the base origin)
 };
 
 }  // namespace lintel::groundtruth

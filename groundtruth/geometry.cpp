@@ -41,7 +41,7 @@ Summary summarize(std::vector<double> values) {
   Summary s;
   s.count = static_cast<int>(values.size());
   if (values.empty()) {
-    s.mean = s.median = s.max = std::nan("");
+    s.mean = s.median = s.max = s.p90 = std::nan("");
     return s;
   }
   std::sort(values.begin(), values.end());
@@ -51,6 +51,8 @@ Summary summarize(std::vector<double> values) {
   const std::size_t mid = values.size() / 2;
   s.median = values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
   s.max = values.back();
+  const auto rank = static_cast<std::size_t>(std::ceil(0.9 * static_cast<double>(values.size())));
+  s.p90 = values[std::max<std::size_t>(rank, 1) - 1];
   return s;
 }
 

@@ -34,6 +34,7 @@ std::vector<std::pair<int, int>> greedy_match(std::vector<MatchCandidate> candid
 struct Summary {
   int count = 0;
   double mean = 0, median = 0, max = 0;
+  double p90 = 0;  // 90th percentile, nearest rank
 };
 Summary summarize(std::vector<double> values);
 

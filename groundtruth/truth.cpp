@@ -96,6 +96,17 @@ TruthFrame read_frame(const JsonFields& f, const nlohmann::json& d, const std::s
       frame.handle_hits[it.key()] = static_cast<int>(n);
     }
   }
+  if (const auto* in_view = f.optional(d, "handles_in_view")) {
+    if (!in_view->is_object())
+      f.fail(path + ".handles_in_view", "must be an object of sensor: [door id, ...]");
+    for (auto it = in_view->begin(); it != in_view->end(); ++it) {
+      const std::string sp = path + ".handles_in_view." + it.key();
+      if (!it.value().is_array()) f.fail(sp, "must be an array of door ids");
+      std::vector<std::string>& ids = frame.handles_in_view[it.key()];
+      for (std::size_t i = 0; i < it.value().size(); ++i)
+        ids.push_back(f.text(it.value()[i], sp + "[" + std::to_string(i) + "]"));
+    }
+  }
   return frame;
 }
 

@@ -45,6 +45,9 @@ struct TruthFrame {
   std::map<std::string, Eigen::Isometry3d> T_world_sensor;
   std::map<std::string, double> visible;   // id -> fraction in view; absent = 0
   std::map<std::string, int> handle_hits;  // door id -> sensor returns on its handle (laser)
+  // Camera -> doors whose handle grasp point it sees (simulator: in the image, unoccluded);
+  // empty when the file does not say.
+  std::map<std::string, std::vector<std::string>> handles_in_view;
 
   double visibility(const std::string& id) const;
 };

@@ -471,7 +471,9 @@ def scene_document(split, seed, index, frames_per_scene):
 
 
 def dataset_complete(folder, frames):
-    """True when `folder` is a finished lintel dataset of `frames` frames whose files exist."""
+    """True when `folder` is a finished lintel dataset of `frames` frames whose files exist and
+    whose ground truth says which handles each camera sees (frames[].handles_in_view, what
+    `lintel eval --metrics handles` scores against; older renders lack it and are redone)."""
     folder = Path(folder)
     try:
         meta = yaml.safe_load((folder / "sensor.yaml").read_text())
@@ -483,6 +485,8 @@ def dataset_complete(folder, frames):
     if not isinstance(meta, dict) or meta.get("format") != "lintel-dataset":
         return False
     if len(rows) != frames or len(gt.get("frames", [])) != frames:
+        return False
+    if not all("handles_in_view" in f for f in gt["frames"]):
         return False
     return all(not row.get(c) or (folder / row[c]).is_file()
                for row in rows for c in ("depth", "color"))

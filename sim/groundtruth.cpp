@@ -35,6 +35,17 @@ json pose(const Eigen::Isometry3d& T) {
               {"quat_xyzw", json::array({tidy(q.x()), tidy(q.y()), tidy(q.z()), tidy(q.w())})}};
 }
 
+// The first surface along the ray from `origin` to `p` is at `p` (within `tolerance`) or belongs
+// to one of `own_objects`.
+bool unoccluded(const World& world, const Vector3d& origin, const Vector3d& p,
+                const std::vector<int>& own_objects, double tolerance) {
+  const double distance = (p - origin).norm();
+  const Hit hit = world.cast(Ray{origin, (p - origin) / distance}, false, distance + 1.0);
+  if (!hit.found() || hit.t >= distance - tolerance) return true;
+  const int object = world.primitive(hit.primitive).object;
+  return std::find(own_objects.begin(), own_objects.end(), object) != own_objects.end();
+}
+
 }  // namespace
 
 double visible_fraction(const World& world, const std::array<Vector3d, 4>& quad_corners,
@@ -51,17 +62,20 @@ double visible_fraction(const World& world, const std::array<Vector3d, 4>& quad_
       const Vector3d p = quad_corners[0] + a * (quad_corners[1] - quad_corners[0]) +
                          b * (quad_corners[3] - quad_corners[0]);
       if (!fov(T_sensor_scene * p)) continue;
-      const double distance = (p - origin).norm();
-      const Hit hit = world.cast(Ray{origin, (p - origin) / distance}, false, distance + 1.0);
-      bool seen = !hit.found() || hit.t >= distance - tolerance;
-      if (!seen) {
-        const int object = world.primitive(hit.primitive).object;
-        seen = std::find(own_objects.begin(), own_objects.end(), object) != own_objects.end();
-      }
-      visible += seen ? 1 : 0;
+      visible += unoccluded(world, origin, p, own_objects, tolerance) ? 1 : 0;
     }
   }
   return static_cast<double>(visible) / (kAlong * kUp);
+}
+
+bool point_in_view(const World& world, const Vector3d& p, const std::vector<int>& own_objects,
+                   const Eigen::Isometry3d& T_scene_camera, const Pinhole& camera, double min_z,
+                   double max_z, double tolerance) {
+  const Vector3d q = T_scene_camera.inverse() * p;
+  if (q.z() < min_z || q.z() > max_z) return false;
+  const double u = camera.fx * q.x() / q.z() + camera.cx, v = camera.fy * q.y() / q.z() + camera.cy;
+  if (u < -0.5 || v < -0.5 || u >= camera.width - 0.5 || v >= camera.height - 0.5) return false;
+  return unoccluded(world, T_scene_camera.translation(), p, own_objects, tolerance);
 }
 
 std::string groundtruth_json(
@@ -146,6 +160,11 @@ std::string groundtruth_json(
       json hits = json::object();
       for (const auto& [id, count] : f.handle_hits) hits[id] = count;
       frame["handle_hits"] = hits;
+    }
+    if (!f.handles_in_view.empty()) {
+      json in_view = json::object();
+      for (const auto& [sensor, ids] : f.handles_in_view) in_view[sensor] = ids;
+      frame["handles_in_view"] = in_view;
     }
     out_frames.push_back(frame);
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/scene.hpp"
+#include "sim/sensors.hpp"
 
 namespace lintel::sim {
 
@@ -25,6 +26,14 @@ double visible_fraction(const World& world, const std::array<Eigen::Vector3d, 4>
                         const Eigen::Isometry3d& T_scene_sensor, const FieldOfView& fov,
                         double tolerance = 0.02);
 
+// True when `camera` sees the grasp point `p` (scene frame): in front of it, projecting inside
+// the image, within [min_z, max_z] along the optical axis, and the first surface along the ray
+// is the point itself (within `tolerance`) or one of `own_objects` (the handle's surface, which
+// the ray meets a bar or knob radius before its axis). Glass never occludes.
+bool point_in_view(const World& world, const Eigen::Vector3d& p,
+                   const std::vector<int>& own_objects, const Eigen::Isometry3d& T_scene_camera,
+                   const Pinhole& camera, double min_z, double max_z, double tolerance = 0.02);
+
 struct GroundTruthFrame {
   int frame = 0;
   double t = 0;
@@ -32,6 +41,9 @@ struct GroundTruthFrame {
   std::vector<std::pair<std::string, Eigen::Isometry3d>> T_world_sensor;  // dataset sensor names
   std::vector<std::pair<std::string, double>> visible;                    // door/doorway id
   std::vector<std::pair<std::string, int>> handle_hits;  // door id -> laser returns on its handle
+  // Camera sensor (dataset name) -> ids of the doors whose handle grasp point that camera sees
+  // (handle_in_view); only for scenarios with a camera and a handle.
+  std::vector<std::pair<std::string, std::vector<std::string>>> handles_in_view;
 };
 
 // groundtruth.json text. Scene-frame truth is mapped into the world with T_world_scene.

@@ -131,6 +131,29 @@ std::vector<Isometry3d> exposure_poses(const Scenario& s, const CameraSpec& c,
   return poses;
 }
 
+// frames[].handles_in_view: for each camera, the doors whose handle grasp point it sees
+// (point_in_view, the pose of frames[].sensors); the depth camera within its range.
+void add_handles_in_view(const Scenario& s, const Scene& scene, const World& world,
+                         const Isometry3d& T_scene_base, int k, int frames, GroundTruthFrame& gt) {
+  const bool any_handle = std::any_of(scene.doors.begin(), scene.doors.end(),
+                                      [](const DoorTruth& d) { return d.handle.has_value(); });
+  if (!any_handle) return;
+  for (const SensorEntry& e : sensor_entries(s)) {
+    if (e.camera == nullptr || e.name == "cloud") continue;
+    const bool depth = e.name == "depth";
+    const double min_z = depth ? s.depth->min_range : 0.05,
+                 max_z = depth ? s.depth->max_range : 1e3;
+    const Isometry3d T_scene_camera =
+        T_scene_base * in_base(s, scenario_sensor(s, e.name), e.mount, k, frames);
+    std::vector<std::string> ids;
+    for (const DoorTruth& d : scene.doors)
+      if (d.handle && point_in_view(world, d.handle->position, {d.handle_object}, T_scene_camera,
+                                    *e.camera, min_z, max_z))
+        ids.push_back(d.id);
+    gt.handles_in_view.emplace_back(e.name, std::move(ids));
+  }
+}
+
 }  // namespace
 
 SimSummary simulate(const std::string& scenario_path, const std::string& out_dir,
@@ -244,6 +267,7 @@ SimSummary simulate(const std::string& scenario_path, const std::string& out_dir
     for (const DoorwayTruth& w : scene.doorways)
       gt.visible.emplace_back(
           w.id, visible_fraction(world, w.corners, w.door_objects, T_scene_main, fov));
+    add_handles_in_view(s, scene, world, base, k, frames, gt);
     gt_frames.push_back(gt);
 
     const Isometry3d& odom = odometry[static_cast<std::size_t>(k)];

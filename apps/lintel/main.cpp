@@ -112,10 +112,10 @@ int main(int argc, char** argv) {
   eval->add_option("--report", eval_args.report_dir,
                    "write report.md, report.json and SVG plots here");
   eval->add_option("--metrics", eval_args.metrics,
-                   "score only these sections: doorways, doors, boxes, tracking (default: all "
-                   "that apply except tracking)")
+                   "score only these sections: doorways, doors, boxes, tracking, handles "
+                   "(default: all that apply except tracking and handles)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"doorways", "doors", "boxes", "tracking"}));
+      ->check(CLI::IsMember({"doorways", "doors", "boxes", "tracking", "handles"}));
   eval->add_option("--target", eval_args.target,
                    "tracking: ground-truth door id of the target (default: the door nearest the "
                    "first predicted door centre)");

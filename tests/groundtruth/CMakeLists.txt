@@ -4,6 +4,7 @@ add_executable(lintel_groundtruth_tests
   gt_test_support.cpp
   test_doorway_eval.cpp
   test_door_eval.cpp
+  test_handle_eval.cpp
   test_box_eval.cpp
   test_track_eval.cpp
   test_eval_errors.cpp

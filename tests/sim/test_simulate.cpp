@@ -341,5 +341,44 @@ TEST(SimDataset, CameraFramesAreLabelledWithDoorAndHandleBoxes) {
   EXPECT_LT(grasp.y(), (handle[1] + handle[3] / 2) * 480);
 }
 
+// frames[].handles_in_view (what `lintel eval --metrics handles` scores against): the stereo
+// pair of stereo_close_range sees the lever 2 m ahead in frame 0; a box put halfway along the
+// left camera's ray to the grasp point hides it from that camera (the right camera, 12 cm
+// aside, looks past a 6 cm box there).
+TEST(SimDataset, HandlesInViewAreThoseTheCameraSeesUnoccluded) {
+  TempDir dir;
+  SimOptions options;
+  options.frames = 1;
+  const std::string scenario =
+      std::string(LINTEL_SOURCE_DIR) + "/sim/scenarios/stereo_close_range.yaml";
+  simulate(scenario, (dir.path() / "clear").string(), options);
+  std::ifstream in(dir.path() / "clear" / "groundtruth.json");
+  const auto gt = nlohmann::json::parse(in);
+  const auto& in_view = gt["frames"][0]["handles_in_view"];
+  EXPECT_EQ(in_view["left"], nlohmann::json::array({"door0"})) << in_view.dump();
+  EXPECT_EQ(in_view["right"], nlohmann::json::array({"door0"})) << in_view.dump();
+
+  // The world is the base frame of frame 0, which stands at [0.44, 0] in the scene, unturned.
+  const auto& h = gt["doors"][0]["handle"]["position"];
+  const Eigen::Vector3d grasp(h[0].get<double>(), h[1].get<double>(), h[2].get<double>());
+  const Eigen::Vector3d left =
+      pose_of(gt["frames"][0]["sensors"]["left"]["T_world_sensor"]).translation();
+  const Eigen::Vector3d mid = 0.5 * (grasp + left) + Eigen::Vector3d(0.44, 0, 0);
+  std::ifstream original(scenario);
+  std::string text((std::istreambuf_iterator<char>(original)), std::istreambuf_iterator<char>());
+  const std::string walls = "scene:\n";
+  text.replace(text.find(walls), walls.size(),
+               walls + "  boxes:\n    - {id: blocker, center: [" + std::to_string(mid.x()) + ", " +
+                   std::to_string(mid.y()) + ", " + std::to_string(mid.z()) +
+                   "], size: [0.06, 0.06, 0.06], material: clutter}\n");
+  const fs::path blocked = dir.write("blocked.yaml", text);
+  simulate(blocked.string(), (dir.path() / "blocked").string(), options);
+  std::ifstream in2(dir.path() / "blocked" / "groundtruth.json");
+  const auto gt2 = nlohmann::json::parse(in2);
+  EXPECT_EQ(gt2["frames"][0]["handles_in_view"]["left"], nlohmann::json::array())
+      << gt2["frames"][0].dump();
+  EXPECT_EQ(gt2["frames"][0]["handles_in_view"]["right"], nlohmann::json::array({"door0"}));
+}
+
 }  // namespace
 }  // namespace lintel::sim
