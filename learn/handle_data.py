@@ -488,6 +488,8 @@ def dataset_complete(folder, frames):
         return False
     if not all("handles_in_view" in f for f in gt["frames"]):
         return False
+    if (meta.get("sensors") or {}).get("color", {}).get("mount") != "arm":
+        return False  # before sensor.yaml said that the cameras ride on the arm
     return all(not row.get(c) or (folder / row[c]).is_file()
                for row in rows for c in ("depth", "color"))
 

@@ -133,6 +133,12 @@ def train(args, samples, val=None):
     optimiser = torch.optim.AdamW(parameter_groups(model, args.weight_decay), lr=args.lr)
     start_epoch, best = 0, math.inf
     last_path = os.path.join(args.out, "last.pt")
+    if args.init and not os.path.exists(last_path):
+        # Stage 2: another run's weights (final.pt: its EMA), a fresh optimiser and schedule.
+        model.load_state_dict(torch.load(args.init)["model"])
+        if ema:
+            ema.model.load_state_dict(model.state_dict())
+        log(f"initialised from {args.init}")
     if os.path.exists(last_path):
         state = torch.load(last_path)
         model.load_state_dict(state["model"])
@@ -235,6 +241,8 @@ def parser():
     ap.add_argument("--in-channels", type=int, default=4, choices=[3, 4],
                     help="4: RGB + depth (detect.handle_heatmap input_channels rgbd)")
     ap.add_argument("--size", type=int, default=448, help="input, px (multiple of 32)")
+    ap.add_argument("--init", help="start from this checkpoint's weights (e.g. a first run's "
+                    "final.pt) with a new optimiser and schedule; ignored when resuming")
     ap.add_argument("--epochs", type=int, default=30)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--lr", type=float, default=3e-3)

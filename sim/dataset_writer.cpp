@@ -148,6 +148,7 @@ std::string sensor_yaml(const std::string& description, const std::vector<Sensor
     text += "    frame: " + s.frame + "\n";
     text += "    T_base_sensor: {xyz: " + list(s.mount.xyz) +
             ", rpy_deg: " + list(s.mount.rpy_deg) + "}\n";
+    if (s.on_arm) text += "    mount: arm\n";
     if (s.camera != nullptr) {
       const Pinhole& k = *s.camera;
       text += "    intrinsics: {fx: " + number(k.fx) + ", fy: " + number(k.fy) +

@@ -33,6 +33,7 @@ struct SensorEntry {
   const Pinhole* camera = nullptr;  // intrinsics, when the sensor has them
   bool depth_scale = false;         // depth: depth_scale 0.001
   double baseline_m = 0;            // left/right: stereo baseline (0 = none)
+  bool on_arm = false;              // mount: arm (T_base_sensor is T_ee_sensor)
 };
 std::string sensor_yaml(const std::string& description, const std::vector<SensorEntry>& sensors);
 

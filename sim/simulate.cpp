@@ -103,6 +103,7 @@ std::vector<SensorEntry> sensor_entries(const Scenario& s) {
     entries.push_back({"right", "right_optical", right_of(s.stereo->mount, s.stereo->baseline),
                        &s.stereo->camera, false, s.stereo->baseline});
   }
+  for (SensorEntry& e : entries) e.on_arm = s.arm && s.arm->carries(scenario_sensor(s, e.name));
   return entries;
 }
 

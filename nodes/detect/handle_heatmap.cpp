@@ -4,12 +4,17 @@
 // like detect.onnx) gives per pixel the probability of being the handle centre (channel 0) and
 // an orientation quaternion (channels 1-4). Decoding: the peak of channel 0, refined to
 // sub-pixel by a parabola through the log-probabilities of its neighbours; mapped from the
-// heat map through the network input back to the image; depth d at the peak as the median of
-// the valid depths in a window (robust to dropouts and to the handle's edge, where the depth
-// jumps to the leaf behind it); the camera-frame point by eq. 1, x = (u - cx) d / fx,
+// heat map through the network input back to the image; depth d at the peak (below); the
+// camera-frame point by eq. 1, x = (u - cx) d / fx,
 // y = (v - cy) d / fy, z = d; then camera.T_base_camera into the base frame. The orientation is
 // the probability-weighted mean quaternion around the peak (sign-aligned), rotated into the base
 // frame; `axis` is the handle frame's x axis (the lever direction) under that rotation.
+// Depth (`depth_from`): the paper reads the depth at the peak. `median` does that robustly (the
+// median of the valid depths within depth_window_px). A peak a centimetre off a 2 cm lever bar
+// then reads the leaf 5-8 cm behind it (the handle's standoff), which was most of the 3D error
+// on simulated test scenes; so `front` (the default) takes the nearest surface around the peak
+// instead: the front_quantile of the valid depths within handle_window_m (sized with the median
+// depth), plus surface_offset_m, the grasp point lying inside the bar or knob, not on its skin.
 // Departures: the paper gives neither the channel order of the quaternion (`quaternion_order`,
 // default x y z w) nor its reference frame (taken as the camera optical frame), nor how the
 // image is brought to 448 x 448 (`resize`, default stretch: the paper keeps the camera's
@@ -82,6 +87,10 @@ class HandleHeatmap final : public graph::Node {
         max_handles_(static_cast<int>(p.get_int("max_handles"))),
         region_fraction_(p.get_double("region_fraction")),
         depth_window_(static_cast<int>(p.get_int("depth_window_px"))),
+        front_(p.get_string("depth_from") == "front"),
+        handle_window_m_(p.get_double("handle_window_m")),
+        front_quantile_(p.get_double("front_quantile")),
+        surface_offset_m_(p.get_double("surface_offset_m")),
         min_depth_pixels_(static_cast<int>(p.get_int("min_depth_pixels"))),
         orientation_window_(static_cast<int>(p.get_int("orientation_window_px"))) {
     const std::vector<int>& shape = model_.output_shapes().front();
@@ -154,8 +163,7 @@ class HandleHeatmap final : public graph::Node {
       const int ui = std::clamp(static_cast<int>(std::lround(u)), 0, z.cols - 1);
       const int vi = std::clamp(static_cast<int>(std::lround(v)), 0, z.rows - 1);
       int used = 0;
-      const std::optional<double> d =
-          median_depth(z, ui, vi, depth_window_, min_depth_pixels_, &used);
+      const std::optional<double> d = peak_depth(z, ui, vi, camera->fx, &used);
       if (!d) continue;
       Handle handle;
       // Eq. 1 of the paper: the pixel's ray scaled to depth d, in the camera optical frame.
@@ -188,7 +196,22 @@ class HandleHeatmap final : public graph::Node {
   double min_score_;
   int max_handles_;
   double region_fraction_;
-  int depth_window_, min_depth_pixels_, orientation_window_;
+  // Depth at the peak pixel (ui, vi), see `depth_from` above.
+  std::optional<double> peak_depth(const cv::Mat& z, int ui, int vi, double fx, int* used) const {
+    std::optional<double> d = median_depth(z, ui, vi, depth_window_, min_depth_pixels_, used);
+    if (!front_ || !d) return d;
+    constexpr int kMaxWindowPx = 100;
+    const int radius = std::clamp(static_cast<int>(std::lround(fx * handle_window_m_ / *d)),
+                                  depth_window_, kMaxWindowPx);
+    d = depth_quantile(z, ui, vi, radius, min_depth_pixels_, front_quantile_, used);
+    if (d) *d += surface_offset_m_;
+    return d;
+  }
+
+  int depth_window_;
+  bool front_;
+  double handle_window_m_, front_quantile_, surface_offset_m_;
+  int min_depth_pixels_, orientation_window_;
 };
 
 }  // namespace
@@ -226,8 +249,22 @@ graph::NodeSpec handle_heatmap_spec() {
       .param_double(
           "region_fraction", 0.5, "", 0.01, 1,
           "a peak's region (box, suppression) = connected pixels >= this x its probability")
+      .param_enum("depth_from", "front", {"front", "median"},
+                  "front: the nearest surface around the peak (front_quantile within "
+                  "handle_window_m) + surface_offset_m; median: the median within depth_window_px")
       .param_int("depth_window_px", 3, "px", 0, 50,
-                 "depth = median of the valid depths within this radius of the peak")
+                 "median of the valid depths within this radius of the peak (depth_from median; "
+                 "front: the first estimate that sizes handle_window_m)")
+      .param_double("handle_window_m", 0.03, "m", 0.005, 0.5,
+                    "depth_from front: radius around the peak searched for the handle's surface "
+                    "(about a lever's half length; the handle is the nearest thing there)")
+      .param_double("front_quantile", 0.1, "", 0, 1,
+                    "depth_from front: this quantile of the window's depths is the surface "
+                    "(0.1: robust to a few near outliers, on the bar even when it fills a "
+                    "quarter of the window)")
+      .param_double("surface_offset_m", 0.01, "m", 0, 0.1,
+                    "depth_from front: added to the surface depth (a 2 cm bar's axis lies 1 cm "
+                    "behind its front)")
       .param_int("min_depth_pixels", 3, "", 1, 10000,
                  "fewer valid depths in the window: no 3D handle for that peak (the box stays)")
       .param_int("orientation_window_px", 1, "px", 0, 50,

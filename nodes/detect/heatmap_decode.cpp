@@ -133,6 +133,22 @@ std::optional<double> median_depth(const cv::Mat& depth, int u, int v, int radiu
   return median;
 }
 
+std::optional<double> depth_quantile(const cv::Mat& depth, int u, int v, int radius, int min_count,
+                                     double quantile, int* used) {
+  std::vector<float> values;
+  for (int y = std::max(0, v - radius); y <= std::min(depth.rows - 1, v + radius); ++y) {
+    const float* row = depth.ptr<float>(y);
+    for (int x = std::max(0, u - radius); x <= std::min(depth.cols - 1, u + radius); ++x)
+      if (std::isfinite(row[x]) && row[x] > 0) values.push_back(row[x]);
+  }
+  if (used) *used = static_cast<int>(values.size());
+  if (values.empty() || static_cast<int>(values.size()) < min_count) return std::nullopt;
+  const auto k = static_cast<std::ptrdiff_t>(
+      std::floor(std::clamp(quantile, 0.0, 1.0) * static_cast<double>(values.size() - 1)));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[static_cast<std::size_t>(k)];
+}
+
 std::optional<Eigen::Quaterniond> orientation_at(const Heatmap& heatmap, const HeatmapPeak& peak,
                                                  int radius, QuaternionOrder order) {
   const auto read = [&](int x, int y) {

@@ -50,6 +50,11 @@ double subpixel_offset(double left, double centre, double right);
 std::optional<double> median_depth(const cv::Mat& depth, int u, int v, int radius, int min_count,
                                    int* used = nullptr);
 
+// The `quantile` (0..1) of the valid depths in the (2 radius + 1)^2 window around (u, v), e.g.
+// 0.1 for the nearest surface there; nullopt when fewer than `min_count` are valid.
+std::optional<double> depth_quantile(const cv::Mat& depth, int u, int v, int radius, int min_count,
+                                     double quantile, int* used = nullptr);
+
 // The orientation at a peak: the quaternion channels averaged over the (2 radius + 1)^2 window
 // weighted by the probability, each sign-aligned with the peak pixel's (q and -q are one
 // rotation), then normalised. nullopt when the peak pixel's quaternion is (near) zero.

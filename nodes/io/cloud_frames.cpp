@@ -25,6 +25,10 @@ CloudInput from_dataset(const fs::path& folder, const std::string& sensor_name) 
   if (sensor == nullptr)
     throw graph::NodeError((folder / "sensor.yaml").string() + ": describes no sensor '" +
                            sensor_name + "'");
+  if (sensor->on_arm)
+    throw graph::NodeError((folder / "sensor.yaml").string() + ": sensor '" + sensor_name +
+                           "' is on the arm (mount: arm); the cloud sources read sensors fixed "
+                           "on the base only");
   CloudInput input;
   input.is_dataset = true;
   input.T_base_sensor = sensor->T_base_sensor;

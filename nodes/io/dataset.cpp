@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -141,7 +142,7 @@ SensorInfo read_sensor(const YamlChecker& check, const std::string& name, const 
   const std::string what = "sensor '" + name + "'";
   check.expect_map(node, what);
   const bool is_camera = name != "cloud";
-  std::set<std::string> allowed = {"frame", "T_base_sensor", "intrinsics"};
+  std::set<std::string> allowed = {"frame", "T_base_sensor", "intrinsics", "mount"};
   if (is_camera) allowed.insert("distortion");
   if (name == "depth") allowed.insert("depth_scale");
   if (name == "left" || name == "right") allowed.insert("baseline_m");
@@ -155,6 +156,13 @@ SensorInfo read_sensor(const YamlChecker& check, const std::string& name, const 
   sensor.frame = frame.Scalar();
   sensor.T_base_sensor =
       read_pose(check, check.require(node, "T_base_sensor", what), what + ".T_base_sensor");
+  if (const YAML::Node mount = node["mount"]) {
+    if (!mount.IsScalar() || (mount.Scalar() != "base" && mount.Scalar() != "arm"))
+      check.fail(mount, what +
+                            ".mount must be 'base' or 'arm' (T_base_sensor is then T_ee_sensor "
+                            "and robot_poses.csv gives T_base_ee per frame)");
+    sensor.on_arm = mount.Scalar() == "arm";
+  }
   if (node["intrinsics"]) {
     sensor.intrinsics = read_intrinsics(check, node["intrinsics"], what + ".intrinsics");
   } else if (is_camera) {
@@ -261,7 +269,51 @@ std::optional<Eigen::Isometry3d> read_odometry(const CsvLine& where,
   return T;
 }
 
+// robot_poses.csv: frame,x,y,z,qx,qy,qz,qw (T_base_ee, metres), one row per frame.
+std::map<std::int64_t, Eigen::Isometry3d> read_robot_poses_csv(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in)
+    throw DatasetError(file.string() +
+                       ": cannot open (a sensor with mount: arm needs T_base_ee per frame here)");
+  std::string text;
+  int line_number = 0;
+  std::vector<std::string> header = {"frame"};
+  header.insert(header.end(), kOdometryColumns.begin(), kOdometryColumns.end());
+  std::map<std::int64_t, Eigen::Isometry3d> poses;
+  while (std::getline(in, text)) {
+    ++line_number;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (trim(text).empty()) continue;
+    const CsvLine where(file, line_number);
+    const std::vector<std::string> cells = split_csv(text);
+    if (line_number == 1) {
+      if (cells != header) where.fail("header must be '" + join(header) + "', got '" + text + "'");
+      continue;
+    }
+    if (cells.size() != header.size())
+      where.fail("expected " + std::to_string(header.size()) + " cells, got " +
+                 std::to_string(cells.size()));
+    const std::int64_t frame = where.frame_number(cells[0]);
+    const auto pose = read_odometry(where, cells, 1);
+    if (!pose) where.fail("the pose of frame " + cells[0] + " is empty");
+    if (pose->translation().norm() > 10)
+      where.fail("T_base_ee is " + std::to_string(pose->translation().norm()) +
+                 " m from the base: translations must be metres");
+    if (!poses.emplace(frame, *pose).second) where.fail("frame " + cells[0] + " appears twice");
+  }
+  if (line_number == 0) throw DatasetError(file.string() + ":1: empty file, expected a header");
+  return poses;
+}
+
 }  // namespace
+
+Eigen::Isometry3d sensor_pose_at(const SensorInfo& sensor, const DatasetFrame& frame) {
+  if (!sensor.on_arm) return sensor.T_base_sensor;
+  if (!frame.T_base_ee)
+    throw std::logic_error("sensor '" + sensor.name + "' is on the arm but frame " +
+                           std::to_string(frame.frame) + " has no T_base_ee");
+  return *frame.T_base_ee * sensor.T_base_sensor;
+}
 
 const std::string& DatasetFrame::file(const std::string& sensor) const {
   const auto index = sensor_index(sensor);
@@ -401,6 +453,20 @@ Dataset read_dataset(const fs::path& folder) {
                            kDatasetSensors[i] + "' names a file but " +
                            (folder / "sensor.yaml").string() + " describes no '" +
                            kDatasetSensors[i] + "' sensor");
+    }
+  }
+  if (std::any_of(dataset.sensors.begin(), dataset.sensors.end(),
+                  [](const auto& entry) { return entry.second.on_arm; })) {
+    const fs::path poses_file = folder / "robot_poses.csv";
+    const auto poses = read_robot_poses_csv(poses_file);
+    for (DatasetFrame& frame : dataset.frames) {
+      const auto it = poses.find(frame.frame);
+      if (it == poses.end())
+        throw DatasetError(poses_file.string() + ": no T_base_ee for frame " +
+                           std::to_string(frame.frame) + " (" + csv.string() + ":" +
+                           std::to_string(frame.csv_line) +
+                           "), which a sensor with mount: arm needs");
+      frame.T_base_ee = it->second;
     }
   }
   return dataset;

@@ -42,6 +42,9 @@ struct SensorInfo {
   std::optional<double> depth_scale;           // depth only: metres per stored unit
   std::vector<double> distortion;              // OpenCV order k1 k2 p1 p2 [k3 ...]; empty = none
   std::optional<double> baseline_m;            // left/right only: stereo baseline
+  // `mount: arm`: the sensor rides on a robot arm's end effector; T_base_sensor is then
+  // T_ee_sensor and robot_poses.csv gives T_base_ee per frame (DatasetFrame::T_base_ee).
+  bool on_arm = false;
 };
 
 struct DatasetFrame {
@@ -50,6 +53,7 @@ struct DatasetFrame {
   // Paths relative to the dataset folder, indexed like kDatasetSensors; "" = no file.
   std::array<std::string, kDatasetSensors.size()> files;
   std::optional<Eigen::Isometry3d> T_world_base;  // odometry, when given
+  std::optional<Eigen::Isometry3d> T_base_ee;     // robot_poses.csv, when a sensor is on the arm
   int csv_line = 0;                               // 1-based line in frames.csv
 
   const std::string& file(const std::string& sensor) const;
@@ -64,10 +68,15 @@ struct Dataset {
   const SensorInfo* find_sensor(const std::string& name) const;
 };
 
+// T_base_sensor of `sensor` at `frame`: T_base_ee * T_ee_sensor for a sensor on the arm.
+Eigen::Isometry3d sensor_pose_at(const SensorInfo& sensor, const DatasetFrame& frame);
+
 // True when `folder` is a directory holding frames.csv (what makes a folder a dataset).
 bool is_dataset_folder(const std::filesystem::path& folder);
 
-// Reads and checks sensor.yaml and frames.csv; throws DatasetError naming file and line.
+// Reads and checks sensor.yaml and frames.csv (and robot_poses.csv when a sensor is on the arm:
+// header frame,x,y,z,qx,qy,qz,qw, T_base_ee in metres, a row for every frame); throws
+// DatasetError naming file and line.
 Dataset read_dataset(const std::filesystem::path& folder);
 
 // The parts, for tests and tools that write datasets.

@@ -45,6 +45,7 @@ ImageInput from_dataset(const fs::path& folder, const std::vector<std::string>& 
     frame.frame = row.frame;
     frame.t = row.t;
     frame.T_world_base = row.T_world_base;
+    frame.T_base_ee = row.T_base_ee;
     for (const std::string& name : sensors) {
       const std::string& relative = row.file(name);
       if (relative.empty()) {
@@ -112,6 +113,15 @@ bool has_image_extension(const fs::path& file) {
   const std::string ext = lower(file.extension().string());
   return std::any_of(kExtensions.begin(), kExtensions.end(),
                      [&](const char* known) { return ext == known; });
+}
+
+std::shared_ptr<const Camera> camera_at(const std::shared_ptr<const Camera>& fixed,
+                                        const SensorInfo& sensor, const ImageFrame& frame,
+                                        bool pinned) {
+  if (pinned || !sensor.on_arm || !frame.T_base_ee) return fixed;
+  Camera moved = *fixed;
+  moved.T_base_camera = *frame.T_base_ee * sensor.T_base_sensor;
+  return std::make_shared<const Camera>(std::move(moved));
 }
 
 Camera camera_from_sensor(const SensorInfo& sensor) {

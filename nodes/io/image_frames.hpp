@@ -22,7 +22,8 @@ struct ImageFrame {
   std::int64_t frame = 0;
   double t = 0;
   std::optional<Eigen::Isometry3d> T_world_base;
-  std::string missing_reason;  // why a file is empty
+  std::optional<Eigen::Isometry3d> T_base_ee;  // datasets with a sensor on the arm
+  std::string missing_reason;                  // why a file is empty
 };
 
 struct ImageInput {
@@ -38,6 +39,13 @@ bool has_image_extension(const std::filesystem::path& file);
 
 // The camera of a dataset sensor (intrinsics required: datasets always give them).
 Camera camera_from_sensor(const SensorInfo& sensor);
+
+// The camera of one frame: `fixed` itself, or for a sensor on the arm (sensor.yaml `mount:
+// arm`) a copy with T_base_camera = T_base_ee * T_ee_sensor of that frame. `pinned`: a
+// sensor_pose parameter overrides the dataset, arm or not.
+std::shared_ptr<const Camera> camera_at(const std::shared_ptr<const Camera>& fixed,
+                                        const SensorInfo& sensor, const ImageFrame& frame,
+                                        bool pinned);
 
 // Resolves `path`: a dataset folder reads the files of `sensors` (e.g. {"color"} or {"left",
 // "right"}); a photo or a folder of photos is allowed only when `sensors` has one entry and

@@ -59,7 +59,8 @@ class ImageSource final : public graph::Source {
       if (input_.is_dataset) camera.distortion.clear();
     }
     const std::vector<double> sensor_pose = params.get_list("sensor_pose");
-    if (!sensor_pose.empty()) camera.T_base_camera = pose_from_xyz_rpy_deg(sensor_pose);
+    pinned_ = !sensor_pose.empty();
+    if (pinned_) camera.T_base_camera = pose_from_xyz_rpy_deg(sensor_pose);
     if (camera.known && !camera.distortion.empty() && undistort_) prepare_undistortion(camera);
     if (camera.known && !photo_intrinsics_) camera_ = std::make_shared<const Camera>(camera);
   }
@@ -78,7 +79,9 @@ class ImageSource final : public graph::Source {
       cv::remap(bgr, rectified, map_x_, map_y_, cv::INTER_LINEAR);
       bgr = rectified;
     }
-    std::shared_ptr<const Camera> frame_camera = camera_;
+    std::shared_ptr<const Camera> frame_camera =
+        camera_ && input_.is_dataset ? camera_at(camera_, input_.sensors.front(), frame, pinned_)
+                                     : camera_;
     if (!frame_camera) {
       Camera per_photo = camera;
       per_photo.width = bgr.cols;
@@ -108,7 +111,8 @@ class ImageSource final : public graph::Source {
   ImageInput input_;
   bool undistort_ = true;
   bool photo_intrinsics_ = false;
-  std::shared_ptr<const Camera> camera_;  // the same every frame (datasets)
+  std::shared_ptr<const Camera> camera_;  // the same every frame (datasets), but see camera_at
+  bool pinned_ = false;                   // sensor_pose given: it overrides the dataset's pose
   cv::Mat map_x_, map_y_;
   ImageFrameReader reader_{input_};
 };

@@ -73,10 +73,16 @@ class RgbdSource final : public graph::Source {
     depth_scale_ = *scale;
     color_ = input_.cameras[kColorIndex];
     depth_camera_ = input_.cameras[kDepthIndex];
+    if (input_.sensors[kColorIndex].on_arm != input_.sensors[kDepthIndex].on_arm)
+      throw graph::NodeError(yaml.string() +
+                             ": sensors 'color' and 'depth' must both be on the arm (mount: arm) "
+                             "or both on the base; the depth is registered with their fixed "
+                             "relative pose");
     to_color_.emplace(depth_camera_, color_, depth_scale_);
     Camera emitted = color_;
     const std::vector<double> sensor_pose = params.get_list("sensor_pose");
-    if (!sensor_pose.empty()) emitted.T_base_camera = pose_from_xyz_rpy_deg(sensor_pose);
+    pinned_ = !sensor_pose.empty();
+    if (pinned_) emitted.T_base_camera = pose_from_xyz_rpy_deg(sensor_pose);
     camera_ = std::make_shared<const Camera>(std::move(emitted));
   }
 
@@ -91,7 +97,7 @@ class RgbdSource final : public graph::Source {
     cv::Mat metres = (*to_color_)(raw);
     ctx.set(kColor, std::make_shared<const Image>(Image{std::move(bgr)}));
     ctx.set(kDepth, std::make_shared<const Depth>(Depth{std::move(metres)}));
-    ctx.set(kCamera, camera_);
+    ctx.set(kCamera, camera_at(camera_, input_.sensors[kColorIndex], frame, pinned_));
     ctx.set(kOdometry, reader_.odometry(frame));
     return true;
   }
@@ -109,6 +115,7 @@ class RgbdSource final : public graph::Source {
   Camera color_, depth_camera_;
   std::optional<DepthToColor> to_color_;
   std::shared_ptr<const Camera> camera_;
+  bool pinned_ = false;  // sensor_pose given: it overrides the dataset's pose, arm or not
   ImageFrameReader reader_{input_};
 };
 

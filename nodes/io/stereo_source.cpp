@@ -68,6 +68,10 @@ class StereoSource final : public graph::Source {
   explicit StereoSource(const graph::Params& params)
       : input_(resolve_image_input(params.get_string("path"), {"left", "right"}, false)) {
     const std::string where = (input_.root / "sensor.yaml").string();
+    if (input_.sensors[0].on_arm || input_.sensors[1].on_arm)
+      throw graph::NodeError(where +
+                             ": io.stereo_source does not follow a camera on the arm (mount: arm); "
+                             "only io.rgbd_source and io.image_source do");
     StereoCamera rig;
     rig.left = input_.cameras[0];
     rig.baseline =

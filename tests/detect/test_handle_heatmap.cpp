@@ -96,7 +96,7 @@ TEST(HandleHeatmap, PeakDepthAndIntrinsicsGiveThePositionOfEq1) {
                     {"quaternion", {q_camera.x(), q_camera.y(), q_camera.z(), q_camera.w()}}}});
   ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nchw", peaks)), "");
   const Eigen::Vector2d pixel = image_pixel(40.3, 60.7);
-  const Outputs out = run(model, "", depth_image(pixel));
+  const Outputs out = run(model, "depth_from: median", depth_image(pixel));
   ASSERT_EQ(out.handles.size(), 1u);
   const Handle& handle = out.handles[0];
   const Camera cam = camera();
@@ -142,8 +142,8 @@ TEST(HandleHeatmap, NhwcLayoutTwoHandlesAndWxyzOrder) {
                                    {"amplitude", 0.95},
                                    {"quaternion", {qb.w(), qb.x(), qb.y(), qb.z()}}}});
   ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nhwc", peaks)), "");
-  const Outputs out =
-      run(model, "max_handles: 3, quaternion_order: wxyz", depth_image(image_pixel(80, 70), 2.0));
+  const Outputs out = run(model, "max_handles: 3, quaternion_order: wxyz, depth_from: median",
+                          depth_image(image_pixel(80, 70), 2.0));
   ASSERT_EQ(out.handles.size(), 2u);  // a third peak would be below min_score
   const Camera cam = camera();
   const Eigen::Vector2d pb = image_pixel(80, 70), pa = image_pixel(20, 30);
@@ -303,6 +303,39 @@ TEST(ResultsLine, HandleOrientationIsWrittenAsXyzw) {
   EXPECT_FALSE(
       json::parse(io::result_line({}, nullptr, nullptr, &plain, nullptr, nullptr))["handles"][0]
           .contains("orientation"));
+}
+
+// depth_from front (the default): a 2 cm lever bar 6 cm in front of the leaf (1.0 m), the peak
+// 1.2 cm above the bar's axis, off the bar (at fy 410 the bar is 8.7 px tall, the peak 5.2 px
+// up). The median at the peak reads the leaf; front takes the bar's surface (0.94 m) plus
+// surface_offset_m (1 cm: the bar's axis), within the 1 mm quantisation of the window.
+TEST(HandleHeatmap, FrontDepthIsTheHandleSurfaceNotTheLeafBehindIt) {
+  LINTEL_REQUIRE_ONNX_WRITER();
+  lintel::testing::TempDir dir;
+  const auto model = dir.path() / "heat.onnx";
+  const json peaks = json::array({{{"x", 56.0},
+                                   {"y", 40.0},
+                                   {"sigma", 2.0},
+                                   {"amplitude", 0.9},
+                                   {"quaternion", {0, 0, 0, 1}}}});
+  ASSERT_EQ(testing::make_model("heatmap", model, 224, 224, heatmap_spec("nchw", peaks)), "");
+  const Eigen::Vector2d pixel = image_pixel(56.0, 40.0);
+  const double bar_z = 0.94, bar_half_px = 410 * 0.01 / bar_z;
+  const double bar_v = pixel.y() + 410 * 0.012 / bar_z;  // the bar's axis, below the peak
+  cv::Mat depth(kImageH, kImageW, CV_32FC1, cv::Scalar(1.0));
+  for (int v = 0; v < kImageH; ++v)
+    if (std::abs(v - bar_v) <= bar_half_px)
+      depth.row(v).colRange(static_cast<int>(pixel.x()) - 30, static_cast<int>(pixel.x()) + 30) =
+          cv::Scalar(bar_z);
+  const auto image_depth = std::make_shared<const Depth>(Depth{depth});
+  const Camera cam = camera();
+  const auto z_of = [&](const Handle& h) { return (cam.T_base_camera.inverse() * h.position).z(); };
+  const Outputs median = run(model, "depth_from: median", image_depth);
+  ASSERT_EQ(median.handles.size(), 1u);
+  EXPECT_NEAR(z_of(median.handles[0]), 1.0, 1e-6);
+  const Outputs front = run(model, "", image_depth);
+  ASSERT_EQ(front.handles.size(), 1u);
+  EXPECT_NEAR(z_of(front.handles[0]), bar_z + 0.01, 1e-6);
 }
 
 }  // namespace
