@@ -3,7 +3,8 @@
 # replicate its paper's experiments), simulate every scenario, run the pipeline on it, and
 # score all runs as one set of the paper's tables with `lintel eval`.
 #   bash scripts/accuracy.sh [SUITE...]     suites: laser doorway stereo image_sim image_sim_learned
-#                                           image_doors image_learned image_learned_curve kalman closerange (default: all)
+#                                           image_doors image_learned image_learned_curve kalman closerange
+#                                           handles_cnn handles_boxes (default: all)
 # Work files go to results/accuracy/SUITE/ (datasets, results) and results/accuracy/report_SUITE/. Needs a built tree
 # (bash scripts/setup.sh; LINTEL_BIN picks another binary). Seeds are fixed, so the figures
 # are reproducible.
@@ -112,6 +113,35 @@ if selected closerange; then
     --report "$WORK/report_closerange" >"$WORK/closerange.md"
   sections+=("closerange|pipelines/anymal_rgbd_kalman.yaml, defaults|Close-range hand-held RGB-D tracking (phone LiDAR; the door never whole in view)")
 fi
+
+# Handles in view (issue 18, docs/learn.md "Handle heat-map network"): the held-out simulated
+# RGB-D test split of learn/handle_data.py (seed 2: other handle shapes and colours than the
+# training split; rendered once, resumable), the handle network with its defaults and the
+# box-based geometric handle step with perfect 2D boxes (the simulator's labels), each scored
+# with `lintel eval --metrics handles` over all 88 scenes.
+HANDLE_TEST=${LINTEL_HANDLE_TEST:-$WORK/handles/test}
+for entry in \
+  "handles_cnn|pipelines/handle_cnn_rgbd.yaml|Handles in view: the handle heat-map network (models/handle_net.onnx) on held-out simulated RGB-D scenes" \
+  "handles_boxes|pipelines/examples/handle_from_boxes_rgbd.yaml|Handles in view: the box-based geometric handle step (fusion.measure_door) with the simulator's perfect boxes, same scenes"; do
+  IFS='|' read -r suite pipeline title <<<"$entry"
+  selected "$suite" || continue
+  echo "accuracy: $suite: test scenes in $HANDLE_TEST" >&2
+  /usr/bin/python3 -m learn.handle_data render --out "$HANDLE_TEST" --split test --scenes 88 \
+    --seed 2 --lintel "$LINTEL" >&2
+  eval_args=()
+  mkdir -p "$WORK/$suite"
+  for dir in "$HANDLE_TEST"/s[0-9]*; do
+    [[ -d "$dir" && "$dir" != *.partial ]] || continue
+    name=$(basename "$dir")
+    "$LINTEL" run "$pipeline" --input "$dir" --output "$WORK/$suite/$name.jsonl" --quiet --threads 1 \
+      >/dev/null
+    eval_args+=(--gt "$dir" --pred "$WORK/$suite/$name.jsonl")
+  done
+  "$LINTEL" eval "${eval_args[@]}" --metrics handles --report "$WORK/report_$suite" |
+    sed "s#$HANDLE_TEST/##g; s#$WORK/$suite/##g" | grep -v '^- `s[0-9]*` ← `s[0-9]*.jsonl`$' \
+    >"$WORK/$suite.md"
+  sections+=("$suite|$pipeline|$title")
+done
 
 # docs/accuracy.md keeps one section per suite; a run of some suites replaces only theirs.
 python3 - "$WORK" "${sections[@]}" <<'PY'
