@@ -1,5 +1,6 @@
 // lintel: run, validate and draw door-detection pipelines.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 #include <iostream>
 
 #include "apps/lintel/commands.hpp"
@@ -23,8 +24,24 @@ void add_pipeline_options(CLI::App& command, lintel::cli::PipelineArgs& args, bo
 
 }  // namespace
 
+namespace {
+
+// Frames allocate the same large buffers over and over (network blobs, depth planes, clouds).
+// glibc hands blocks over 128 KiB back to the kernel when they are freed and maps fresh pages
+// for the next frame; each page then faults on first touch, which on this kind of VM costs
+// ~25 us a page (a 448 x 448 x 3 float blob: 16 ms against 0.3 ms reused, bench notes in
+// docs/benchmarks.md "Handle heat-map network"). Serve them from the heap and keep freed
+// memory for reuse instead.
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace lintel;
+  keep_freed_memory();
   CLI::App app{"lintel: find doors, doorways and handles in robot sensor data"};
   app.set_version_flag("--version", std::string("lintel ") + LINTEL_VERSION);
   app.require_subcommand(1);
