@@ -1,6 +1,6 @@
 // lintel: run, validate and draw door-detection pipelines.
-#include <CLI/CLI.hpp>
 #include <malloc.h>
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "apps/lintel/commands.hpp"
