@@ -9,7 +9,7 @@ set_target_properties(bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BI
 
 # Method benchmarks against straightforward PCL/OpenCV baselines (same process).
 foreach(name bench_laser bench_doorway bench_cloud bench_image bench_stereo bench_calibration bench_tags
-             bench_fusion bench_detect bench_batch bench_soak)
+             bench_fusion bench_detect bench_handle_net bench_batch bench_soak)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake)
   endif()
