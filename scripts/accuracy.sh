@@ -140,6 +140,23 @@ for entry in \
   "$LINTEL" eval "${eval_args[@]}" --metrics handles --report "$WORK/report_$suite" |
     sed "s#$HANDLE_TEST/##g; s#$WORK/$suite/##g" | grep -v '^- `s[0-9]*` ← `s[0-9]*.jsonl`$' \
     >"$WORK/$suite.md"
+  # The same runs split by the scene's depth model (sensor.yaml's description names it): how the
+  # noise models of docs/sim.md differ for one set of weights.
+  { echo; echo "### By depth model (all distances, both types)"; echo
+    echo "| depth model | scenes | handles | found | rate % | median error (cm) | p90 error (cm) | within caging % | lever axis median (deg) | knob axis median (deg) | false handles |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    for model in kinect tof lidar; do
+      split_args=()
+      for dir in "$HANDLE_TEST"/s[0-9]*; do
+        grep -q "handle, $model depth" "$dir/sensor.yaml" 2>/dev/null || continue
+        split_args+=(--gt "$dir" --pred "$WORK/$suite/$(basename "$dir").jsonl")
+      done
+      ((${#split_args[@]})) || continue
+      report=$("$LINTEL" eval "${split_args[@]}" --metrics handles)
+      row=$(grep '^| all | all |' <<<"$report" | cut -d'|' -f4-)
+      false_handles=$(grep -o 'false handles): [0-9]* ([0-9.–]* %)' <<<"$report" | sed 's/false handles): //')
+      echo "| $model | $((${#split_args[@]} / 4)) |$row $false_handles |"
+    done; } >>"$WORK/$suite.md"
   sections+=("$suite|$pipeline|$title")
 done
 
