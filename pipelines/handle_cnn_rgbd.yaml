@@ -6,8 +6,11 @@ doc: >
   colour + registered depth as a 4-plane input, run by OpenCV DNN in detect.handle_heatmap,
   which takes the peak of the centre-probability map, the median depth there and the
   intrinsics (eq. 1) for the position and the quaternion channels for the orientation.
-  The model is trained and exported by scripts/train_handle_net.sh (models/handle_net.onnx is
-  not shipped: train it first, or give another with --var model=FILE.onnx).
+  The shipped model (models/handle_net.onnx, docs/handle_model_card.md) is trained on
+  simulated RGB-D only and needs the depth: on photos without depth it fires anywhere. Retrain
+  with scripts/train_handle_net.sh, or give another with --var model=FILE.onnx. Handles are in
+  the base frame (position = grasp point, axis = lever direction from the quaternion, score);
+  cameras on an arm (sensor.yaml mount: arm) are followed frame by frame.
 vars:
   model: ${pipeline_dir}/../models/handle_net.onnx
   min_score: 0.5

@@ -7,11 +7,12 @@
 #   bash scripts/train_handle_net.sh [DATA [RUN]]     (default /work/data-handles, runs/handle)
 #
 # Environment: SCENES (train scenes, default 350 as scripts/render_handle_set.sh, 10 frames
-# each; the test split gets a quarter as many), EPOCHS (6), BATCH (16),
+# each; the test split gets a quarter as many), EPOCHS (6: the first stage, validated on the test
+# split), STAGE2_EPOCHS (8: a second stage from the first's weights; 0 skips it), BATCH (16),
 # THREADS (2), MODEL (small). The test split is validation only (history.csv); the export is
 # final.pt (the last EMA weights), not best.pt, which is chosen on that split.
-# Budget: docs/learn.md gives the measured images/s: about 6 epochs of 3,500 frames at 448 px
-# fit 3 h on one thread.
+# Budget: docs/learn.md gives the measured images/s: 6 + 8 epochs of 3,500 frames at 448 px
+# take about 2.5 h on two threads (THREADS=2, the default) of an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=${1:-/work/data-handles}
@@ -33,7 +34,17 @@ while read -r d; do val_args+=(--val "$d"); done < <(scene_dirs "$data/test")
 $py -m learn.train_handle --out "$run" "${train_args[@]}" "${val_args[@]}" \
   --model "${MODEL:-small}" --size 448 --epochs "${EPOCHS:-6}" --batch "${BATCH:-16}" \
   --threads "${THREADS:-2}" --seed 1
+final=$run/final.pt
+stage2=${STAGE2_EPOCHS:-8}
+if ((stage2 > 0)); then
+  # Stage 2: the first stage's weights, a new warm-up + cosine at half the learning rate (a warm
+  # restart; docs/learn.md measures what it adds), no validation pass (it costs ~2 min an epoch).
+  $py -m learn.train_handle --out "$run/stage2" "${train_args[@]}" --init "$run/final.pt" \
+    --model "${MODEL:-small}" --size 448 --epochs "$stage2" --batch "${BATCH:-16}" \
+    --lr 1.5e-3 --warmup 0.3 --threads "${THREADS:-2}" --seed 2
+  final=$run/stage2/final.pt
+fi
 mkdir -p models
-$py -m learn.export_handle "$run/final.pt" models/handle_net.onnx --check "$(scene_dirs "$data/test" | head -1)" \
+$py -m learn.export_handle "$final" models/handle_net.onnx --check "$(scene_dirs "$data/test" | head -1)" \
   --time 20
 echo "models/handle_net.onnx: build/lintel run pipelines/handle_cnn_rgbd.yaml --input DATASET" >&2
