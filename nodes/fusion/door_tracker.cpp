@@ -6,7 +6,8 @@
 // odometry; update the filter block-wise (2.5): the normal, then the plane's offset and one
 // row per leaf edge in view, so a partial view updates only what it observes (a refinement of
 // 3.5.1's suspension of incomplete doors); the handle whenever the leaf's plane is measured and
-// the handle box is whole; innovation gating refuses outliers. Outputs the target (doors[0])
+// the handle box is whole (or, with handle_source network | auto, from the handle network's
+// handle on the tracked door); innovation gating refuses outliers. Outputs the target (doors[0])
 // in the current base frame with the results extension `track` (docs/formats.md).
 // Departures (docs/fusion.md, "Tracker"): the first target is the region of interest
 // `initial_roi` or the best-scoring detection (the thesis clicked it in a window); a dimension
@@ -18,11 +19,14 @@
 //          depth     Depth   depth registered to the colour camera (metres)
 //          camera    Camera  intrinsics and T_base_camera (must be known)
 //          odometry  Pose    T_world_base (optional: identity, a robot standing still)
+//          handles   Handles handles of detect.handle_heatmap, base frame (optional; read when
+//                            handle_source is network or auto)
 // Outputs: doors     Doors   the target door (none before the first measurement), base frame
 //          boxes     Boxes   the selected `door` (and `handle`) box and the `validation` box
 // Params:  strategy conservative, iou_threshold 0.5, initial_roi [] px, initial_sigma 0.1,
 //          q_* (process noise per block), gate_chi2 (0 = off), noise model floors, measurement
-//          parameters of measure_door, lost_after 30 frames (see `lintel nodes`)
+//          parameters of measure_door, lost_after 30 frames, handle_source boxes (see
+//          `lintel nodes`)
 // Example:
 //   - id: tracker
 //     type: fusion.door_tracker
@@ -46,6 +50,9 @@ constexpr graph::Input<Depth> kDepth{"depth", "depth registered to the colour ca
 constexpr graph::Input<Camera> kCamera{"camera",
                                        "intrinsics and T_base_camera of the colour camera"};
 constexpr graph::Input<Pose> kOdometry{"odometry", "T_world_base (odometry); absent: identity"};
+constexpr graph::Input<Handles> kHandles{
+    "handles",
+    "handles of the handle network (detect.handle_heatmap), base frame; see handle_source"};
 constexpr graph::Output<Doors> kDoors{"doors", "the target door with `track`, base frame"};
 constexpr graph::Output<Boxes> kBoxesOut{"boxes",
                                          "selected door/handle box and the validation box"};
@@ -96,18 +103,34 @@ TrackerParams tracker_params(const graph::Params& p) {
   t.prior_width_sigma = p.get_double("prior_width_sigma_m");
   t.prior_height = p.get_double("prior_height_m");
   t.prior_height_sigma = p.get_double("prior_height_sigma_m");
+  t.handle_source = handle_source_from_name(p.get_string("handle_source"));
+  t.network_handle_min_offset = p.get_double("network_handle_min_offset_m");
+  t.network_handle_max_offset = p.get_double("network_handle_max_offset_m");
+  if (t.network_handle_max_offset <= t.network_handle_min_offset)
+    throw graph::NodeError("network_handle_max_offset_m (" +
+                           std::to_string(t.network_handle_max_offset) +
+                           ") must be above network_handle_min_offset_m (" +
+                           std::to_string(t.network_handle_min_offset) + ")");
   return t;
 }
 
 class DoorTrackerNode final : public graph::Node {
  public:
-  explicit DoorTrackerNode(const graph::Params& p) : tracker_(tracker_params(p)) {}
+  explicit DoorTrackerNode(const graph::Params& p)
+      : tracker_(tracker_params(p)),
+        network_only_(handle_source_from_name(p.get_string("handle_source")) ==
+                      HandleSource::Network) {}
 
   void process(graph::ProcessContext& ctx) override {
     const auto boxes = ctx.get(kBoxesIn);
     const auto depth = ctx.get(kDepth);
     const auto camera = ctx.get(kCamera);
     const auto odometry = ctx.get(kOdometry);
+    const auto handles = ctx.get(kHandles);  // null: not connected
+    if (network_only_ && !handles)
+      throw graph::NodeError(
+          "handle_source is network but the `handles` input is not connected: connect "
+          "detect.handle_heatmap's handles, or use handle_source auto or boxes");
     if (!camera->known || camera->fx <= 0 || camera->fy <= 0)
       throw graph::NodeError(
           "the camera has no intrinsics; the tracker needs metric depth (feed io.rgbd_source's "
@@ -121,7 +144,7 @@ class DoorTrackerNode final : public graph::Node {
                              ": register the depth to the colour camera");
     const Eigen::Isometry3d T_world_base = odometry ? odometry->T : Eigen::Isometry3d::Identity();
     if (!T_world_base.matrix().allFinite()) throw graph::NodeError("odometry is not finite");
-    TrackerFrame frame = tracker_.step(*boxes, *depth, *camera, T_world_base);
+    TrackerFrame frame = tracker_.step(*boxes, *depth, *camera, T_world_base, handles.get());
     Doors doors;
     if (frame.door) doors.push_back(std::move(*frame.door));
     ctx.emplace(kDoors, std::move(doors));
@@ -130,6 +153,7 @@ class DoorTrackerNode final : public graph::Node {
 
  private:
   DoorTracker tracker_;
+  bool network_only_;
 };
 
 }  // namespace
@@ -143,6 +167,7 @@ graph::NodeSpec door_tracker_spec() {
       .input(kDepth)
       .input(kCamera)
       .input(kOdometry, /*optional=*/true)
+      .input(kHandles, /*optional=*/true)
       .output(kDoors)
       .output(kBoxesOut)
       .param_enum("strategy", "conservative", {"conservative", "bold", "aggressive", "dummy"},
@@ -189,6 +214,14 @@ graph::NodeSpec door_tracker_spec() {
                     "height a door starts with when the first view does not see top and bottom")
       .param_double("prior_height_sigma_m", d.prior_height_sigma, "m", 0.001, 5,
                     "spread of that prior")
+      .param_enum("handle_source", "boxes", {"boxes", "network", "auto"},
+                  "handle measurement: the handle box's points (boxes), the `handles` input's "
+                  "handle on the tracked door (network), or that one when one qualifies, else "
+                  "the box's (auto)")
+      .param_double("network_handle_min_offset_m", d.network_handle_min_offset, "m", -1, 1,
+                    "a network handle must stand at least this far in front of the leaf plane")
+      .param_double("network_handle_max_offset_m", d.network_handle_max_offset, "m", -1, 1,
+                    "and at most this far (and lie within the leaf's width and height)")
       .serial();
   add_measurement_params(spec);
   return spec.example(kExample).make<DoorTrackerNode>();

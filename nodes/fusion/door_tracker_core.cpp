@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "nodes/fusion/reprojection.hpp"
 
@@ -58,6 +59,13 @@ Edges edges_of(const DoorMeasurement& m, const Eigen::Isometry3d& T_world_camera
 
 }  // namespace
 
+HandleSource handle_source_from_name(const std::string& name) {
+  if (name == "boxes") return HandleSource::Boxes;
+  if (name == "network") return HandleSource::Network;
+  if (name == "auto") return HandleSource::Auto;
+  throw std::invalid_argument("unknown handle_source '" + name + "' (boxes, network or auto)");
+}
+
 DoorTracker::DoorTracker(TrackerParams params)
     : params_(std::move(params)), filter_(params_.kalman) {}
 
@@ -104,7 +112,7 @@ Door DoorTracker::door_in_base(const Eigen::Isometry3d& T_base_world) const {
     handle.position = T_base_world * filter_.handle();
     handle.axis = T_base_world.linear() * D.col(1);  // a lever along the leaf's width
     handle.score = last_score_;
-    handle.cue = "geometry";
+    handle.cue = handle_from_network_ ? "heatmap" : "geometry";
     door.handle = handle;
   }
   return door;
@@ -203,8 +211,39 @@ void DoorTracker::update_door(const DoorMeasurement& m, const Eigen::Isometry3d&
   gated = r.gated;
 }
 
+// Which network handle is this door's: one standing network_handle_min..max_offset in front of
+// the leaf plane this frame measured (the same plane the box-based handle's points are taken
+// against, so both sources are held to one reference) and inside the leaf's extent in the door
+// frame of the filter, just updated with this frame. The extent is taken from the state rather
+// than from the selected door box's re-projection: it is in metres and filtered, so a loose or
+// partial box (a camera at the handle sees part of the leaf) neither admits a handle on the
+// casing or wall beside the leaf nor refuses one on the part of the leaf out of the box.
+std::optional<Eigen::Vector3d> DoorTracker::network_handle(
+    const Handles& handles, const DoorMeasurement& m, const Eigen::Isometry3d& T_world_base,
+    const Eigen::Isometry3d& T_world_camera) const {
+  const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
+  const Eigen::Matrix3d D = door_rotation(filter_.normal());
+  std::optional<Eigen::Vector3d> best;
+  double best_score = -1;
+  for (const Handle& h : handles) {
+    if (!h.position.allFinite() || h.score <= best_score) continue;
+    const Eigen::Vector3d world = T_world_base * h.position;
+    const double offset = m.normal.dot(T_camera_world * world - m.center);  // towards the camera
+    if (offset < params_.network_handle_min_offset || offset > params_.network_handle_max_offset)
+      continue;
+    const Eigen::Vector3d in_door = D.transpose() * (world - filter_.centre());
+    if (std::abs(in_door.y()) > 0.5 * filter_.width() ||
+        std::abs(in_door.z()) > 0.5 * filter_.height())
+      continue;
+    best = world;
+    best_score = h.score;
+  }
+  return best;
+}
+
 TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, const Camera& camera,
-                               const Eigen::Isometry3d& T_world_base) {
+                               const Eigen::Isometry3d& T_world_base,
+                               const Handles* network_handles) {
   TrackerFrame out;
   DoorTrack track;
   track.strategy = name_of(params_.strategy);
@@ -275,14 +314,26 @@ TrackerFrame DoorTracker::step(const Boxes& detections, const Depth& depth, cons
     height_seen = vertical_ok;
     // The handle, a world point (kalman.hpp); it needs the leaf's plane measured (its points
     // are those standing off the plane), and the whole width in view only when asked to.
+    // Its source (handle_source): the handle box's points, or the network's handle on this
+    // door; either goes through the same handle block, gate and R (the network gives no
+    // per-handle spread to build another R from; docs/fusion.md).
     const bool door_ok = filter_.initialised() && !has(gated, Block::Normal);
-    if (door_ok && m->handle && (lateral_ok || !params_.handle_needs_complete_door)) {
+    std::optional<Eigen::Vector3d> handle_world;
+    bool from_network = false;
+    if (door_ok && network_handles != nullptr && params_.handle_source != HandleSource::Boxes) {
+      handle_world = network_handle(*network_handles, *m, T_world_base, T_world_camera);
+      from_network = handle_world.has_value();
+    }
+    if (!handle_world && m->handle && params_.handle_source != HandleSource::Network)
+      handle_world = T_world_camera * *m->handle;
+    if (door_ok && handle_world && (lateral_ok || !params_.handle_needs_complete_door)) {
       StateMeasurement zh;
-      zh.handle = T_world_camera * *m->handle;
+      zh.handle = *handle_world;
       zh.R = covariance_of(sig, filter_.normal());
       const UpdateResult r = filter_.update(zh);
       updated.insert(updated.end(), r.updated.begin(), r.updated.end());
       gated.insert(gated.end(), r.gated.begin(), r.gated.end());
+      if (has(r.updated, Block::Handle)) handle_from_network_ = from_network;
     }
     if (!updated.empty()) {
       ++measurements_;

@@ -17,6 +17,13 @@
 
 namespace lintel::fusion {
 
+// Where the handle measurement of a frame comes from (docs/fusion.md, "Handles from the heat-map
+// network"): the handle box's points in front of the leaf (boxes, the thesis's 2.4), the handle
+// network's handle on the tracked door (network), or that one when one qualifies and else the
+// box's (auto).
+enum class HandleSource { Boxes, Network, Auto };
+HandleSource handle_source_from_name(const std::string& name);  // throws on an unknown name
+
 struct TrackerParams {
   Strategy strategy = Strategy::Conservative;
   double iou_threshold = 0.5;
@@ -36,6 +43,11 @@ struct TrackerParams {
   double prior_width = 0.9, prior_width_sigma = 0.15;    // m (0.7-1.1 m leaves)
   double prior_height = 2.03, prior_height_sigma = 0.1;  // m (1.98-2.13 m leaves)
   double hinge_min_offset = 0.1;  // m of handle offset from the centre line to call the hinge side
+  HandleSource handle_source = HandleSource::Boxes;
+  // A network handle is on the tracked door when it stands this far in front of the frame's
+  // measured leaf plane (the plane the box-based handle points are taken against) and lies
+  // within the leaf's extent in the filter's door frame.
+  double network_handle_min_offset = 0.0, network_handle_max_offset = 0.15;  // m
   std::string door_class = "door", handle_class = "handle";
 };
 
@@ -50,8 +62,11 @@ class DoorTracker {
   explicit DoorTracker(TrackerParams params);
 
   // One frame. `camera` must be known and `depth` its size (the node checks both).
+  // `network_handles`: this frame's handles from the handle network (base frame), or null
+  // (none connected); read only when handle_source is network or auto.
   TrackerFrame step(const Boxes& detections, const Depth& depth, const Camera& camera,
-                    const Eigen::Isometry3d& T_world_base);
+                    const Eigen::Isometry3d& T_world_base,
+                    const Handles* network_handles = nullptr);
 
   const DoorKalman& filter() const { return filter_; }
   int measurements() const { return measurements_; }
@@ -65,6 +80,10 @@ class DoorTracker {
   void update_door(const DoorMeasurement& m, const Eigen::Isometry3d& T_world_camera,
                    const MeasurementSigmas& sig, const bool side_cut[4],
                    std::vector<Block>& updated, std::vector<Block>& gated);
+  // The highest-scoring network handle (world) on the tracked door, after the door update.
+  std::optional<Eigen::Vector3d> network_handle(const Handles& handles, const DoorMeasurement& m,
+                                                const Eigen::Isometry3d& T_world_base,
+                                                const Eigen::Isometry3d& T_world_camera) const;
   std::string hinge() const;
   Door door_in_base(const Eigen::Isometry3d& T_base_world) const;
 
@@ -73,6 +92,7 @@ class DoorTracker {
   int measurements_ = 0;
   int frames_since_update_ = 0;
   double last_score_ = 0;
+  bool handle_from_network_ = false;  // the last handle update used a network handle
   Eigen::Vector3d reference_normal_ = Eigen::Vector3d::UnitX();
 };
 
