@@ -55,7 +55,7 @@ const std::vector<Band>& bands() {
 }
 
 struct BandRow {
-  int handles = 0, found = 0, within = 0;
+  int handles = 0, found = 0, within = 0, sided = 0, side_right = 0;
   Summary error, lever_axis, knob_axis;
 };
 
@@ -69,6 +69,8 @@ BandRow summarize_band(const HandleResult& result, const Band& band, const std::
     if (!o.found) continue;
     ++row.found;
     row.within += o.within ? 1 : 0;
+    row.sided += o.side >= 0 ? 1 : 0;
+    row.side_right += o.side == 1 ? 1 : 0;
     error.push_back(o.error_m);
     if (o.axis_error_deg >= 0) (o.type == "knob" ? knob : lever).push_back(o.axis_error_deg);
   }
@@ -134,6 +136,11 @@ HandleResult evaluate_handles(const GroundTruth& truth, const std::vector<EvalFr
       o.error_m = (p.position - h.position).norm();
       const double angle = direction_angle_deg(p.axis, h.axis);
       o.axis_error_deg = std::isfinite(angle) ? angle : -1;
+      const auto camera = frame.truth->T_world_sensor.find(frame.sensor);
+      if (!p.side.empty() && h.type == "lever" && camera != frame.truth->T_world_sensor.end()) {
+        const Eigen::Vector3d axis_camera = camera->second.rotation().transpose() * h.axis;
+        o.side = p.side == (axis_camera.x() < 0 ? "left" : "right") ? 1 : 0;
+      }
       o.within = within_caging(p.position - h.position,
                                visible[static_cast<std::size_t>(j)]->normal, options);
     }
@@ -182,7 +189,9 @@ nlohmann::json handles_json(const HandleResult& result, const EvalOptions& optio
                             {"median_error_m", number(row.error.median)},
                             {"p90_error_m", number(row.error.p90)},
                             {"median_lever_axis_deg", number(row.lever_axis.median)},
-                            {"median_knob_axis_deg", number(row.knob_axis.median)}});
+                            {"median_knob_axis_deg", number(row.knob_axis.median)},
+                            {"levers_with_side", row.sided},
+                            {"lever_side_right", row.side_right}});
     }
   }
   return j;
@@ -194,7 +203,7 @@ std::string handles_markdown(const HandleResult& result, const EvalOptions& opti
                    fixed(100 * options.handle_match_radius_m, 0) + " cm of the grasp point)\n\n";
   MarkdownTable table({"distance", "type", "handles", "found", "rate %", "median error (cm)",
                        "p90 error (cm)", "within caging %", "lever axis median (deg)",
-                       "knob axis median (deg)"});
+                       "knob axis median (deg)", "lever side right %"});
   for (const Band& band : bands()) {
     for (const std::string type : {"", "lever", "knob"}) {
       const BandRow row = summarize_band(result, band, type);
@@ -203,7 +212,7 @@ std::string handles_markdown(const HandleResult& result, const EvalOptions& opti
                  std::to_string(row.found), percent(row.found, row.handles),
                  fixed(100 * row.error.median, 2), fixed(100 * row.error.p90, 2),
                  percent(row.within, row.found), fixed(row.lever_axis.median, 1),
-                 fixed(row.knob_axis.median, 1)});
+                 fixed(row.knob_axis.median, 1), percent(row.side_right, row.sided)});
     }
   }
   md += table.str() + "\n";

@@ -24,6 +24,8 @@ struct HandleObservation {
   double error_m = 0;          // |predicted - true| grasp point, when found
   bool within = false;         // ... and within the caging-grasp tolerance (laser paper, VI)
   double axis_error_deg = -1;  // directed angle between the axes, 0..180; -1: none reported
+  int side = -1;  // a lever's reported side (left | right, seen from the camera): 1 right, 0 wrong,
+                  // -1 not reported or no camera pose
 };
 
 struct HandleResult {

@@ -26,6 +26,11 @@ PredictedHandle read_handle(const JsonFields& f, const nlohmann::json& h, const 
   handle.position = f.vec3(f.require(h, "position", path), path + ".position");
   if (const auto* axis = f.optional(h, "axis")) handle.axis = f.vec3(*axis, path + ".axis");
   handle.score = score_of(f, h, path);
+  if (const auto* side = f.optional(h, "side")) {
+    handle.side = f.text(*side, path + ".side");
+    if (handle.side != "left" && handle.side != "right")
+      f.fail(path + ".side", "must be \"left\" or \"right\"");
+  }
   return handle;
 }
 

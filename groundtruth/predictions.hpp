@@ -17,6 +17,7 @@ struct PredictedHandle {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
   double score = 0;
+  std::string side;  // left | right (a lever's free end, seen from the camera); empty: not given
 };
 
 // Extension `doors[].track` of a door tracker (docs/evaluation.md, "Tracking"): read leniently,

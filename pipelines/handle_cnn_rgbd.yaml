@@ -4,12 +4,14 @@ doc: >
   Door handles in 3D from an RGB-D dataset with lintel's handle heat-map network
   (learn/handle_net.py, docs/learn.md "Handle heat-map network"; the paper's MobileIsometryDet):
   colour + registered depth as a 4-plane input, run by OpenCV DNN in detect.handle_heatmap,
-  which takes the peak of the centre-probability map, the median depth there and the
-  intrinsics (eq. 1) for the position and the quaternion channels for the orientation.
+  which takes the peak of the centre-probability map, the depth of the handle's front surface
+  around it (depth_from front) and the intrinsics (eq. 1) for the position, and the quaternion
+  channels for the orientation and the side a lever's free end points to.
   The shipped model (models/handle_net.onnx, docs/handle_model_card.md) is trained on
   simulated RGB-D only and needs the depth: on photos without depth it fires anywhere. Retrain
   with scripts/train_handle_net.sh, or give another with --var model=FILE.onnx. Handles are in
-  the base frame (position = grasp point, axis = lever direction from the quaternion, score);
+  the base frame (position = grasp point, axis = lever direction from the quaternion, side,
+  score);
   cameras on an arm (sensor.yaml mount: arm) are followed frame by frame.
 vars:
   model: ${pipeline_dir}/../models/handle_net.onnx

@@ -26,6 +26,9 @@ struct Handle {
   // (detect.handle_heatmap: x along the lever, so `axis` = orientation * x); written as
   // "orientation": [qx, qy, qz, qw].
   std::optional<Eigen::Quaterniond> orientation;
+  // The side a lever's free end points to, seen from the camera ("left" | "right"; the lever
+  // turns down about the spindle from there); empty when not measured (knobs, laser handles).
+  std::string side;
 };
 
 // Attributes of a door candidate (laser paper, section IV: A = width, height, min/max,

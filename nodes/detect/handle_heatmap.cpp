@@ -25,7 +25,8 @@
 // Inputs:  image   Image    8-bit BGR (grey accepted), what the network sees
 //          depth   Depth    metres, registered to the image (same size)
 //          camera  Camera   intrinsics (must be known) and T_base_camera
-// Outputs: handles Handles  position (base frame, m), axis, orientation, score = peak probability
+// Outputs: handles Handles  position (base frame, m), axis, orientation, side (of a lever's free
+//                           end, seen from the camera), score = peak probability
 //          boxes   Boxes    class "handle", the region of each peak in image pixels
 // Params:  model (required), input_size [448, 448], resize stretch, pad_value 0, swap_rb true,
 //          input_channels rgb, depth_max_m 8, layout auto, activation none, quaternion_order xyzw,
@@ -176,6 +177,11 @@ class HandleHeatmap final : public graph::Node {
                                         q_camera->toRotationMatrix());
         handle.orientation = q_base.normalized();
         handle.axis = *handle.orientation * Eigen::Vector3d::UnitX();
+        // The lever's free end, image left or right (optical x: right); a knob's x axis points
+        // out of the door, towards the camera, and says nothing about a side.
+        const Eigen::Vector3d x_camera = *q_camera * Eigen::Vector3d::UnitX();
+        if (std::abs(x_camera.x()) > std::abs(x_camera.z()))
+          handle.side = x_camera.x() < 0 ? "left" : "right";
       }
       handle.score = peak.score;
       handle.cue = "heatmap";

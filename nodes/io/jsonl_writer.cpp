@@ -37,6 +37,7 @@ ordered_json handle_json(const Handle& handle, const std::string& field) {
   out["score"] = finite(handle.score, field + ".score");
   if (!handle.cue.empty()) out["cue"] = handle.cue;
   if (handle.points > 0) out["points"] = handle.points;
+  if (!handle.side.empty()) out["side"] = handle.side;
   if (handle.orientation) {
     const Eigen::Quaterniond& q = *handle.orientation;
     const std::string where = field + ".orientation";

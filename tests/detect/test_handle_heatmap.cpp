@@ -112,6 +112,9 @@ TEST(HandleHeatmap, PeakDepthAndIntrinsicsGiveThePositionOfEq1) {
   const Eigen::Quaterniond q_base(cam.T_base_camera.rotation() * q_camera.toRotationMatrix());
   EXPECT_LT(handle.orientation->angularDistance(q_base), 1e-5);
   EXPECT_LT((handle.axis - q_base * Eigen::Vector3d::UnitX()).norm(), 1e-5);
+  // The lever's x axis in the camera is (cos 30, 0, -sin 30): more across the image than along
+  // the ray, towards image right.
+  EXPECT_EQ(handle.side, "right");
   // The box: cells >= half the peak, radius sigma sqrt(2 ln 2) = 2.35 cells, 4 image px per
   // cell in x (3 in y) -> about 5 cells, 20 px wide, around the peak.
   ASSERT_EQ(out.boxes.size(), 1u);
@@ -129,7 +132,8 @@ TEST(HandleHeatmap, NhwcLayoutTwoHandlesAndWxyzOrder) {
   LINTEL_REQUIRE_ONNX_WRITER();
   lintel::testing::TempDir dir;
   const auto model = dir.path() / "heat.onnx";
-  const Eigen::Quaterniond qa(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  // qa's lever points to image left (x -> (-cos 0.4, sin 0.4, 0)), qb's right.
+  const Eigen::Quaterniond qa(Eigen::AngleAxisd(M_PI - 0.4, Eigen::Vector3d::UnitZ()));
   const Eigen::Quaterniond qb(Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitX()));
   const json peaks = json::array({{{"x", 20.0},
                                    {"y", 30.0},
@@ -154,6 +158,8 @@ TEST(HandleHeatmap, NhwcLayoutTwoHandlesAndWxyzOrder) {
             1e-3);
   const Eigen::Quaterniond base_b(cam.T_base_camera.rotation() * qb.toRotationMatrix());
   EXPECT_LT(out.handles[0].orientation->angularDistance(base_b), 1e-5);
+  EXPECT_EQ(out.handles[0].side, "right");
+  EXPECT_EQ(out.handles[1].side, "left");
   EXPECT_EQ(out.boxes.size(), 2u);
 }
 
@@ -293,16 +299,21 @@ TEST(ResultsLine, HandleOrientationIsWrittenAsXyzw) {
   Handle handle;
   handle.position = {1, 2, 3};
   handle.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  handle.side = "left";
   const Handles handles = {handle};
   const json line = json::parse(io::result_line({}, nullptr, nullptr, &handles, nullptr, nullptr));
   const json& q = line["handles"][0]["orientation"];
   ASSERT_EQ(q.size(), 4u);
   EXPECT_NEAR(q[2].get<double>(), std::sin(0.25), 1e-12);
   EXPECT_NEAR(q[3].get<double>(), std::cos(0.25), 1e-12);
+  EXPECT_EQ(line["handles"][0]["side"], "left");
   Handles plain = {Handle{}};
   EXPECT_FALSE(
       json::parse(io::result_line({}, nullptr, nullptr, &plain, nullptr, nullptr))["handles"][0]
           .contains("orientation"));
+  EXPECT_FALSE(
+      json::parse(io::result_line({}, nullptr, nullptr, &plain, nullptr, nullptr))["handles"][0]
+          .contains("side"));
 }
 
 // depth_from front (the default): a 2 cm lever bar 6 cm in front of the leaf (1.0 m), the peak

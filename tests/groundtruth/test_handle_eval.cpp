@@ -30,6 +30,11 @@ std::filesystem::path handle_scene(const std::filesystem::path& folder) {
       {{"position", vec(kHandle)}, {"axis", {0, 1, 0}}, {"type", "lever"}, {"side", "pull"}});
   for (std::size_t f = 0; f < kCases.size(); ++f) {
     scene.add_frame(static_cast<int>(f), Vector3d(kCases[f].base_x, 0.35, 0), 0, {{"door0", 0.5}});
+    if (f == 0) {  // the sensor turned 90 deg about z (world x -> its -y), same origin
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ()));
+      scene.frames[f]["sensors"]["cloud"]["T_world_sensor"]["quat_xyzw"] = {q.x(), q.y(), q.z(),
+                                                                            q.w()};
+    }
     scene.frames[f]["handles_in_view"] = {
         {"cloud", kCases[f].in_view ? nlohmann::json::array({"door0"}) : nlohmann::json::array()}};
   }
@@ -53,6 +58,11 @@ TEST(HandleEval, FoundWithinTenCentimetresByDistanceBandWithLeverAxisAndFalseHan
   lines[1]["handles"].push_back(handle_in_base(kHandle + Vector3d(0, 0.12, 0), 1, {0, 1, 0}));
   lines[2]["handles"].push_back(handle_in_base(kHandle + Vector3d(0, 0.03, 0), 2, {0, -1, 0}));
   lines[3]["handles"].push_back(handle_in_base(Vector3d(3, -0.4, 1.0), 3, {0, 1, 0}));
+  // Sides (levers): frame 0's camera turned 90 deg left about z sees the lever's axis (world +y)
+  // along its own +x, i.e. pointing right, so "left" is wrong; frame 2's (unturned) sees it along
+  // its y: x = 0, which counts as right.
+  lines[0]["handles"][0]["side"] = "left";
+  lines[2]["handles"][0]["side"] = "right";
   groundtruth::EvalOptions options;
   options.metrics = {"handles"};
   const auto result =
@@ -77,6 +87,8 @@ TEST(HandleEval, FoundWithinTenCentimetresByDistanceBandWithLeverAxisAndFalseHan
   EXPECT_EQ(rows["all"]["found"], 2);
   EXPECT_EQ(rows["all"]["within_caging"], 2);  // 1 cm vertical, 3 cm lateral
   EXPECT_NEAR(rows["all"]["median_error_m"].get<double>(), 0.02, 1e-9);
+  EXPECT_EQ(rows["all"]["levers_with_side"], 2);
+  EXPECT_EQ(rows["all"]["lever_side_right"], 1);
   EXPECT_NE(result.markdown.find("| 0.3-1 m | all | 2 | 1 | 50.0 | 1.00 |"), std::string::npos)
       << result.markdown;
   EXPECT_NE(result.markdown.find("false handles): 1 (50.0 %)"), std::string::npos)

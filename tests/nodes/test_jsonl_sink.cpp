@@ -42,7 +42,7 @@ Door sample_door() {
   door.state = "ajar";
   door.angle_deg = 12.5;
   door.score = 0.8;
-  door.handle = Handle{{2.95, 0.85, 1.0}, {0, 1, 0}, 0.6, "", 0, std::nullopt};
+  door.handle = Handle{{2.95, 0.85, 1.0}, {0, 1, 0}, 0.6, "", 0, std::nullopt, ""};
   return door;
 }
 

@@ -36,7 +36,7 @@ Door ajar_door() {
   door.state = "ajar";
   door.angle_deg = 23.4;
   door.score = 0.7;
-  door.handle = Handle{{1.9, -0.7, 1.0}, {0, 1, 0}, 0.6, "geometry", 40, std::nullopt};
+  door.handle = Handle{{1.9, -0.7, 1.0}, {0, 1, 0}, 0.6, "geometry", 40, std::nullopt, ""};
   door.world_frame = true;
   return door;
 }
@@ -196,7 +196,7 @@ TEST(Markers, IdsCountPerNamespaceAndStandaloneHandlesFollowTheDoors) {
   const Doors doors{closed_door(), ajar_door()};
   Doors base_doors = doors;
   base_doors[1].world_frame = false;
-  const Handles handles{Handle{{1, 2, 1}, {0, 0, 1}, 0.5, "", 0, std::nullopt}};
+  const Handles handles{Handle{{1, 2, 1}, {0, 0, 1}, 0.5, "", 0, std::nullopt, ""}};
   const MarkerArray array =
       results_markers(frame_of(&base_doors, nullptr, &handles), ResultFrames{});
   const auto leaves = in_namespace(array, marker_ns::kDoors);

@@ -35,7 +35,7 @@ Door full_door() {
   door.state = "ajar";
   door.angle_deg = 23.5;
   door.score = 0.81;
-  Handle handle{{2.95, 0.85, 1.0}, {0, 1, 0}, 0.6, "intensity", 37, std::nullopt};
+  Handle handle{{2.95, 0.85, 1.0}, {0, 1, 0}, 0.6, "intensity", 37, std::nullopt, ""};
   handle.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
   door.handle = handle;
   door.width_seen = true;
@@ -49,7 +49,7 @@ Door full_door() {
 TEST(ResultsMsg, EveryFieldSurvivesConversionAndSerialisation) {
   const Doors doors{full_door()};
   const Doorways doorways{Doorway{{4, 1, 0}, {1, 0, 0}, 0.92, 0.7}};
-  const Handles handles{Handle{{1, 2, 1.1}, {0, 0, 1}, 0.4, "geometry", 12, std::nullopt}};
+  const Handles handles{Handle{{1, 2, 1.1}, {0, 0, 1}, 0.4, "geometry", 12, std::nullopt, ""}};
   const Boxes boxes{Box{"handle", 10, 20, 30.5, 40, 0.55}};
   FrameResults results;
   results.frame.frame = 42;

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   door.state = "ajar";
   door.angle_deg = 23.0;
   door.score = 0.7;
-  door.handle = Handle{{2.07, -0.70, 1.0}, {-0.39, -0.92, 0}, 0.6, "geometry", 40, std::nullopt};
+  door.handle =
+      Handle{{2.07, -0.70, 1.0}, {-0.39, -0.92, 0}, 0.6, "geometry", 40, std::nullopt, ""};
   Door closed;
   closed.center = {3.0, 1.2, 1.0};
   closed.normal = {-1, 0, 0};
