@@ -143,8 +143,8 @@ for entry in \
   # The same runs split by the scene's depth model (sensor.yaml's description names it): how the
   # noise models of docs/sim.md differ for one set of weights.
   { echo; echo "### By depth model (all distances, both types)"; echo
-    echo "| depth model | scenes | handles | found | rate % | median error (cm) | p90 error (cm) | within caging % | lever axis median (deg) | knob axis median (deg) | false handles |"
-    echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    echo "| depth model | scenes | handles | found | rate % | median error (cm) | p90 error (cm) | within caging % | lever axis median (deg) | knob axis median (deg) | lever side right % | false handles |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     for model in kinect tof lidar; do
       split_args=()
       for dir in "$HANDLE_TEST"/s[0-9]*; do
