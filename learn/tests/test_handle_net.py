@@ -167,6 +167,36 @@ class HandleNetTest(unittest.TestCase):
             self.assertGreater(float(ref[:, 1:].std()), 1e-3)  # not a constant output
             self.assertLess(float(np.abs(ours - ref).max()), 1e-4)
 
+    def test_import_of_an_export_computes_the_same_function(self):
+        try:
+            import onnx  # noqa: F401
+        except ImportError:
+            self.skipTest("python3-onnx missing")
+        from learn import import_handle as I
+        from learn import onnx_tools
+        model = H.build("tiny")
+        with torch.no_grad():
+            model.head.weight.normal_(0, 0.5)
+        model.train()
+        model(torch.rand(4, 4, SIZE, SIZE))  # BatchNorm statistics that are not the defaults
+        model.eval()
+        rng = np.random.default_rng(7)
+        x = torch.from_numpy(rng.random((8, 4, SIZE, SIZE), dtype=np.float32))
+        with tempfile.TemporaryDirectory() as out:
+            path = os.path.join(out, "m.onnx")
+            onnx_tools.export_for_opencv(model, torch.zeros(1, 4, SIZE, SIZE), path)
+            imported = I.import_onnx(path, "tiny", 4, x)
+            with self.assertRaises(ValueError):  # another width: the shapes do not fit
+                I.import_onnx(path, "small", 4, x)
+        with torch.no_grad():
+            ref, got = model(x), imported.eval()(x)
+            self.assertGreater(float(ref[:, 1:].std()), 1e-3)
+            self.assertLess(float((got - ref).abs().max()), 1e-4)
+            # Train mode normalises by the batch's statistics; on the calibration batch those
+            # are the calibration statistics, so the function stays the same.
+            train_out = imported.train()(x)
+            self.assertLess(float((train_out - ref).abs().max()), 1e-3)
+
 
 if __name__ == "__main__":
     unittest.main()
