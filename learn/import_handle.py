@@ -22,6 +22,7 @@ exits non-zero above `--tolerance`.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import numpy as np
@@ -157,6 +158,7 @@ def main(argv=None) -> int:
     meta = {"config": args.model, "size": args.size, "in_channels": args.in_channels,
             "depth_max_m": H.DEPTH_MAX_M, "output_stride": H.OUTPUT_STRIDE,
             "imported_from": args.onnx}
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     torch.save({"model": model.state_dict(), "epoch": 0, **meta}, args.out)
     print(f"import_handle: wrote {args.out}", file=sys.stderr)
     return 0
