@@ -8,13 +8,15 @@
 #
 # Environment: SCENES (train scenes, default 350 as scripts/render_handle_set.sh, 10 frames
 # each; the test split gets a quarter as many), EPOCHS (6: the first stage, validated on the test
-# split), STAGE2_EPOCHS (0: no second stage; N > 0 continues N epochs from the first stage's
-# weights at half the learning rate, not measured to help yet), BATCH (16),
+# split), STAGE2_EPOCHS (4: a second stage from the first stage's weights at a third of the
+# learning rate; 0 skips it), BATCH (16),
 # THREADS (2), MODEL (small). The test split is validation only (history.csv); the export is
 # final.pt (the last EMA weights), not best.pt, which is chosen on that split.
-# Budget: docs/learn.md gives the measured images/s: 6 epochs of 3,500 frames at 448 px take
-# about 70 min on two threads (THREADS=2, the default) of an otherwise idle machine, plus
-# ~20 min of rendering; the shipped model is this first stage.
+# Budget: docs/learn.md gives the measured images/s: 6 + 4 epochs of 3,500 frames at 448 px take
+# about 1 h 40 min on two threads (THREADS=2, the default) of an otherwise idle machine, plus
+# 10-30 min of rendering. The shipped model is these two stages (its second stage started
+# from the first stage's export through learn/import_handle.py, the first run's checkpoint
+# being lost; from final.pt here).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=${1:-/work/data-handles}
@@ -37,13 +39,13 @@ $py -m learn.train_handle --out "$run" "${train_args[@]}" "${val_args[@]}" \
   --model "${MODEL:-small}" --size 448 --epochs "${EPOCHS:-6}" --batch "${BATCH:-16}" \
   --threads "${THREADS:-2}" --seed 1
 final=$run/final.pt
-stage2=${STAGE2_EPOCHS:-0}
+stage2=${STAGE2_EPOCHS:-4}
 if ((stage2 > 0)); then
-  # Stage 2: the first stage's weights, a new warm-up + cosine at half the learning rate (a warm
-  # restart), no validation pass (it costs ~2 min an epoch).
+  # Stage 2: the first stage's weights, a new warm-up + cosine at a third of the learning rate
+  # (a warm restart), no validation pass (it costs ~2 min an epoch).
   $py -m learn.train_handle --out "$run/stage2" "${train_args[@]}" --init "$run/final.pt" \
     --model "${MODEL:-small}" --size 448 --epochs "$stage2" --batch "${BATCH:-16}" \
-    --lr 1.5e-3 --warmup 0.3 --threads "${THREADS:-2}" --seed 2
+    --lr 1e-3 --warmup 0.3 --threads "${THREADS:-2}" --seed 2
   final=$run/stage2/final.pt
 fi
 mkdir -p models

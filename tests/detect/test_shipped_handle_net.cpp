@@ -88,7 +88,7 @@ TEST(ShippedHandleNet, HandlesOnTwoHeldOutScenesStayAsRecorded) {
       ++compared;
     }
   }
-  EXPECT_GE(compared, 8);  // the recording has 13 handles over the 20 frames
+  EXPECT_GE(compared, 8);  // the recording has 11 handles over the 20 frames
 }
 
 }  // namespace
