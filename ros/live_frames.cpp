@@ -329,8 +329,9 @@ bool init_ros(const std::string& node_name, const std::vector<std::string>& rema
 void shutdown_ros() {
   // roscpp sends on its own thread and has no flush: give the last published messages time to
   // leave before the connections close. Without it the last Results of a --max-frames run was
-  // seen lost; with 0.5 s it still was on a machine loaded 5x its cores.
-  if (ros::isStarted()) ros::WallDuration(1.5).sleep();
+  // seen lost; with 0.5 s it still was on a machine loaded 5x its cores, and with 1.5 s once on
+  // a machine running two trainings beside the test suite (2 cores, ~4 busy processes).
+  if (ros::isStarted()) ros::WallDuration(3.0).sleep();
   if (g_spinner) g_spinner->stop();
   g_spinner.reset();
   if (ros::isStarted()) ros::shutdown();
