@@ -29,7 +29,10 @@ import numpy as np
 import torch
 from torch import nn
 
+from learn import export_handle as X
 from learn import handle_net as H
+from learn.train import save_atomic
+from learn.train_handle import checkpoint_meta
 
 
 def onnx_convolutions(path: str) -> list[tuple[np.ndarray, np.ndarray | None]]:
@@ -128,7 +131,6 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     from learn.handle_data import HandleSamples
-    import cv2
 
     samples = HandleSamples(args.calibrate, size=args.size)
     if len(samples) == 0:
@@ -143,23 +145,16 @@ def main(argv=None) -> int:
     except ValueError as e:
         print(f"import_handle: {e}", file=sys.stderr)
         return 2
-    net = cv2.dnn.readNetFromONNX(args.onnx)
-    worst = 0.0
-    with torch.no_grad():
-        for i in range(min(8, len(x))):
-            net.setInput(x[i:i + 1])
-            ref = net.forward()
-            worst = max(worst, float(np.abs(model(calibration[i:i + 1]).numpy() - ref).max()))
+    checked = list(x[:8])
+    worst = X.check(model, args.onnx, checked)
     print(f"import_handle: {len(conv_bn_pairs(model))} convolutions; OpenCV vs imported (eval), "
-          f"largest difference {worst:.2e} on {min(8, len(x))} frames", file=sys.stderr)
+          f"largest difference {worst:.2e} on {len(checked)} frames", file=sys.stderr)
     if not worst <= args.tolerance:
         print(f"import_handle: difference above --tolerance {args.tolerance}", file=sys.stderr)
         return 1
-    meta = {"config": args.model, "size": args.size, "in_channels": args.in_channels,
-            "depth_max_m": H.DEPTH_MAX_M, "output_stride": H.OUTPUT_STRIDE,
-            "imported_from": args.onnx}
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-    torch.save({"model": model.state_dict(), "epoch": 0, **meta}, args.out)
+    save_atomic({"model": model.state_dict(), "epoch": 0, "imported_from": args.onnx,
+                 **checkpoint_meta(args.model, args.size, args.in_channels)}, args.out)
     print(f"import_handle: wrote {args.out}", file=sys.stderr)
     return 0
 

@@ -117,6 +117,13 @@ def evaluate(model, samples, in_channels, batch, pos_weight, quat_weight):
     return out
 
 
+def checkpoint_meta(config: str, size: int, in_channels: int) -> dict:
+    """What every handle-network checkpoint records beside its weights (export_handle.py and
+    import_handle.py read it)."""
+    return {"config": config, "size": size, "in_channels": in_channels,
+            "depth_max_m": H.DEPTH_MAX_M, "output_stride": H.OUTPUT_STRIDE}
+
+
 def train(args, samples, val=None):
     """Trains on `samples` (a sequence of learn/handle_data.py sample dicts) into args.out."""
     torch.set_num_threads(args.threads)
@@ -153,8 +160,7 @@ def train(args, samples, val=None):
     total = args.epochs * iterations_per_epoch
     done = start_epoch * iterations_per_epoch
     history_path = os.path.join(args.out, "history.csv")
-    meta = {"config": args.model, "size": args.size, "in_channels": args.in_channels,
-            "depth_max_m": H.DEPTH_MAX_M, "output_stride": H.OUTPUT_STRIDE}
+    meta = checkpoint_meta(args.model, args.size, args.in_channels)
     log(f"{len(samples)} training samples, {len(val) if val else 0} validation; "
         f"{args.model}: {H.parameter_count(model) / 1e6:.2f} M parameters, "
         f"{iterations_per_epoch} iterations of {args.batch} per epoch")
