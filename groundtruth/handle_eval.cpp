@@ -121,6 +121,7 @@ HandleResult evaluate_handles(const GroundTruth& truth, const std::vector<EvalFr
           candidates.push_back({static_cast<int>(i), static_cast<int>(j), d});
       }
     const auto matches = greedy_match(candidates);
+    const auto camera = frame.truth->T_world_sensor.find(frame.sensor);  // for a lever's side
     std::vector<HandleObservation> seen(visible.size());
     for (std::size_t j = 0; j < visible.size(); ++j) {
       seen[j].frame = frame.truth->frame;
@@ -136,7 +137,6 @@ HandleResult evaluate_handles(const GroundTruth& truth, const std::vector<EvalFr
       o.error_m = (p.position - h.position).norm();
       const double angle = direction_angle_deg(p.axis, h.axis);
       o.axis_error_deg = std::isfinite(angle) ? angle : -1;
-      const auto camera = frame.truth->T_world_sensor.find(frame.sensor);
       if (!p.side.empty() && h.type == "lever" && camera != frame.truth->T_world_sensor.end()) {
         const Eigen::Vector3d axis_camera = camera->second.rotation().transpose() * h.axis;
         o.side = p.side == (axis_camera.x() < 0 ? "left" : "right") ? 1 : 0;

@@ -142,9 +142,11 @@ for entry in \
     >"$WORK/$suite.md"
   # The same runs split by the scene's depth model (sensor.yaml's description names it): how the
   # noise models of docs/sim.md differ for one set of weights.
+  # The columns are those of eval's own table (its header, less distance and type).
+  columns=$(grep -m1 '^| distance | type |' "$WORK/$suite.md" | cut -d'|' -f4-)
   { echo; echo "### By depth model (all distances, both types)"; echo
-    echo "| depth model | scenes | handles | found | rate % | median error (cm) | p90 error (cm) | within caging % | lever axis median (deg) | knob axis median (deg) | lever side right % | false handles |"
-    echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    echo "| depth model | scenes |$columns false handles |"
+    echo "|---|---:|$(sed 's/[^|]*|/---:|/g' <<<"$columns")---|"
     for model in kinect tof lidar; do
       split_args=()
       for dir in "$HANDLE_TEST"/s[0-9]*; do
